@@ -1,0 +1,83 @@
+#include "app/prepared_run.hpp"
+
+#include "core/time_step.hpp"
+#include "setup/holdup.hpp"
+#include "setup/init_file.hpp"
+#include "setup/lattice_packing.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace chuteflow::app {
+
+PreparedRun prepare_run(const io::Config& config) {
+    PreparedRun r;
+    r.config = config;
+    io::Config& c = r.config;
+    core::Channel channel{c.geometry.length, c.geometry.width, c.geometry.periodic_y};
+
+    if (!c.init.file.empty()) {
+        r.particles = setup::read_init_file(c.init.file, channel, c.grains.diameter);
+    } else {
+        if (!c.flow.mass_holdup && !c.flow.particles) c.flow.mass_holdup = io::kDefaultMassHoldup;
+        const std::size_t n =
+            c.flow.particles ? static_cast<std::size_t>(*c.flow.particles)
+                             : setup::grains_for_holdup(*c.flow.mass_holdup, c.geometry.length,
+                                                        c.geometry.width, c.grains.diameter,
+                                                        c.grains.polydispersity);
+        if (n == 0) throw io::ConfigError("flow.mass_holdup: too small to hold a single grain");
+        if (n > 50'000'000)
+            throw io::ConfigError(fmt::format("flow: {} grains is more than this build handles", n));
+        setup::PackingSpec spec{channel, n, c.grains.diameter, c.grains.polydispersity,
+                                c.init.temperature, static_cast<std::uint64_t>(c.run.seed)};
+        try {
+            r.particles = setup::lattice_packing(spec);
+        } catch (const std::invalid_argument& e) {
+            throw io::ConfigError(std::string("geometry: ") + e.what());
+        }
+    }
+    double volume = 0;
+    for (double rad : r.particles.radius) volume += std::numbers::pi / 6.0 * std::pow(2.0 * rad, 3);
+    r.mass_holdup = volume / (c.geometry.length * c.geometry.width);
+    const std::size_t n = r.particles.size();
+    r.derived_comment = c.flow.particles || !c.init.file.empty()
+                            ? fmt::format("mass_holdup = {} (derived from {} grains)", r.mass_holdup, n)
+                            : fmt::format("particles = {} (derived from mass_holdup)", n);
+
+    core::EngineParams& p = r.params;
+    p.channel = channel;
+    p.grain_contact = {c.contact.stiffness, c.contact.tangential_stiffness_ratio,
+                       c.contact.restitution, c.contact.friction, c.contact.tangential_damping_ratio};
+    p.wall_contact = {c.contact.stiffness, c.contact.tangential_stiffness_ratio, c.wall.restitution,
+                      c.wall.friction, c.contact.tangential_damping_ratio};
+    const double theta = c.flow.angle_deg * std::numbers::pi / 180.0;
+    p.gravity = {std::sin(theta), 0.0, -std::cos(theta)};
+    p.skin = c.run.skin;
+
+    const double lightest = *std::min_element(r.particles.mass.begin(), r.particles.mass.end());
+    r.contact_time = core::shortest_contact_time(p.grain_contact, p.wall_contact, lightest);
+    if (c.run.dt == 0.0) {
+        c.run.dt = core::automatic_time_step(r.contact_time);
+    } else if (!core::resolves_contact(c.run.dt, r.contact_time)) {
+        throw io::ConfigError(fmt::format(
+            "run.dt: {} cannot resolve a binary contact lasting {:.4g}; use at most {:.4g} "
+            "(t_c/{}) or 0 for automatic",
+            c.run.dt, r.contact_time, r.contact_time / core::kMinStepsPerContact,
+            core::kMinStepsPerContact));
+    }
+    p.dt = c.run.dt;
+    if (c.run.threads == 0) c.run.threads = omp_get_num_procs();
+    p.threads = static_cast<int>(c.run.threads);
+
+    r.total_steps = static_cast<std::uint64_t>(std::llround(c.run.duration / p.dt));
+    if (r.total_steps == 0) throw io::ConfigError("run.duration: shorter than one time step");
+    r.sample_every = std::max<std::uint64_t>(
+        1, static_cast<std::uint64_t>(std::llround(c.output.sample_interval / p.dt)));
+    return r;
+}
+
+} // namespace chuteflow::app

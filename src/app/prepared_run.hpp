@@ -1,0 +1,27 @@
+#pragma once
+// From a validated configuration to everything the engine needs: the grains, the engine
+// parameters and the step counts. All refusals happen here, before anything is written.
+#include "core/engine.hpp"
+#include "core/particles.hpp"
+#include "io/config.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace chuteflow::app {
+
+struct PreparedRun {
+    io::Config config; // resolved: run.dt and run.threads as used, the flow key given
+    core::EngineParams params;
+    core::Particles particles;
+    double mass_holdup = 0;      // of the grains actually placed
+    double contact_time = 0;     // shortest binary contact
+    std::uint64_t total_steps = 0;
+    std::uint64_t sample_every = 0; // steps between timeseries rows
+    std::string derived_comment;    // the flow quantity that was not given
+};
+
+// Throws io::ConfigError or setup::InitFileError with one line naming the culprit.
+PreparedRun prepare_run(const io::Config& config);
+
+} // namespace chuteflow::app

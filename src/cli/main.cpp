@@ -1,0 +1,73 @@
+// The chuteflow command: argument parsing and dispatch only.
+#include "app/prepared_run.hpp"
+#include "app/run_simulation.hpp"
+#include "core/engine.hpp"
+#include "io/config.hpp"
+#include "setup/init_file.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+
+namespace {
+
+int run_command(const std::string& config_path, std::string out_dir,
+                const std::vector<std::string>& overrides, bool fresh) {
+    using namespace chuteflow;
+    const io::Config config = io::load_config(config_path, overrides);
+    const app::PreparedRun prepared = app::prepare_run(config);
+    if (out_dir.empty())
+        out_dir = (std::filesystem::path("runs") / std::filesystem::path(config_path).stem()).string();
+    if (config.output.snapshot_interval > 0)
+        std::cerr << "chuteflow: warning: output.snapshot_interval: snapshots are not written "
+                     "by this version\n";
+    if (config.output.checkpoint_interval > 0)
+        std::cerr << "chuteflow: warning: output.checkpoint_interval: checkpoints are not "
+                     "written by this version\n";
+    std::cerr << fmt::format("chuteflow: {} grains (mass holdup {:.4g}), theta = {} deg, dt = {:.4g} "
+                             "(contact time {:.4g}), {} steps, {} threads -> {}\n",
+                             prepared.particles.size(), prepared.mass_holdup,
+                             prepared.config.flow.angle_deg, prepared.params.dt,
+                             prepared.contact_time, prepared.total_steps, prepared.params.threads,
+                             out_dir);
+    app::RunOptions options{out_dir, fresh, &std::cerr, static_cast<bool>(isatty(STDERR_FILENO))};
+    const app::RunResult result = app::run_simulation(prepared, options);
+    std::cerr << fmt::format("chuteflow: done, {} steps in {:.1f} s, {:.3g} grain-steps/s\n",
+                             result.steps, result.elapsed_s, result.grain_steps_per_s);
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App cli{"chuteflow: DEM of granular flows down inclined channels with side walls"};
+    cli.require_subcommand(1);
+
+    auto* run = cli.add_subcommand("run", "Run one simulation");
+    std::string config_path, out_dir;
+    std::vector<std::string> overrides;
+    bool fresh = false;
+    run->add_option("config", config_path, "Configuration file (TOML)")->required();
+    run->add_option("--out", out_dir, "Run directory (default: runs/<config name>)");
+    run->add_option("--set", overrides, "Override a key: section.key=value (repeatable)");
+    run->add_flag("--fresh", fresh, "Replace a run already in the output directory");
+
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return cli.exit(e);
+    }
+    try {
+        if (*run) return run_command(config_path, out_dir, overrides, fresh);
+    } catch (const chuteflow::core::SimulationFault& e) {
+        std::cerr << "\nchuteflow: error: the run stopped: " << e.what() << '\n';
+        return 3;
+    } catch (const std::exception& e) {
+        std::cerr << "chuteflow: error: " << e.what() << '\n';
+        return 2;
+    }
+    return 0;
+}

@@ -1,0 +1,50 @@
+#include "core/cell_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace chuteflow::core {
+
+int CellGrid::adjacent(int c, int n, bool periodic, std::array<int, 3>& out) {
+    int count = 0;
+    for (int d = -1; d <= 1; ++d) {
+        int a = c + d;
+        if (periodic) {
+            a = (a + n) % n;
+        } else if (a < 0 || a >= n) {
+            continue;
+        }
+        if (std::find(out.begin(), out.begin() + count, a) == out.begin() + count) out[count++] = a;
+    }
+    return count;
+}
+
+void CellGrid::bin(const Particles& p, const Channel& channel, double min_cell) {
+    const std::size_t n = p.size();
+    double zmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) zmax = std::max(zmax, p.z[i]);
+    nx_ = std::max(1, static_cast<int>(channel.length / min_cell));
+    ny_ = std::max(1, static_cast<int>(channel.width / min_cell));
+    nz_ = std::max(1, static_cast<int>(zmax / min_cell) + 1);
+    const double sx = nx_ / channel.length, sy = ny_ / channel.width, sz = 1.0 / min_cell;
+    auto clamp_cell = [](double v, int cells) {
+        return std::clamp(static_cast<int>(std::floor(v)), 0, cells - 1);
+    };
+
+    const std::size_t cells = static_cast<std::size_t>(nx_) * ny_ * nz_;
+    start_.assign(cells + 1, 0);
+    cell_of_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t c = cell_index(clamp_cell(p.x[i] * sx, nx_), clamp_cell(p.y[i] * sy, ny_),
+                                         clamp_cell(p.z[i] * sz, nz_));
+        cell_of_[i] = static_cast<std::uint32_t>(c);
+        ++start_[c + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    // Counting sort; stable, so the order is a pure function of the positions.
+    order_.resize(n);
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+} // namespace chuteflow::core

@@ -1,0 +1,39 @@
+#pragma once
+// Bins grains into cells at least one interaction range wide, and orders the grains by cell.
+// After `Particles::permute(order())` the grains of cell c are the contiguous index range
+// [cell_begin(c), cell_end(c)), which is what the neighbour search and the memory locality
+// of the force kernel rely on.
+#include "core/channel.hpp"
+#include "core/particles.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace chuteflow::core {
+
+class CellGrid {
+public:
+    // Computes the binning of `p`; `min_cell` is the smallest admissible cell edge.
+    void bin(const Particles& p, const Channel& channel, double min_cell);
+
+    // New index -> current index: the permutation that sorts grains by cell.
+    const std::vector<std::uint32_t>& order() const { return order_; }
+    std::uint32_t cell_begin(std::size_t c) const { return start_[c]; }
+    std::uint32_t cell_end(std::size_t c) const { return start_[c + 1]; }
+    std::size_t cell_count() const { return start_.size() - 1; }
+    std::array<int, 3> dims() const { return {nx_, ny_, nz_}; }
+    std::size_t cell_index(int cx, int cy, int cz) const {
+        return (static_cast<std::size_t>(cz) * ny_ + cy) * nx_ + cx;
+    }
+    // The distinct cells adjacent to (and including) `c` along one axis, periodic or not.
+    static int adjacent(int c, int n, bool periodic, std::array<int, 3>& out);
+
+private:
+    int nx_ = 1, ny_ = 1, nz_ = 1;
+    std::vector<std::uint32_t> start_;
+    std::vector<std::uint32_t> order_;
+    std::vector<std::uint32_t> cell_of_;
+};
+
+} // namespace chuteflow::core

@@ -1,0 +1,97 @@
+#pragma once
+// The step loop: velocity Verlet on translations and rotations, soft-sphere contacts
+// between grains (Verlet list with skin) and with the flat base and side walls.
+#include "core/cell_grid.hpp"
+#include "core/channel.hpp"
+#include "core/contact_law.hpp"
+#include "core/neighbor_list.hpp"
+#include "core/observer.hpp"
+#include "core/particles.hpp"
+#include "core/vec3.hpp"
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace chuteflow::core {
+
+struct EngineParams {
+    Channel channel;
+    ContactMaterial grain_contact; // grain-grain
+    ContactMaterial wall_contact;  // grain-base and grain-side wall
+    Vec3 gravity{0.0, 0.0, -1.0};  // (sin theta, 0, -cos theta) for the incline
+    double dt = 1e-4;
+    double skin = 0.1; // Verlet skin (D); the list is rebuilt once a grain moved skin/2
+    int threads = 1;
+    // The run is stopped if an overlap exceeds this fraction of the smaller diameter.
+    double max_overlap_fraction = 0.2;
+};
+
+// Raised when the state can no longer be trusted (overlap past the bound, NaN, a grain
+// through a wall). The message says what happened and what to change.
+class SimulationFault : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Shear history of each grain against each flat wall (base, y = 0, y = W).
+struct WallShear {
+    static constexpr int kWalls = 3;
+    std::array<std::vector<double>, kWalls> x, y, z;
+};
+
+class Engine {
+public:
+    // Throws std::invalid_argument for parameters the loop cannot run with.
+    Engine(const EngineParams& params, Particles initial);
+
+    // Takes `steps` steps, calling each observer after each step.
+    void advance(std::uint64_t steps, std::span<Observer* const> observers = {});
+
+    const Particles& particles() const { return p_; }
+    const EngineParams& params() const { return params_; }
+    std::uint64_t step() const { return step_; }
+    double time() const { return static_cast<double>(step_) * params_.dt; }
+    // Boundary forces at the current state (the last force evaluation).
+    const BoundaryForces& boundary_forces() const { return boundary_; }
+    // The state as an observer sees it between steps (boundary forces instantaneous).
+    StepView view() const;
+    std::uint64_t rebuilds() const { return rebuilds_; }
+    std::size_t neighbor_pairs() const { return list_.pairs(); }
+    // Largest overlap / smaller diameter seen at the last force evaluation.
+    double max_overlap_fraction() const { return max_overlap_; }
+
+private:
+    void rebuild();
+    bool needs_rebuild() const;
+    void compute_forces();
+    void pair_forces(int thread, std::size_t begin, std::size_t end);
+    void wall_forces(int thread, std::size_t begin, std::size_t end);
+    void check_positions() const;
+
+    struct ThreadLoads {
+        std::vector<double> fx, fy, fz, tx, ty, tz;
+        BoundaryForces boundary;
+        double max_overlap = 0.0;
+    };
+
+    EngineParams params_;
+    Particles p_;
+    LinearSpringDashpot grain_law_, wall_law_;
+    CellGrid grid_;
+    NeighborList list_;
+    WallShear wall_shear_;
+    std::vector<ThreadLoads> loads_;
+    std::vector<double> x0_, y0_, z0_; // positions at the last rebuild
+    std::vector<std::uint32_t> identity_;
+    BoundaryForces boundary_;
+    double max_overlap_ = 0.0;
+    double max_radius_ = 0.0;
+    std::uint64_t step_ = 0;
+    std::uint64_t rebuilds_ = 0;
+};
+
+} // namespace chuteflow::core

@@ -1,0 +1,35 @@
+#pragma once
+// What the step loop shows to observers after each step: read-only state and the loads on
+// the boundaries. Observers never reach into the engine.
+#include "core/particles.hpp"
+#include "core/vec3.hpp"
+
+#include <cstdint>
+
+namespace chuteflow::core {
+
+// Forces exerted by the grains on the base and on the side walls together (mg).
+struct BoundaryForces {
+    Vec3 base;
+    Vec3 walls;
+};
+
+struct StepView {
+    std::uint64_t step; // steps taken since t = 0
+    double time;        // step * dt
+    double dt;
+    const Particles& particles;
+    Vec3 gravity;
+    // Boundary forces averaged over the step just taken with the integrator's own weights
+    // (half of the force at its start, half at its end), so that summing them times dt
+    // gives exactly the impulse the grains received from the boundaries.
+    BoundaryForces step_boundary_forces;
+};
+
+class Observer {
+public:
+    virtual ~Observer() = default;
+    virtual void on_step(const StepView& view) = 0;
+};
+
+} // namespace chuteflow::core

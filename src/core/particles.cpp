@@ -1,0 +1,44 @@
+#include "core/particles.hpp"
+
+namespace chuteflow::core {
+
+void Particles::add(double px, double py, double pz, double pvx, double pvy, double pvz,
+                    double pwx, double pwy, double pwz, double diameter) {
+    id.push_back(static_cast<std::uint32_t>(x.size()));
+    x.push_back(px);
+    y.push_back(py);
+    z.push_back(pz);
+    vx.push_back(pvx);
+    vy.push_back(pvy);
+    vz.push_back(pvz);
+    wx.push_back(pwx);
+    wy.push_back(pwy);
+    wz.push_back(pwz);
+    for (auto* f : {&fx, &fy, &fz, &tx, &ty, &tz}) f->push_back(0.0);
+    // Density 6/pi in units of m/D^3: m = d^3, I = m d^2 / 10.
+    const double m = diameter * diameter * diameter;
+    radius.push_back(0.5 * diameter);
+    mass.push_back(m);
+    inv_mass.push_back(1.0 / m);
+    inv_inertia.push_back(10.0 / (m * diameter * diameter));
+}
+
+namespace {
+template <typename T>
+void apply_order(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
+    tmp.resize(v.size());
+    for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = v[order[i]];
+    v.swap(tmp);
+}
+} // namespace
+
+void Particles::permute(const std::vector<std::uint32_t>& order) {
+    std::vector<double> tmp;
+    for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
+                    &radius, &mass, &inv_mass, &inv_inertia})
+        apply_order(*a, order, tmp);
+    std::vector<std::uint32_t> tmp_id;
+    apply_order(id, order, tmp_id);
+}
+
+} // namespace chuteflow::core

@@ -1,0 +1,25 @@
+#pragma once
+// Choice and admissibility of the time step, from the shortest binary contact.
+#include "core/contact_law.hpp"
+
+namespace chuteflow::core {
+
+// The automatic time step resolves the shortest binary contact with this many steps.
+inline constexpr double kAutoStepsPerContact = 50.0;
+// An explicit time step must resolve it with at least this many (below ~10 the velocity
+// Verlet scheme misses the restitution by percents and overlaps overshoot).
+inline constexpr double kMinStepsPerContact = 10.0;
+
+// Shortest binary contact time: grain-grain pairs of the lightest grains (m_eff = m_min/2)
+// and a lightest grain against a wall (m_eff = m_min).
+double shortest_contact_time(const ContactMaterial& grain, const ContactMaterial& wall,
+                             double lightest_mass);
+
+inline double automatic_time_step(double contact_time) {
+    return contact_time / kAutoStepsPerContact;
+}
+inline bool resolves_contact(double dt, double contact_time) {
+    return dt > 0.0 && dt <= contact_time / kMinStepsPerContact;
+}
+
+} // namespace chuteflow::core

@@ -1,0 +1,77 @@
+#pragma once
+// The run configuration (DESIGN.md, "Configuration"): parsing, --set overrides, validation
+// and the resolved config.toml. Every key is optional; the defaults are the paper's.
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace chuteflow::io {
+
+// One line naming the key (or file and line) and what is wrong with it.
+class ConfigError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct Config {
+    struct Geometry {
+        double length = 20.0;
+        double width = 68.0;
+        bool periodic_y = false;
+    } geometry;
+    struct Flow {
+        double angle_deg = 33.0;
+        std::optional<double> mass_holdup; // neither given (and no init file): 5
+        std::optional<std::int64_t> particles;
+    } flow;
+    struct Grains {
+        double diameter = 1.0;
+        double polydispersity = 0.0;
+    } grains;
+    struct Contact {
+        double stiffness = 2.0e5;
+        double restitution = 0.972;
+        double friction = 0.33;
+        double tangential_stiffness_ratio = 2.0 / 7.0;
+        double tangential_damping_ratio = 0.0;
+    } contact;
+    struct Wall {
+        double restitution = 0.8;
+        double friction = 0.596;
+    } wall;
+    struct Run {
+        double duration = 2000.0;
+        double dt = 0.0; // 0: automatic
+        double skin = 0.1;
+        std::int64_t seed = 1;
+        std::int64_t threads = 0; // 0: all cores
+    } run;
+    struct Init {
+        std::string file; // absolute once loaded
+        double temperature = 0.1;
+    } init;
+    struct Output {
+        double sample_interval = 0.1;
+        double field_window = 500.0;
+        double field_bin = 1.0;
+        double snapshot_interval = 0.0;
+        double checkpoint_interval = 0.0;
+    } output;
+};
+
+inline constexpr double kDefaultMassHoldup = 5.0;
+
+// Parses TOML text; relative init.file paths are taken relative to `base_dir`.
+// `overrides` are "section.key=value" assignments applied on top (values in TOML syntax;
+// a bare word is taken as a string). Throws ConfigError.
+Config parse_config(const std::string& text, const std::string& source_name,
+                    const std::string& base_dir, const std::vector<std::string>& overrides = {});
+Config load_config(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The whole configuration as TOML, every key written (flow: the key that was given, the
+// other as a comment line taken from `derived_comment`).
+std::string to_toml(const Config& config, const std::string& derived_comment = {});
+
+} // namespace chuteflow::io

@@ -1,0 +1,26 @@
+#pragma once
+// A CSV file written row by row; numbers are printed in their shortest exact form, so a
+// reader gets back the doubles the run computed.
+#include <fstream>
+#include <initializer_list>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace chuteflow::io {
+
+class CsvWriter {
+public:
+    CsvWriter(const std::string& path, const std::vector<std::string>& columns);
+    void row(std::span<const double> values);
+    void row(std::initializer_list<double> values) { row(std::span(values.begin(), values.size())); }
+    void flush();
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_;
+    std::size_t columns_;
+    std::ofstream out_;
+};
+
+} // namespace chuteflow::io

@@ -1,0 +1,42 @@
+#pragma once
+// Samples the bulk state every `sample_every` steps: the rows of timeseries.csv.
+#include "core/observer.hpp"
+#include "core/particles.hpp"
+
+#include <cstdint>
+#include <functional>
+
+namespace chuteflow::measure {
+
+struct TimeseriesRow {
+    double t = 0;
+    double vx_mean = 0;        // mass-averaged streamwise velocity
+    double kinetic_energy = 0; // translational + rotational (mgD)
+    double com_z = 0;          // centre-of-mass height
+    double median_z = 0;       // mass-weighted median height
+    double com_y = 0;          // lateral centre of mass (asymmetric cores)
+    // Forces of the grains on the base and on both side walls, averaged over the interval
+    // that ends at t (instantaneous at t = 0).
+    core::BoundaryForces boundary;
+};
+
+// The instantaneous part of a row (everything but the boundary forces).
+TimeseriesRow sample_state(const core::Particles& p, double t);
+
+class TimeseriesObserver : public core::Observer {
+public:
+    using Sink = std::function<void(const TimeseriesRow&)>;
+    TimeseriesObserver(std::uint64_t sample_every, Sink sink);
+
+    // Emits the row of the state shown (used at t = 0, with its instantaneous forces).
+    void sample_now(const core::StepView& view);
+    void on_step(const core::StepView& view) override;
+
+private:
+    std::uint64_t every_;
+    Sink sink_;
+    core::BoundaryForces sum_{};
+    std::uint64_t count_ = 0;
+};
+
+} // namespace chuteflow::measure

@@ -1,0 +1,80 @@
+#include "setup/lattice_packing.hpp"
+
+#include "setup/random.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <vector>
+
+namespace chuteflow::setup {
+
+namespace {
+constexpr double kSpacing = 1.05; // site spacing, in largest diameters
+constexpr double kMargin = 0.025; // clearance from the walls, in largest diameters
+
+// Site coordinates along one horizontal axis of extent `extent`.
+std::vector<double> axis_sites(double extent, double d_max, bool periodic) {
+    std::vector<double> sites;
+    const double s = kSpacing * d_max;
+    if (periodic) {
+        const int n = static_cast<int>(std::floor(extent / s));
+        for (int k = 0; k < n; ++k) sites.push_back((k + 0.5) * extent / n);
+        return sites;
+    }
+    const double lo = (0.5 + kMargin) * d_max, usable = extent - 2.0 * lo;
+    if (usable < 0.0) return sites;
+    const int n = static_cast<int>(std::floor(usable / s)) + 1;
+    for (int k = 0; k < n; ++k) sites.push_back(n == 1 ? 0.5 * extent : lo + k * usable / (n - 1));
+    return sites;
+}
+} // namespace
+
+core::Particles lattice_packing(const PackingSpec& spec) {
+    const double d_max = spec.diameter * (1.0 + spec.polydispersity);
+    const auto xs = axis_sites(spec.channel.length, d_max, true);
+    const auto ys = axis_sites(spec.channel.width, d_max, spec.channel.periodic_y);
+    if (xs.empty() || ys.empty())
+        throw std::invalid_argument("the channel is too small to hold a grain of diameter " +
+                                    std::to_string(d_max));
+    const std::size_t per_layer = xs.size() * ys.size();
+    const std::size_t full_layers = spec.grains / per_layer;
+    const std::size_t remainder = spec.grains % per_layer;
+
+    Random rng(spec.seed);
+    // Sites of the partial top layer: a seeded random choice of `remainder` sites.
+    std::vector<std::size_t> top(per_layer);
+    std::iota(top.begin(), top.end(), 0);
+    for (std::size_t k = 0; k < remainder; ++k) std::swap(top[k], top[k + rng.below(per_layer - k)]);
+    std::sort(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(remainder));
+
+    core::Particles p;
+    const double z0 = (0.5 + kMargin) * d_max, dz = kSpacing * d_max;
+    auto place = [&](std::size_t layer, std::size_t site) {
+        const double d = spec.diameter * (1.0 + spec.polydispersity * (2.0 * rng.uniform() - 1.0));
+        const double sigma = std::sqrt(spec.temperature);
+        const double vx = sigma * rng.normal(), vy = sigma * rng.normal(), vz = sigma * rng.normal();
+        p.add(xs[site % xs.size()], ys[site / xs.size()], z0 + layer * dz, vx, vy, vz, 0, 0, 0, d);
+    };
+    for (std::size_t layer = 0; layer < full_layers; ++layer)
+        for (std::size_t site = 0; site < per_layer; ++site) place(layer, site);
+    for (std::size_t k = 0; k < remainder; ++k) place(full_layers, top[k]);
+
+    // Remove the mean (mass-weighted) velocity: the flow starts from rest.
+    double m = 0, px = 0, py = 0, pz = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        m += p.mass[i];
+        px += p.mass[i] * p.vx[i];
+        py += p.mass[i] * p.vy[i];
+        pz += p.mass[i] * p.vz[i];
+    }
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        p.vx[i] -= px / m;
+        p.vy[i] -= py / m;
+        p.vz[i] -= pz / m;
+    }
+    return p;
+}
+
+} // namespace chuteflow::setup
