@@ -1,1 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_executable(chuteflow_tests
+  test_contact_law.cpp
+  test_collisions.cpp
+  test_incline.cpp
+  test_energy.cpp
+  test_neighbor_list.cpp
+  test_engine_boundaries.cpp
+  test_config.cpp
+  test_setup.cpp
+  test_run.cpp
+  test_cli.cpp
+)
+target_link_libraries(chuteflow_tests PRIVATE chuteflow_app fmt::fmt GTest::gtest_main)
+target_compile_definitions(chuteflow_tests PRIVATE
+  CHUTEFLOW_BINARY="$<TARGET_FILE:chuteflow>"
+  CHUTEFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(chuteflow_tests chuteflow)
+# Passive OpenMP waiting: tests run in parallel under ctest -j, and spinning threads of
+# one test would starve the others.
+gtest_discover_tests(chuteflow_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")

@@ -61,7 +61,7 @@ PreparedRun prepare_run(const io::Config& config) {
     const double lightest = *std::min_element(r.particles.mass.begin(), r.particles.mass.end());
     r.contact_time = core::shortest_contact_time(p.grain_contact, p.wall_contact, lightest);
     if (c.run.dt == 0.0) {
-        c.run.dt = core::automatic_time_step(r.contact_time);
+        c.run.dt = core::automatic_time_step(r.contact_time, c.output.sample_interval);
     } else if (!core::resolves_contact(c.run.dt, r.contact_time)) {
         throw io::ConfigError(fmt::format(
             "run.dt: {} cannot resolve a binary contact lasting {:.4g}; use at most {:.4g} "

@@ -2,6 +2,8 @@
 // Choice and admissibility of the time step, from the shortest binary contact.
 #include "core/contact_law.hpp"
 
+#include <cmath>
+
 namespace chuteflow::core {
 
 // The automatic time step resolves the shortest binary contact with this many steps.
@@ -15,8 +17,10 @@ inline constexpr double kMinStepsPerContact = 10.0;
 double shortest_contact_time(const ContactMaterial& grain, const ContactMaterial& wall,
                              double lightest_mass);
 
-inline double automatic_time_step(double contact_time) {
-    return contact_time / kAutoStepsPerContact;
+// The largest step not above contact_time / kAutoStepsPerContact that divides `period`
+// (the sampling interval) into a whole number of steps, so samples fall on whole steps.
+inline double automatic_time_step(double contact_time, double period) {
+    return period / std::ceil(period * kAutoStepsPerContact / contact_time);
 }
 inline bool resolves_contact(double dt, double contact_time) {
     return dt > 0.0 && dt <= contact_time / kMinStepsPerContact;

@@ -1,0 +1,131 @@
+// Configuration parsing: defaults, overrides, and every refusal names its key.
+#include "app/prepared_run.hpp"
+#include "io/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace chuteflow;
+
+namespace {
+io::Config parse(const std::string& text, const std::vector<std::string>& overrides = {}) {
+    return io::parse_config(text, "test.toml", "/tmp", overrides);
+}
+
+// The error message of a refused configuration (empty if it was accepted).
+std::string refusal(const std::string& text, const std::vector<std::string>& overrides = {}) {
+    try {
+        app::prepare_run(parse(text, overrides));
+    } catch (const io::ConfigError& e) {
+        return e.what();
+    }
+    return {};
+}
+} // namespace
+
+TEST(Config, EmptyFileGivesThePapersDefaults) {
+    const io::Config c = parse("");
+    EXPECT_EQ(c.geometry.length, 20.0);
+    EXPECT_EQ(c.geometry.width, 68.0);
+    EXPECT_FALSE(c.geometry.periodic_y);
+    EXPECT_EQ(c.contact.restitution, 0.972);
+    EXPECT_EQ(c.contact.friction, 0.33);
+    EXPECT_EQ(c.wall.restitution, 0.8);
+    EXPECT_EQ(c.wall.friction, 0.596);
+    EXPECT_NEAR(c.contact.tangential_stiffness_ratio, 2.0 / 7.0, 1e-15);
+}
+
+TEST(Config, ReadsEverySectionAndAcceptsIntegersForNumbers) {
+    const io::Config c = parse(R"(
+[geometry]
+length = 30
+width = 40.5
+periodic_y = true
+[flow]
+angle_deg = 35
+particles = 1000
+[run]
+duration = 12.5
+seed = 42
+threads = 2
+)");
+    EXPECT_EQ(c.geometry.length, 30.0);
+    EXPECT_EQ(c.geometry.width, 40.5);
+    EXPECT_TRUE(c.geometry.periodic_y);
+    EXPECT_EQ(c.flow.angle_deg, 35.0);
+    EXPECT_EQ(*c.flow.particles, 1000);
+    EXPECT_FALSE(c.flow.mass_holdup.has_value());
+    EXPECT_EQ(c.run.seed, 42);
+}
+
+TEST(Config, SetOverridesTheFile) {
+    const io::Config c = parse("[flow]\nangle_deg = 30\n", {"flow.angle_deg=40", "run.duration = 3",
+                                                             "geometry.periodic_y=true"});
+    EXPECT_EQ(c.flow.angle_deg, 40.0);
+    EXPECT_EQ(c.run.duration, 3.0);
+    EXPECT_TRUE(c.geometry.periodic_y);
+}
+
+TEST(Config, RefusesUnknownKeysWrongTypesAndImpossibleValues) {
+    EXPECT_EQ(refusal("[geometry]\nlenght = 20\n"), "geometry.lenght: unknown key");
+    EXPECT_EQ(refusal("[geometri]\nlength = 20\n"), "geometri.length: unknown key");
+    EXPECT_EQ(refusal("[geometry]\nlength = \"long\"\n"),
+              "geometry.length: expected a number, got a string");
+    EXPECT_EQ(refusal("[geometry]\nwidth = -3\n"), "geometry.width: must be positive, got -3");
+    EXPECT_EQ(refusal("[contact]\nrestitution = 1.2\n"),
+              "contact.restitution: must be in (0, 1], got 1.2");
+    EXPECT_EQ(refusal("[wall]\nrestitution = 0\n"), "wall.restitution: must be in (0, 1], got 0");
+    EXPECT_EQ(refusal("[flow]\nparticles = 10.5\n"),
+              "flow.particles: expected an integer, got a number");
+    EXPECT_EQ(refusal("[flow]\nangle_deg = 95\n"), "flow.angle_deg: must be in [0, 90), got 95");
+    EXPECT_EQ(refusal("[geometry]\nperiodic_y = 1\n"),
+              "geometry.periodic_y: expected true or false, got an integer");
+    EXPECT_EQ(refusal("geometry = 3\n"), "geometry: expected a [geometry] section");
+    EXPECT_EQ(refusal("[flow]\nmass_holdup = 4\nparticles = 100\n"),
+              "flow.mass_holdup and flow.particles: give one of them, not both");
+    EXPECT_EQ(refusal("", {"flowangle=3"}), "--set flowangle=3: expected section.key=value");
+    EXPECT_EQ(refusal("", {"run.bogus=3"}), "run.bogus: unknown key");
+}
+
+TEST(Config, RefusesGrainsThatDoNotFit) {
+    EXPECT_NE(refusal("[geometry]\nwidth = 0.9\n").find("geometry.width"), std::string::npos);
+    EXPECT_NE(refusal("[geometry]\nlength = 1.5\n").find("geometry.length"), std::string::npos);
+    EXPECT_NE(refusal("[grains]\ndiameter = 30\n[geometry]\nwidth=20\nlength=100\n").find("geometry.width"),
+              std::string::npos);
+}
+
+TEST(Config, BrokenTomlNamesTheLine) {
+    const std::string msg = refusal("[geometry]\nlength = 20\nwidth = = 3\n");
+    EXPECT_EQ(msg.rfind("test.toml:3:", 0), 0u) << msg;
+}
+
+TEST(Config, TimeStepThatCannotResolveAContactIsRefused) {
+    const std::string msg = refusal("[run]\ndt = 0.001\n");
+    EXPECT_EQ(msg.rfind("run.dt: 0.001 cannot resolve a binary contact", 0), 0u) << msg;
+    EXPECT_TRUE(refusal("[run]\ndt = 0.0001\n").empty());
+}
+
+TEST(Config, AutomaticTimeStepIsAFiftiethOfTheContactAndDividesTheSampleInterval) {
+    const app::PreparedRun r = app::prepare_run(parse("[flow]\nparticles = 10\n"));
+    EXPECT_LE(r.params.dt, r.contact_time / 50.0);
+    EXPECT_GT(r.params.dt, r.contact_time / 50.0 * 0.999);
+    EXPECT_NEAR(r.sample_every * r.params.dt, 0.1, 1e-15);
+}
+
+TEST(Config, HoldupGivesThePapersGrainCount) {
+    const app::PreparedRun r = app::prepare_run(parse("[flow]\nmass_holdup = 5\n"));
+    EXPECT_EQ(r.particles.size(), 12987u); // round(5 * 6 * 20 * 68 / pi)
+    EXPECT_NEAR(r.mass_holdup, 5.0, 2e-4);
+}
+
+TEST(Config, ResolvedConfigReadsBackToTheSameRun) {
+    const app::PreparedRun r = app::prepare_run(
+        parse("[flow]\nangle_deg = 31.5\nmass_holdup = 2\n[grains]\npolydispersity = 0.1\n"));
+    const std::string text = io::to_toml(r.config, r.derived_comment);
+    const io::Config back = parse(text);
+    EXPECT_EQ(io::to_toml(back, r.derived_comment), text);
+    EXPECT_EQ(back.run.dt, r.params.dt);
+    EXPECT_EQ(*back.flow.mass_holdup, 2.0);
+    EXPECT_NE(text.find("# particles = "), std::string::npos);
+}

@@ -1,0 +1,77 @@
+// Unit tests of the contact law alone: forces for prescribed kinematics.
+#include "core/contact_law.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+using namespace chuteflow::core;
+
+namespace {
+const ContactMaterial kMat{1000.0, 0.5, 0.9, 0.4, 0.0};
+constexpr double kDt = 1e-4;
+} // namespace
+
+TEST(ContactLaw, StaticOverlapGivesSpringForceAlongNormal) {
+    LinearSpringDashpot law(kMat, kDt);
+    Vec3 shear{};
+    const ContactLoad c = law.apply({{0, 0, 1}, 0.01, {0, 0, 0}, 0.5}, shear);
+    EXPECT_DOUBLE_EQ(c.normal_force, 10.0);
+    EXPECT_DOUBLE_EQ(c.force.z, 10.0);
+    EXPECT_EQ(c.force.x, 0.0);
+    EXPECT_EQ(c.torque_per_radius.x, 0.0);
+}
+
+TEST(ContactLaw, DampingOpposesApproachAndForceIsNeverAttractive) {
+    LinearSpringDashpot law(kMat, kDt);
+    Vec3 shear{};
+    const double gamma = law.normal_damping(0.5);
+    const ContactLoad approaching = law.apply({{0, 0, 1}, 0.01, {0, 0, -1}, 0.5}, shear);
+    EXPECT_NEAR(approaching.normal_force, 10.0 + gamma, 1e-12);
+    // Separating fast: the dashpot would pull; the force is clamped at zero.
+    const ContactLoad separating = law.apply({{0, 0, 1}, 1e-4, {0, 0, 10}, 0.5}, shear);
+    EXPECT_EQ(separating.normal_force, 0.0);
+}
+
+TEST(ContactLaw, DampingRatioReproducesRestitutionOfTheUnclampedOscillator) {
+    for (double e : {0.3, 0.8, 0.972}) {
+        const double zeta = LinearSpringDashpot::damping_ratio(e);
+        // e = exp(-zeta pi / sqrt(1 - zeta^2)) for the damped harmonic oscillator.
+        EXPECT_NEAR(std::exp(-zeta * std::numbers::pi / std::sqrt(1 - zeta * zeta)), e, 1e-14);
+    }
+    EXPECT_EQ(LinearSpringDashpot::damping_ratio(1.0), 0.0);
+    EXPECT_NEAR(LinearSpringDashpot::clamped_restitution(1.0), 1.0, 1e-15);
+    // The clamp releases the grains early: restitution above nominal, contact shorter.
+    EXPECT_GT(LinearSpringDashpot::clamped_restitution(0.8), 0.8);
+    EXPECT_LT(LinearSpringDashpot::clamped_contact_time(1000, 0.8, 0.5),
+              LinearSpringDashpot::contact_time(1000, 0.8, 0.5));
+}
+
+TEST(ContactLaw, TangentialSpringAccumulatesSlipAndIsCappedByCoulomb) {
+    LinearSpringDashpot law(kMat, kDt);
+    Vec3 shear{};
+    const Vec3 n{0, 0, 1};
+    // Slow slip: the spring stretches by v dt each call, force -k_t xi.
+    ContactLoad c{};
+    for (int k = 0; k < 10; ++k) c = law.apply({n, 0.01, {0.1, 0, 0}, 0.5}, shear);
+    EXPECT_NEAR(shear.x, 10 * kDt * 0.1, 1e-15);
+    EXPECT_NEAR(c.force.x, -500.0 * shear.x, 1e-12);
+    // Torque on a body below the contact (normal +z): -n x F_t, i.e. +y for F_t along -x.
+    EXPECT_GT(c.torque_per_radius.y, 0.0);
+    // Fast slip: the force saturates at mu F_n and the spring is rescaled to carry it.
+    for (int k = 0; k < 1000; ++k) c = law.apply({n, 0.01, {1.0, 0, 0}, 0.5}, shear);
+    EXPECT_NEAR(c.force.x, -0.4 * 10.0, 1e-12);
+    EXPECT_NEAR(500.0 * shear.x, 0.4 * 10.0, 1e-12);
+}
+
+TEST(ContactLaw, ShearHistoryIsKeptInTheTangentPlaneWithItsMagnitude) {
+    LinearSpringDashpot law(kMat, kDt);
+    Vec3 shear{1e-3, 0, 0};
+    // The contact normal has rotated by 30 degrees about y.
+    const double a = std::numbers::pi / 6;
+    const Vec3 n{std::sin(a), 0, std::cos(a)};
+    law.apply({n, 0.01, {0, 0, 0}, 0.5}, shear);
+    EXPECT_NEAR(dot(shear, n), 0.0, 1e-18);
+    EXPECT_NEAR(norm(shear), 1e-3, 1e-15);
+}

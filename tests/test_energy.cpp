@@ -1,0 +1,69 @@
+// An elastic (e = 1), frictionless gas under vertical gravity between the base and side
+// walls conserves its total energy: kinetic + gravitational + elastic energy of overlaps.
+// Velocity Verlet keeps the energy error bounded, of order (dt omega)^2 ~ 4e-3 of the
+// energy stored in the contacts at any instant: the total is checked to 2e-4.
+#include "core/engine.hpp"
+#include "fixtures.hpp"
+#include "setup/lattice_packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace chuteflow;
+using namespace chuteflow::testing;
+
+namespace {
+double total_energy(const core::Engine& engine) {
+    const auto& p = engine.particles();
+    const auto& prm = engine.params();
+    double e = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+        const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
+        e += 0.5 * p.mass[i] * v2 + 0.5 * w2 / p.inv_inertia[i] - p.mass[i] * prm.gravity.z * p.z[i];
+        const double r = p.radius[i];
+        const double wall_gap[3] = {p.z[i], p.y[i], prm.channel.width - p.y[i]};
+        for (double h : wall_gap)
+            if (h < r) e += 0.5 * prm.wall_contact.stiffness * (r - h) * (r - h);
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+            double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+            const double dz = p.z[i] - p.z[j];
+            prm.channel.minimum_image(dx, dy);
+            const double overlap = r + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+            if (overlap > 0) e += 0.5 * prm.grain_contact.stiffness * overlap * overlap;
+        }
+    }
+    return e;
+}
+} // namespace
+
+TEST(Energy, ElasticFrictionlessGasConservesTotalEnergy) {
+    auto params = paper_params();
+    params.channel = {8.0, 8.0, false};
+    params.grain_contact = material(1.0, 0.0);
+    params.wall_contact = material(1.0, 0.0);
+    params.gravity = {0, 0, -1};
+    params.dt = core::LinearSpringDashpot::contact_time(2e5, 1.0, 0.5) / 50;
+    setup::PackingSpec spec{params.channel, 300, 1.0, 0.0, 4.0, 7};
+    core::Engine engine(params, setup::lattice_packing(spec));
+    const double e0 = total_energy(engine);
+    double worst = 0;
+    for (int k = 0; k < 40; ++k) {
+        engine.advance(static_cast<std::uint64_t>(0.25 / params.dt));
+        worst = std::max(worst, std::abs(total_energy(engine) - e0) / e0);
+    }
+    EXPECT_LT(worst, 2e-4);
+    EXPECT_GT(engine.rebuilds(), 50u); // the gas did move and collide
+}
+
+TEST(Energy, DissipativeGasLosesEnergy) {
+    auto params = paper_params();
+    params.channel = {8.0, 8.0, false};
+    params.gravity = {0, 0, -1};
+    setup::PackingSpec spec{params.channel, 300, 1.0, 0.0, 4.0, 7};
+    core::Engine engine(params, setup::lattice_packing(spec));
+    const double e0 = total_energy(engine);
+    engine.advance(static_cast<std::uint64_t>(5.0 / params.dt));
+    EXPECT_LT(total_energy(engine), 0.9 * e0);
+}

@@ -1,0 +1,147 @@
+// Periodic wrap, impenetrable walls, faults, determinism of the engine.
+#include "core/engine.hpp"
+#include "fixtures.hpp"
+#include "setup/lattice_packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace chuteflow;
+using namespace chuteflow::testing;
+
+TEST(Periodic, GrainLeavingAtXEqualsLReentersAtZero) {
+    auto params = paper_params();
+    core::Particles p;
+    p.add(19.9, 10.0, 5.0, 2.0, 0, 0, 0, 0, 0, 1.0);
+    core::Engine engine(params, p);
+    engine.advance(static_cast<std::uint64_t>(1.0 / params.dt));
+    // Positions are wrapped at neighbour-list rebuilds; within a skin of the primary cell.
+    const double x = engine.particles().x[0];
+    EXPECT_NEAR(std::fmod(x + 20.0, 20.0), std::fmod(19.9 + 2.0 * engine.time(), 20.0), 1e-9);
+    EXPECT_LT(x, 20.0 + params.skin);
+    EXPECT_GT(x, -params.skin);
+}
+
+TEST(Periodic, CollisionAcrossTheBoundaryEqualsOneInside) {
+    auto params = paper_params();
+    auto collide = [&](double x_left) {
+        core::Particles p;
+        p.add(x_left, 10.0, 5.0, 0.5, 0, 0, 0, 0, 0, 1.0);
+        p.add(x_left + 1.05, 10.0, 5.0, -0.5, 0, 0, 0, 0, 0, 1.0);
+        for (double& x : p.x) x = std::fmod(x + 20.0, 20.0);
+        core::Engine engine(params, p);
+        engine.advance(static_cast<std::uint64_t>(0.2 / params.dt));
+        const auto& q = engine.particles();
+        return q.vx[index_of(q, 1)] - q.vx[index_of(q, 0)];
+    };
+    const double inside = collide(9.0), across = collide(19.5);
+    EXPECT_GT(inside, 0.9);
+    EXPECT_NEAR(across, inside, 1e-9);
+}
+
+TEST(Periodic, PeriodicYReplacesTheSideWalls) {
+    auto params = paper_params();
+    params.channel.periodic_y = true;
+    core::Particles p;
+    p.add(10.0, 19.9, 5.0, 0, 3.0, 0, 0, 0, 0, 1.0);
+    core::Engine engine(params, p);
+    engine.advance(static_cast<std::uint64_t>(1.0 / params.dt));
+    EXPECT_NEAR(engine.particles().vy[0], 3.0, 1e-12); // never touched a wall
+    EXPECT_EQ(engine.boundary_forces().walls.y, 0.0);
+}
+
+TEST(Walls, FastGrainsDoNotPenetrateBaseOrSideWalls) {
+    auto params = paper_params();
+    params.gravity = {0, 0, -1};
+    core::Particles p;
+    p.add(5.0, 1.0, 3.0, 0.0, -20.0, 0, 0, 0, 0, 1.0);  // into the wall at y = 0
+    p.add(5.0, 19.0, 3.0, 0.0, 20.0, 0, 0, 0, 0, 1.0);  // into the wall at y = W
+    p.add(12.0, 10.0, 1.0, 0.0, 0.0, -20, 0, 0, 0, 1.0); // into the base
+    core::Engine engine(params, p);
+    double worst = 0;
+    for (int k = 0; k < 2000; ++k) {
+        engine.advance(1);
+        worst = std::max(worst, engine.max_overlap_fraction());
+        for (std::size_t i = 0; i < 3; ++i) {
+            const auto& q = engine.particles();
+            EXPECT_GT(q.y[i], 0.5 - 0.1);
+            EXPECT_LT(q.y[i], 19.5 + 0.1);
+            EXPECT_GT(q.z[i], 0.5 - 0.1);
+        }
+    }
+    // Damped linear spring against an immovable wall (m_eff = m): the deepest overlap is
+    // (v / omega_0) exp(-zeta/s atan(s/zeta)), s = sqrt(1 - zeta^2); ~0.040 D at v = 20.
+    const double zeta = core::LinearSpringDashpot::damping_ratio(0.8), s = std::sqrt(1 - zeta * zeta);
+    const double deepest = 20.0 / std::sqrt(2e5) * std::exp(-zeta / s * std::atan(s / zeta));
+    EXPECT_NEAR(worst, deepest, 0.01 * deepest); // the base impact is at 20.03 (gravity)
+    const auto& q = engine.particles();
+    EXPECT_GT(q.vy[index_of(q, 0)], 0.0);
+    EXPECT_LT(q.vy[index_of(q, 1)], 0.0);
+    EXPECT_GT(q.vz[index_of(q, 2)], 0.0);
+}
+
+TEST(Faults, OverlapPastTheBoundStopsTheRunWithAMessage) {
+    auto params = paper_params();
+    params.grain_contact.stiffness = params.wall_contact.stiffness = 500.0; // far too soft
+    core::Particles p;
+    p.add(10.0, 10.0, 0.6, 0, 0, -20.0, 0, 0, 0, 1.0);
+    core::Engine engine(params, p);
+    try {
+        engine.advance(static_cast<std::uint64_t>(0.1 / params.dt));
+        FAIL() << "no fault raised";
+    } catch (const core::SimulationFault& e) {
+        EXPECT_NE(std::string(e.what()).find("contact.stiffness"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Faults, NonFiniteStateIsReported) {
+    auto params = paper_params();
+    core::Particles p;
+    p.add(10.0, 10.0, 5.0, std::nan(""), 0, 0, 0, 0, 0, 1.0);
+    EXPECT_THROW(
+        {
+            core::Engine engine(params, p);
+            engine.advance(10);
+        },
+        core::SimulationFault);
+}
+
+namespace {
+core::Engine dense_flow(int threads) {
+    auto params = paper_params();
+    params.channel = {10.0, 10.0, false};
+    params.gravity = incline_gravity(30.0);
+    params.threads = threads;
+    setup::PackingSpec spec{params.channel, 800, 1.0, 0.1, 0.1, 11};
+    return core::Engine(params, setup::lattice_packing(spec));
+}
+} // namespace
+
+TEST(Determinism, SameThreadCountGivesBitwiseIdenticalRuns) {
+    core::Engine a = dense_flow(2), b = dense_flow(2);
+    a.advance(4000);
+    b.advance(4000);
+    EXPECT_EQ(a.particles().x, b.particles().x);
+    EXPECT_EQ(a.particles().vz, b.particles().vz);
+    EXPECT_EQ(a.particles().wy, b.particles().wy);
+}
+
+TEST(Determinism, OneAndTwoThreadsAgreeToRoundingOverAShortRun) {
+    core::Engine a = dense_flow(1), b = dense_flow(2);
+    // One time unit: the lower layers of the lattice have collapsed onto the base (many
+    // contacts, shared between the threads' halves) but chaos has not yet amplified
+    // rounding differences (~1e-16) past 1e-9.
+    a.advance(10000);
+    b.advance(10000);
+    const auto& p = a.particles();
+    const auto& q = b.particles();
+    ASSERT_EQ(p.id, q.id);
+    double worst = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        worst = std::max({worst, std::abs(p.x[i] - q.x[i]), std::abs(p.z[i] - q.z[i]),
+                          std::abs(p.vx[i] - q.vx[i])});
+    EXPECT_LT(worst, 1e-9) << worst;
+    EXPECT_GT(a.neighbor_pairs(), 500u);
+    EXPECT_GT(a.max_overlap_fraction(), 0.0);
+}

@@ -1,0 +1,102 @@
+// The cell-binned Verlet list against a brute-force search, periodic images included.
+#include "core/cell_grid.hpp"
+#include "core/neighbor_list.hpp"
+#include "setup/random.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <utility>
+
+using namespace chuteflow;
+
+namespace {
+core::Particles random_grains(std::size_t n, const core::Channel& ch, double zmax, std::uint64_t seed) {
+    setup::Random rng(seed);
+    core::Particles p;
+    for (std::size_t i = 0; i < n; ++i)
+        p.add(rng.uniform() * ch.length, rng.uniform() * ch.width, rng.uniform() * zmax, 0, 0, 0,
+              0, 0, 0, 0.8 + 0.4 * rng.uniform());
+    return p;
+}
+
+std::set<std::pair<std::uint32_t, std::uint32_t>> brute_force(const core::Particles& p,
+                                                              const core::Channel& ch, double skin) {
+    std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+            double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+            const double dz = p.z[i] - p.z[j];
+            ch.minimum_image(dx, dy);
+            const double cut = p.radius[i] + p.radius[j] + skin;
+            if (dx * dx + dy * dy + dz * dz < cut * cut)
+                pairs.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+        }
+    return pairs;
+}
+
+void expect_matches_brute_force(const core::Channel& ch) {
+    const double skin = 0.15;
+    core::Particles p = random_grains(600, ch, 6.0, 3);
+    const auto expected = brute_force(p, ch, skin);
+    core::CellGrid grid;
+    grid.bin(p, ch, 1.2 + skin);
+    p.permute(grid.order());
+    core::NeighborList list;
+    list.rebuild(p, grid, ch, skin, grid.order());
+    std::set<std::pair<std::uint32_t, std::uint32_t>> found;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
+            const std::uint32_t j = list.partner(k);
+            EXPECT_GT(j, i);
+            const bool inserted = found.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])}).second;
+            EXPECT_TRUE(inserted) << "pair listed twice";
+        }
+    EXPECT_EQ(found, expected);
+    EXPECT_GT(expected.size(), 100u);
+}
+} // namespace
+
+TEST(NeighborList, MatchesBruteForceWithSideWalls) { expect_matches_brute_force({10.0, 7.0, false}); }
+
+TEST(NeighborList, MatchesBruteForceWhenPeriodicInBothDirections) {
+    expect_matches_brute_force({10.0, 7.0, true});
+}
+
+TEST(NeighborList, MatchesBruteForceInABoxOfFewCells) {
+    // Two or three cells per axis: the periodic stencil must not visit a cell twice.
+    expect_matches_brute_force({2.8, 4.0, true});
+}
+
+TEST(NeighborList, CarriesShearHistoryThroughReordering) {
+    const core::Channel ch{10.0, 7.0, false};
+    core::Particles p = random_grains(300, ch, 4.0, 5);
+    core::CellGrid grid;
+    grid.bin(p, ch, 1.3);
+    p.permute(grid.order());
+    core::NeighborList list;
+    list.rebuild(p, grid, ch, 0.1, grid.order());
+    ASSERT_GT(list.pairs(), 10u);
+    // Tag each pair's history with its ids.
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
+            list.shear_x()[k] = p.id[i] + p.id[list.partner(k)];
+            list.shear_y()[k] = std::min(p.id[i], p.id[list.partner(k)]);
+        }
+    // Move grains a little and rebuild (the order changes).
+    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] = std::fmod(p.x[i] + 0.01 * (i % 5) + 5.0, 10.0);
+    grid.bin(p, ch, 1.3);
+    const auto order = grid.order();
+    p.permute(order);
+    list.rebuild(p, grid, ch, 0.1, order);
+    std::size_t carried = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
+            const std::uint32_t a = p.id[i], b = p.id[list.partner(k)];
+            if (list.shear_x()[k] == 0.0) continue; // a pair new to the list
+            EXPECT_EQ(list.shear_x()[k], a + b);
+            EXPECT_EQ(list.shear_y()[k], std::min(a, b));
+            ++carried;
+        }
+    EXPECT_GT(carried, list.pairs() / 2);
+}
