@@ -15,12 +15,14 @@ TEST(Periodic, GrainLeavingAtXEqualsLReentersAtZero) {
     core::Particles p;
     p.add(19.9, 10.0, 5.0, 2.0, 0, 0, 0, 0, 0, 1.0);
     core::Engine engine(params, p);
-    engine.advance(static_cast<std::uint64_t>(1.0 / params.dt));
-    // Positions are wrapped at neighbour-list rebuilds; within a skin of the primary cell.
+    engine.advance(static_cast<std::uint64_t>(2.5 / params.dt));
+    // Positions are wrapped at neighbour-list rebuilds, at the latest once the grains have
+    // drifted kMaxCommonDrift together.
     const double x = engine.particles().x[0];
     EXPECT_NEAR(std::fmod(x + 20.0, 20.0), std::fmod(19.9 + 2.0 * engine.time(), 20.0), 1e-9);
-    EXPECT_LT(x, 20.0 + params.skin);
+    EXPECT_LT(x, 20.0 + core::Engine::kMaxCommonDrift + params.skin);
     EXPECT_GT(x, -params.skin);
+    EXPECT_GE(engine.rebuilds(), 2u);
 }
 
 TEST(Periodic, CollisionAcrossTheBoundaryEqualsOneInside) {

@@ -45,6 +45,8 @@ void CellGrid::bin(const Particles& p, const Channel& channel, double min_cell) 
     order_.resize(n);
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    sorted_cell_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) sorted_cell_[i] = cell_of_[order_[i]];
 }
 
 } // namespace chuteflow::core

@@ -26,6 +26,12 @@ public:
     std::size_t cell_index(int cx, int cy, int cz) const {
         return (static_cast<std::size_t>(cz) * ny_ + cy) * nx_ + cx;
     }
+    // Cell of the grain that sorts to position i (i.e. of grain i once permuted).
+    std::uint32_t sorted_cell(std::size_t i) const { return sorted_cell_[i]; }
+    std::array<int, 3> cell_coordinates(std::size_t c) const {
+        const int cx = static_cast<int>(c % nx_), rest = static_cast<int>(c / nx_);
+        return {cx, rest % ny_, rest / ny_};
+    }
     // The distinct cells adjacent to (and including) `c` along one axis, periodic or not.
     static int adjacent(int c, int n, bool periodic, std::array<int, 3>& out);
 
@@ -34,6 +40,7 @@ private:
     std::vector<std::uint32_t> start_;
     std::vector<std::uint32_t> order_;
     std::vector<std::uint32_t> cell_of_;
+    std::vector<std::uint32_t> sorted_cell_;
 };
 
 } // namespace chuteflow::core

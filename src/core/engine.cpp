@@ -47,9 +47,8 @@ Engine::Engine(const EngineParams& params, Particles initial)
         wall_shear_.y[w].assign(n, 0.0);
         wall_shear_.z[w].assign(n, 0.0);
     }
+    wall_shear_.touching.assign(n, 0);
     loads_.resize(params_.threads);
-    for (auto& l : loads_)
-        for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) a->assign(n, 0.0);
     rebuild();
     compute_forces();
 }
@@ -87,49 +86,51 @@ void Engine::rebuild() {
         permute_vector(wall_shear_.y[w], order);
         permute_vector(wall_shear_.z[w], order);
     }
-    list_.rebuild(p_, grid_, params_.channel, params_.skin, order);
+    permute_vector(wall_shear_.touching, order);
+    list_.rebuild(p_, grid_, params_.channel, params_.skin, order, params_.threads);
     x0_ = p_.x;
     y0_ = p_.y;
     z0_ = p_.z;
+    drift_ = {};
+    balance_threads();
     ++rebuilds_;
 }
 
-void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) {
-    const double dt = params_.dt, half = 0.5 * dt;
-    const double limit2 = 0.25 * params_.skin * params_.skin;
+// Splits the rows into one contiguous block per thread, of equal work (a grain's pairs plus
+// a constant for its wall and integration work), and sizes each thread's load buffer to the
+// grains its rows can touch.
+void Engine::balance_threads() {
     const std::size_t n = p_.size();
-    Particles& p = p_;
+    const int threads = params_.threads;
+    constexpr double kGrainCost = 2.0; // in units of one listed pair
+    const double total = static_cast<double>(list_.pairs()) + kGrainCost * static_cast<double>(n);
+    block_.assign(threads + 1, n);
+    block_[0] = 0;
+    double work = 0.0;
+    int t = 1;
+    for (std::size_t i = 0; i < n && t < threads; ++i) {
+        work += kGrainCost + (list_.row_end(i) - list_.row_begin(i));
+        while (t < threads && work >= total * t / threads) block_[t++] = i + 1;
+    }
+    for (int u = 0; u < threads; ++u) {
+        ThreadLoads& l = loads_[u];
+        std::size_t last = block_[u + 1];
+        const auto& partners = list_.partners();
+        if (block_[u + 1] > block_[u])
+            for (std::uint32_t k = list_.row_begin(block_[u]); k < list_.row_end(block_[u + 1] - 1); ++k)
+                last = std::max<std::size_t>(last, partners[k] + 1);
+        l.first = block_[u];
+        for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) a->resize(last - l.first);
+    }
+}
+
+void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) {
     for (std::uint64_t s = 0; s < steps; ++s) {
         const BoundaryForces before = boundary_;
-        int stale = 0;
-#pragma omp parallel for num_threads(params_.threads) schedule(static) reduction(| : stale)
-        for (std::size_t i = 0; i < n; ++i) {
-            const double hm = half * p.inv_mass[i], hi = half * p.inv_inertia[i];
-            p.vx[i] += hm * p.fx[i];
-            p.vy[i] += hm * p.fy[i];
-            p.vz[i] += hm * p.fz[i];
-            p.wx[i] += hi * p.tx[i];
-            p.wy[i] += hi * p.ty[i];
-            p.wz[i] += hi * p.tz[i];
-            p.x[i] += dt * p.vx[i];
-            p.y[i] += dt * p.vy[i];
-            p.z[i] += dt * p.vz[i];
-            const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
-            // Written so that a NaN also asks for a rebuild, where it is reported.
-            stale |= !(dx * dx + dy * dy + dz * dz <= limit2);
-        }
-        if (stale) rebuild();
+        kick_drift();
+        if (stale_) rebuild();
         compute_forces();
-#pragma omp parallel for num_threads(params_.threads) schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
-            const double hm = half * p.inv_mass[i], hi = half * p.inv_inertia[i];
-            p.vx[i] += hm * p.fx[i];
-            p.vy[i] += hm * p.fy[i];
-            p.vz[i] += hm * p.fz[i];
-            p.wx[i] += hi * p.tx[i];
-            p.wy[i] += hi * p.ty[i];
-            p.wz[i] += hi * p.tz[i];
-        }
+        kick();
         ++step_;
         if (!observers.empty()) {
             StepView v = view();
@@ -140,38 +141,127 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
     }
 }
 
+// First half kick and drift, and the list's validity test. Two grains cannot have come
+// closer by more than |d_i - c| + |d_j - c| for their displacements d since the last build
+// and any common vector c; with c the mean displacement (one step old), a flow that moves
+// as a whole does not wear the skin out. A NaN also marks the list stale (and is reported
+// at the rebuild).
+void Engine::kick_drift() {
+    const std::size_t n = p_.size();
+    const double dt = params_.dt, half = 0.5 * dt;
+    const double limit2 = 0.25 * params_.skin * params_.skin;
+    const Vec3 c = drift_;
+    double* __restrict x = p_.x.data();
+    double* __restrict y = p_.y.data();
+    double* __restrict z = p_.z.data();
+    double* __restrict vx = p_.vx.data();
+    double* __restrict vy = p_.vy.data();
+    double* __restrict vz = p_.vz.data();
+    double* __restrict wx = p_.wx.data();
+    double* __restrict wy = p_.wy.data();
+    double* __restrict wz = p_.wz.data();
+    const double* __restrict fx = p_.fx.data();
+    const double* __restrict fy = p_.fy.data();
+    const double* __restrict fz = p_.fz.data();
+    const double* __restrict tx = p_.tx.data();
+    const double* __restrict ty = p_.ty.data();
+    const double* __restrict tz = p_.tz.data();
+    const double* __restrict im = p_.inv_mass.data();
+    const double* __restrict ii = p_.inv_inertia.data();
+    const double* __restrict x0 = x0_.data();
+    const double* __restrict y0 = y0_.data();
+    const double* __restrict z0 = z0_.data();
+    int stale = 0;
+    double sx = 0.0, sy = 0.0, sz = 0.0;
+#pragma omp parallel for simd num_threads(params_.threads) schedule(static) \
+    reduction(| : stale) reduction(+ : sx, sy, sz)
+    for (std::size_t i = 0; i < n; ++i) {
+        const double hm = half * im[i], hi = half * ii[i];
+        vx[i] += hm * fx[i];
+        vy[i] += hm * fy[i];
+        vz[i] += hm * fz[i];
+        wx[i] += hi * tx[i];
+        wy[i] += hi * ty[i];
+        wz[i] += hi * tz[i];
+        x[i] += dt * vx[i];
+        y[i] += dt * vy[i];
+        z[i] += dt * vz[i];
+        const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
+        sx += dx;
+        sy += dy;
+        sz += dz;
+        const double ex = dx - c.x, ey = dy - c.y, ez = dz - c.z;
+        stale |= !(ex * ex + ey * ey + ez * ez <= limit2);
+    }
+    const double inv_n = 1.0 / static_cast<double>(n);
+    drift_ = {sx * inv_n, sy * inv_n, sz * inv_n};
+    stale_ = stale || !(norm2(drift_) <= kMaxCommonDrift * kMaxCommonDrift);
+}
+
+void Engine::kick() {
+    const std::size_t n = p_.size();
+    const double half = 0.5 * params_.dt;
+    double* __restrict vx = p_.vx.data();
+    double* __restrict vy = p_.vy.data();
+    double* __restrict vz = p_.vz.data();
+    double* __restrict wx = p_.wx.data();
+    double* __restrict wy = p_.wy.data();
+    double* __restrict wz = p_.wz.data();
+    const double* __restrict fx = p_.fx.data();
+    const double* __restrict fy = p_.fy.data();
+    const double* __restrict fz = p_.fz.data();
+    const double* __restrict tx = p_.tx.data();
+    const double* __restrict ty = p_.ty.data();
+    const double* __restrict tz = p_.tz.data();
+    const double* __restrict im = p_.inv_mass.data();
+    const double* __restrict ii = p_.inv_inertia.data();
+#pragma omp parallel for simd num_threads(params_.threads) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        const double hm = half * im[i], hi = half * ii[i];
+        vx[i] += hm * fx[i];
+        vy[i] += hm * fy[i];
+        vz[i] += hm * fz[i];
+        wx[i] += hi * tx[i];
+        wy[i] += hi * ty[i];
+        wz[i] += hi * tz[i];
+    }
+}
+
 StepView Engine::view() const {
     return {step_, time(), params_.dt, p_, params_.gravity, boundary_};
 }
 
 void Engine::compute_forces() {
-    const std::size_t n = p_.size();
     const int threads = params_.threads;
     const Vec3 g = params_.gravity;
 #pragma omp parallel num_threads(threads)
     {
         const int t = omp_get_thread_num();
-        const std::size_t begin = n * t / threads, end = n * (t + 1) / threads;
         ThreadLoads& l = loads_[t];
         for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz})
             std::fill(a->begin(), a->end(), 0.0);
         l.boundary = {};
         l.max_overlap = 0.0;
-        pair_forces(t, begin, end);
-        wall_forces(t, begin, end);
+        pair_forces(t);
+        wall_forces(t);
 #pragma omp barrier
-        // Sum the threads' contributions in a fixed order: bitwise reproducible.
-        for (std::size_t i = begin; i < end; ++i) {
-            double fx = p_.mass[i] * g.x, fy = p_.mass[i] * g.y, fz = p_.mass[i] * g.z;
-            double tx = 0.0, ty = 0.0, tz = 0.0;
-            for (int u = 0; u < threads; ++u) {
+        // Own block first, then what earlier threads' rows put on these grains, always in
+        // thread order: bitwise reproducible.
+        for (std::size_t i = block_[t]; i < block_[t + 1]; ++i) {
+            const std::size_t k = i - l.first;
+            double fx = p_.mass[i] * g.x + l.fx[k], fy = p_.mass[i] * g.y + l.fy[k];
+            double fz = p_.mass[i] * g.z + l.fz[k];
+            double tx = l.tx[k], ty = l.ty[k], tz = l.tz[k];
+            for (int u = 0; u < t; ++u) {
                 const ThreadLoads& o = loads_[u];
-                fx += o.fx[i];
-                fy += o.fy[i];
-                fz += o.fz[i];
-                tx += o.tx[i];
-                ty += o.ty[i];
-                tz += o.tz[i];
+                if (i - o.first >= o.fx.size()) continue;
+                const std::size_t q = i - o.first;
+                fx += o.fx[q];
+                fy += o.fy[q];
+                fz += o.fz[q];
+                tx += o.tx[q];
+                ty += o.ty[q];
+                tz += o.tz[q];
             }
             p_.fx[i] = fx;
             p_.fy[i] = fy;
@@ -198,15 +288,23 @@ void Engine::compute_forces() {
     }
 }
 
-void Engine::pair_forces(int thread, std::size_t begin, std::size_t end) {
+void Engine::pair_forces(int thread) {
     ThreadLoads& l = loads_[thread];
     const Particles& p = p_;
     const Channel ch = params_.channel;
-    double* sx = list_.shear_x();
-    double* sy = list_.shear_y();
-    double* sz = list_.shear_z();
+    double* __restrict sx = list_.shear_x();
+    double* __restrict sy = list_.shear_y();
+    double* __restrict sz = list_.shear_z();
+    // Indexed by grain - l.first.
+    double* __restrict lfx = l.fx.data();
+    double* __restrict lfy = l.fy.data();
+    double* __restrict lfz = l.fz.data();
+    double* __restrict ltx = l.tx.data();
+    double* __restrict lty = l.ty.data();
+    double* __restrict ltz = l.tz.data();
+    const std::size_t first = l.first;
     double max_overlap = 0.0;
-    for (std::size_t i = begin; i < end; ++i) {
+    for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i) {
         const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
         const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
         const double ri = p.radius[i], mi = p.mass[i];
@@ -219,7 +317,7 @@ void Engine::pair_forces(int thread, std::size_t begin, std::size_t end) {
             const double r2 = dx * dx + dy * dy + dz * dz;
             const double rj = p.radius[j], contact = ri + rj;
             if (r2 >= contact * contact) {
-                sx[k] = sy[k] = sz[k] = 0.0; // contact broken: history forgotten
+                sx[k] = sy[k] = sz[k] = 0.0; // contact open: history forgotten
                 continue;
             }
             const double r = std::sqrt(r2);
@@ -235,40 +333,50 @@ void Engine::pair_forces(int thread, std::size_t begin, std::size_t end) {
             sz[k] = shear.z;
             fi += c.force;
             ti += ri * c.torque_per_radius;
-            l.fx[j] -= c.force.x;
-            l.fy[j] -= c.force.y;
-            l.fz[j] -= c.force.z;
-            l.tx[j] += rj * c.torque_per_radius.x;
-            l.ty[j] += rj * c.torque_per_radius.y;
-            l.tz[j] += rj * c.torque_per_radius.z;
+            const std::size_t q = j - first;
+            lfx[q] -= c.force.x;
+            lfy[q] -= c.force.y;
+            lfz[q] -= c.force.z;
+            ltx[q] += rj * c.torque_per_radius.x;
+            lty[q] += rj * c.torque_per_radius.y;
+            ltz[q] += rj * c.torque_per_radius.z;
             max_overlap = std::max(max_overlap, (contact - r) / (2.0 * std::min(ri, rj)));
         }
-        l.fx[i] += fi.x;
-        l.fy[i] += fi.y;
-        l.fz[i] += fi.z;
-        l.tx[i] += ti.x;
-        l.ty[i] += ti.y;
-        l.tz[i] += ti.z;
+        const std::size_t q = i - first;
+        lfx[q] += fi.x;
+        lfy[q] += fi.y;
+        lfz[q] += fi.z;
+        ltx[q] += ti.x;
+        lty[q] += ti.y;
+        ltz[q] += ti.z;
     }
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
 
-void Engine::wall_forces(int thread, std::size_t begin, std::size_t end) {
+void Engine::wall_forces(int thread) {
     ThreadLoads& l = loads_[thread];
     const Particles& p = p_;
     const double width = params_.channel.width;
-    const int walls = params_.channel.periodic_y ? 1 : WallShear::kWalls;
+    const bool side_walls = !params_.channel.periodic_y;
+    const int walls = side_walls ? WallShear::kWalls : 1;
     static constexpr Vec3 kNormal[WallShear::kWalls] = {{0, 0, 1}, {0, 1, 0}, {0, -1, 0}};
+    std::uint8_t* touching = wall_shear_.touching.data();
     double max_overlap = 0.0;
-    for (std::size_t i = begin; i < end; ++i) {
+    for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i) {
         const double r = p.radius[i];
         const double distance[WallShear::kWalls] = {p.z[i], p.y[i], width - p.y[i]};
+        const bool near = distance[0] < r || (side_walls && (distance[1] < r || distance[2] < r));
+        if (!near && touching[i] == 0) continue; // the common case: nothing to do
         for (int w = 0; w < walls; ++w) {
+            const std::uint8_t bit = static_cast<std::uint8_t>(1u << w);
             auto& shx = wall_shear_.x[w];
             auto& shy = wall_shear_.y[w];
             auto& shz = wall_shear_.z[w];
             if (distance[w] >= r) {
-                shx[i] = shy[i] = shz[i] = 0.0;
+                if (touching[i] & bit) {
+                    shx[i] = shy[i] = shz[i] = 0.0; // contact open: history forgotten
+                    touching[i] &= static_cast<std::uint8_t>(~bit);
+                }
                 continue;
             }
             const Vec3 nrm = kNormal[w];
@@ -279,12 +387,14 @@ void Engine::wall_forces(int thread, std::size_t begin, std::size_t end) {
             shx[i] = shear.x;
             shy[i] = shear.y;
             shz[i] = shear.z;
-            l.fx[i] += c.force.x;
-            l.fy[i] += c.force.y;
-            l.fz[i] += c.force.z;
-            l.tx[i] += r * c.torque_per_radius.x;
-            l.ty[i] += r * c.torque_per_radius.y;
-            l.tz[i] += r * c.torque_per_radius.z;
+            touching[i] |= bit;
+            const std::size_t q = i - l.first;
+            l.fx[q] += c.force.x;
+            l.fy[q] += c.force.y;
+            l.fz[q] += c.force.z;
+            l.tx[q] += r * c.torque_per_radius.x;
+            l.ty[q] += r * c.torque_per_radius.y;
+            l.tz[q] += r * c.torque_per_radius.z;
             Vec3& on_boundary = (w == 0) ? l.boundary.base : l.boundary.walls;
             on_boundary += -c.force;
             max_overlap = std::max(max_overlap, (r - distance[w]) / (2.0 * r));

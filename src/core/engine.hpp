@@ -37,14 +37,20 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-// Shear history of each grain against each flat wall (base, y = 0, y = W).
+// Shear history of each grain against each flat wall (base, y = 0, y = W), and a bit per
+// wall telling whether it is non-zero (most grains touch no wall: they are skipped cheaply).
 struct WallShear {
     static constexpr int kWalls = 3;
     std::array<std::vector<double>, kWalls> x, y, z;
+    std::vector<std::uint8_t> touching;
 };
 
 class Engine {
 public:
+    // Above this common drift of the grains since the last rebuild, positions are wrapped
+    // back into the primary cell (a rebuild) even though the list is still valid.
+    static constexpr double kMaxCommonDrift = 2.0;
+
     // Throws std::invalid_argument for parameters the loop cannot run with.
     Engine(const EngineParams& params, Particles initial);
 
@@ -66,13 +72,18 @@ public:
 
 private:
     void rebuild();
-    bool needs_rebuild() const;
+    void balance_threads();
+    void kick_drift();
+    void kick();
     void compute_forces();
-    void pair_forces(int thread, std::size_t begin, std::size_t end);
-    void wall_forces(int thread, std::size_t begin, std::size_t end);
+    void pair_forces(int thread);
+    void wall_forces(int thread);
     void check_positions() const;
 
+    // What one thread accumulates: loads on grains [first, first + fx.size()), which covers
+    // its own block of rows and the partners those rows reach beyond it.
     struct ThreadLoads {
+        std::size_t first = 0;
         std::vector<double> fx, fy, fz, tx, ty, tz;
         BoundaryForces boundary;
         double max_overlap = 0.0;
@@ -85,8 +96,10 @@ private:
     NeighborList list_;
     WallShear wall_shear_;
     std::vector<ThreadLoads> loads_;
+    std::vector<std::size_t> block_;   // thread t owns rows [block_[t], block_[t + 1])
     std::vector<double> x0_, y0_, z0_; // positions at the last rebuild
-    std::vector<std::uint32_t> identity_;
+    Vec3 drift_{};                      // mean displacement since then (see kick_drift)
+    bool stale_ = false;
     BoundaryForces boundary_;
     double max_overlap_ = 0.0;
     double max_radius_ = 0.0;

@@ -1,71 +1,92 @@
 #include "core/neighbor_list.hpp"
 
+#include <omp.h>
+
 #include <utility>
 
 namespace chuteflow::core {
 
+namespace {
+// Appends grain i's partners j > i to `out`, visiting adjacent cells in a fixed order, so
+// that a row does not depend on how the rows were shared among threads.
+void build_row(std::uint32_t i, const Particles& p, const CellGrid& grid, const Channel& channel,
+               double skin, std::vector<std::uint32_t>& out) {
+    const auto [nx, ny, nz] = grid.dims();
+    const auto [cx, cy, cz] = grid.cell_coordinates(grid.sorted_cell(i));
+    std::array<int, 3> ax{}, ay{}, az{};
+    const int kx = CellGrid::adjacent(cx, nx, true, ax);
+    const int ky = CellGrid::adjacent(cy, ny, channel.periodic_y, ay);
+    const int kz = CellGrid::adjacent(cz, nz, false, az);
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i] + skin;
+    for (int a = 0; a < kz; ++a)
+        for (int b = 0; b < ky; ++b)
+            for (int d = 0; d < kx; ++d) {
+                const std::size_t c = grid.cell_index(ax[d], ay[b], az[a]);
+                const std::uint32_t end = grid.cell_end(c);
+                for (std::uint32_t j = std::max(grid.cell_begin(c), i + 1); j < end; ++j) {
+                    double dx = xi - p.x[j], dy = yi - p.y[j];
+                    const double dz = zi - p.z[j];
+                    channel.minimum_image(dx, dy);
+                    const double cut = ri + p.radius[j];
+                    if (dx * dx + dy * dy + dz * dz < cut * cut) out.push_back(j);
+                }
+            }
+}
+} // namespace
+
 void NeighborList::rebuild(const Particles& p, const CellGrid& grid, const Channel& channel,
-                           double skin, const std::vector<std::uint32_t>& previous_index) {
+                           double skin, const std::vector<std::uint32_t>& previous_index,
+                           int threads) {
     old_row_start_.swap(row_start_);
     old_partner_.swap(partner_);
     old_shear_x_.swap(shear_x_);
     old_shear_y_.swap(shear_y_);
     old_shear_z_.swap(shear_z_);
+    const bool carry = old_row_start_.size() == p.size() + 1;
 
     const std::size_t n = p.size();
     row_start_.assign(n + 1, 0);
-    partner_.clear();
-    const auto [nx, ny, nz] = grid.dims();
-    std::array<int, 3> ax{}, ay{}, az{};
-
-    for (int cz = 0; cz < nz; ++cz) {
-        const int kz = CellGrid::adjacent(cz, nz, false, az);
-        for (int cy = 0; cy < ny; ++cy) {
-            const int ky = CellGrid::adjacent(cy, ny, channel.periodic_y, ay);
-            for (int cx = 0; cx < nx; ++cx) {
-                const int kx = CellGrid::adjacent(cx, nx, true, ax);
-                const std::size_t c = grid.cell_index(cx, cy, cz);
-                for (std::uint32_t i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
-                    for (int a = 0; a < kz; ++a)
-                        for (int b = 0; b < ky; ++b)
-                            for (int d = 0; d < kx; ++d) {
-                                const std::size_t nc = grid.cell_index(ax[d], ay[b], az[a]);
-                                for (std::uint32_t j = grid.cell_begin(nc); j < grid.cell_end(nc);
-                                     ++j) {
-                                    if (j <= i) continue;
-                                    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
-                                    const double dz = p.z[i] - p.z[j];
-                                    channel.minimum_image(dx, dy);
-                                    const double cut = p.radius[i] + p.radius[j] + skin;
-                                    if (dx * dx + dy * dy + dz * dz < cut * cut)
-                                        partner_.push_back(j);
-                                }
-                            }
-                    row_start_[i + 1] = static_cast<std::uint32_t>(partner_.size());
-                }
-            }
+    if (local_.size() < static_cast<std::size_t>(threads)) local_.resize(threads);
+#pragma omp parallel num_threads(threads)
+    {
+        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+        const std::size_t a = n * t / nt, b = n * (t + 1) / nt;
+        std::vector<std::uint32_t>& out = local_[t];
+        out.clear();
+        for (std::size_t i = a; i < b; ++i) {
+            const std::size_t before = out.size();
+            build_row(static_cast<std::uint32_t>(i), p, grid, channel, skin, out);
+            row_start_[i + 1] = static_cast<std::uint32_t>(out.size() - before);
         }
-    }
-    // Cells are visited in index order, and grains are sorted by cell, so rows were filled
-    // in grain order: row_start_ is complete. Partners within a row are not sorted; the
-    // order is deterministic (a function of positions only).
-
-    const std::size_t pairs = partner_.size();
-    shear_x_.assign(pairs, 0.0);
-    shear_y_.assign(pairs, 0.0);
-    shear_z_.assign(pairs, 0.0);
-    if (old_row_start_.size() != n + 1) return; // first build: no history to carry
-    for (std::size_t i = 0; i < n; ++i) {
-        for (std::uint32_t k = row_start_[i]; k < row_start_[i + 1]; ++k) {
-            std::uint32_t a = previous_index[i], b = previous_index[partner_[k]];
-            if (a > b) std::swap(a, b);
-            for (std::uint32_t q = old_row_start_[a]; q < old_row_start_[a + 1]; ++q) {
-                if (old_partner_[q] == b) {
-                    shear_x_[k] = old_shear_x_[q];
-                    shear_y_[k] = old_shear_y_[q];
-                    shear_z_[k] = old_shear_z_[q];
-                    break;
+#pragma omp barrier
+#pragma omp single
+        {
+            for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
+            partner_.resize(row_start_[n]);
+            shear_x_.resize(row_start_[n]);
+            shear_y_.resize(row_start_[n]);
+            shear_z_.resize(row_start_[n]);
+        }
+        std::copy(out.begin(), out.end(), partner_.begin() + row_start_[a]);
+        // Carry the shear history of pairs that were already listed.
+        for (std::size_t i = a; i < b; ++i) {
+            for (std::uint32_t k = row_start_[i]; k < row_start_[i + 1]; ++k) {
+                double hx = 0.0, hy = 0.0, hz = 0.0;
+                if (carry) {
+                    std::uint32_t u = previous_index[i], v = previous_index[partner_[k]];
+                    if (u > v) std::swap(u, v);
+                    for (std::uint32_t q = old_row_start_[u]; q < old_row_start_[u + 1]; ++q) {
+                        if (old_partner_[q] == v) {
+                            hx = old_shear_x_[q];
+                            hy = old_shear_y_[q];
+                            hz = old_shear_z_[q];
+                            break;
+                        }
+                    }
                 }
+                shear_x_[k] = hx;
+                shear_y_[k] = hy;
+                shear_z_[k] = hz;
             }
         }
     }

@@ -16,8 +16,10 @@ public:
     // Rebuilds the list for grains already sorted by `grid` (see CellGrid). `previous_index`
     // maps each grain's current index to its index when the list was last built, so that
     // shear histories follow their pairs through the re-ordering.
+    // Rows are built in parallel by `threads` threads; the list does not depend on their
+    // number.
     void rebuild(const Particles& p, const CellGrid& grid, const Channel& channel, double skin,
-                 const std::vector<std::uint32_t>& previous_index);
+                 const std::vector<std::uint32_t>& previous_index, int threads = 1);
 
     std::size_t grains() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
     std::size_t pairs() const { return partner_.size(); }
@@ -38,6 +40,7 @@ private:
     // The previous list, kept to transfer histories.
     std::vector<std::uint32_t> old_row_start_, old_partner_;
     std::vector<double> old_shear_x_, old_shear_y_, old_shear_z_;
+    std::vector<std::vector<std::uint32_t>> local_; // per-thread rows under construction
 };
 
 } // namespace chuteflow::core
