@@ -10,10 +10,16 @@ struct Channel {
     double width = 68.0;
     bool periodic_y = false;
 
-    // Nearest periodic image of a separation vector's in-plane components.
+    // Nearest periodic image of a separation vector's in-plane components, for separations
+    // shorter than 1.5 periods (positions are wrapped at every neighbour-list rebuild and
+    // listed pairs are within L/2 of each other): one conditional shift, no rounding.
     void minimum_image(double& dx, double& dy) const {
-        dx -= length * std::nearbyint(dx / length);
-        if (periodic_y) dy -= width * std::nearbyint(dy / width);
+        dx = nearest(dx, length);
+        if (periodic_y) dy = nearest(dy, width);
+    }
+    static double nearest(double d, double period) {
+        d = d > 0.5 * period ? d - period : d;
+        return d < -0.5 * period ? d + period : d;
     }
     // Brings a position back into the primary cell [0, L) (x [0, W) in y if periodic).
     void wrap(double& x, double& y) const {

@@ -96,28 +96,39 @@ void Engine::rebuild() {
     ++rebuilds_;
 }
 
-// Splits the rows into one contiguous block per thread, of equal work (a grain's pairs plus
-// a constant for its wall and integration work), and sizes each thread's load buffer to the
-// grains its rows can touch.
+// Splits the rows into one contiguous block per thread, of equal estimated work, and sizes
+// each thread's load buffer to the grains its rows can touch. The estimate counts a listed
+// pair, a pair in contact (dearer: the contact law) and a grain's own work (walls,
+// integration); it depends on the state only, so the split, hence the summation order, is
+// reproducible.
 void Engine::balance_threads() {
     const std::size_t n = p_.size();
     const int threads = params_.threads;
-    constexpr double kGrainCost = 2.0; // in units of one listed pair
-    const double total = static_cast<double>(list_.pairs()) + kGrainCost * static_cast<double>(n);
+    constexpr double kGrainCost = 2.0, kPairCost = 1.0, kContactCost = 3.0;
+    work_.assign(n + 1, 0.0);
+    const auto& partners = list_.partners();
+    for (std::size_t i = 0; i < n; ++i) {
+        double w = kGrainCost;
+        for (std::uint32_t k = list_.row_begin(i); k < list_.row_end(i); ++k) {
+            const std::uint32_t j = partners[k];
+            double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
+            const double dz = p_.z[i] - p_.z[j], contact = p_.radius[i] + p_.radius[j];
+            params_.channel.minimum_image(dx, dy);
+            w += dx * dx + dy * dy + dz * dz < contact * contact ? kContactCost : kPairCost;
+        }
+        work_[i + 1] = work_[i] + w;
+    }
     block_.assign(threads + 1, n);
     block_[0] = 0;
-    double work = 0.0;
-    int t = 1;
-    for (std::size_t i = 0; i < n && t < threads; ++i) {
-        work += kGrainCost + (list_.row_end(i) - list_.row_begin(i));
-        while (t < threads && work >= total * t / threads) block_[t++] = i + 1;
-    }
+    for (int t = 1; t < threads; ++t)
+        block_[t] = static_cast<std::size_t>(
+            std::lower_bound(work_.begin(), work_.end(), work_[n] * t / threads) - work_.begin());
     for (int u = 0; u < threads; ++u) {
         ThreadLoads& l = loads_[u];
         std::size_t last = block_[u + 1];
-        const auto& partners = list_.partners();
         if (block_[u + 1] > block_[u])
-            for (std::uint32_t k = list_.row_begin(block_[u]); k < list_.row_end(block_[u + 1] - 1); ++k)
+            for (std::uint32_t k = list_.row_begin(block_[u]); k < list_.row_end(block_[u + 1] - 1);
+                 ++k)
                 last = std::max<std::size_t>(last, partners[k] + 1);
         l.first = block_[u];
         for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) a->resize(last - l.first);
@@ -290,8 +301,21 @@ void Engine::compute_forces() {
 
 void Engine::pair_forces(int thread) {
     ThreadLoads& l = loads_[thread];
-    const Particles& p = p_;
-    const Channel ch = params_.channel;
+    // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the
+    // compiler need not reload them for every pair.
+    const double* __restrict x = p_.x.data();
+    const double* __restrict y = p_.y.data();
+    const double* __restrict z = p_.z.data();
+    const double* __restrict vx = p_.vx.data();
+    const double* __restrict vy = p_.vy.data();
+    const double* __restrict vz = p_.vz.data();
+    const double* __restrict wx = p_.wx.data();
+    const double* __restrict wy = p_.wy.data();
+    const double* __restrict wz = p_.wz.data();
+    const double* __restrict radius = p_.radius.data();
+    const double* __restrict mass = p_.mass.data();
+    const std::uint32_t* __restrict partner = list_.partners().data();
+    const std::uint32_t* __restrict row_start = list_.row_starts().data();
     double* __restrict sx = list_.shear_x();
     double* __restrict sy = list_.shear_y();
     double* __restrict sz = list_.shear_z();
@@ -303,31 +327,31 @@ void Engine::pair_forces(int thread) {
     double* __restrict lty = l.ty.data();
     double* __restrict ltz = l.tz.data();
     const std::size_t first = l.first;
+    const Channel ch = params_.channel;
+    const LinearSpringDashpot law = grain_law_;
     double max_overlap = 0.0;
     for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i) {
-        const Vec3 xi{p.x[i], p.y[i], p.z[i]}, vi{p.vx[i], p.vy[i], p.vz[i]};
-        const Vec3 wi{p.wx[i], p.wy[i], p.wz[i]};
-        const double ri = p.radius[i], mi = p.mass[i];
+        const Vec3 xi{x[i], y[i], z[i]}, vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
+        const double ri = radius[i], mi = mass[i];
         Vec3 fi{}, ti{};
-        for (std::uint32_t k = list_.row_begin(i); k < list_.row_end(i); ++k) {
-            const std::uint32_t j = list_.partner(k);
-            double dx = xi.x - p.x[j], dy = xi.y - p.y[j];
-            const double dz = xi.z - p.z[j];
+        for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+            const std::uint32_t j = partner[k];
+            double dx = xi.x - x[j], dy = xi.y - y[j];
+            const double dz = xi.z - z[j];
             ch.minimum_image(dx, dy);
             const double r2 = dx * dx + dy * dy + dz * dz;
-            const double rj = p.radius[j], contact = ri + rj;
+            const double rj = radius[j], contact = ri + rj;
             if (r2 >= contact * contact) {
                 sx[k] = sy[k] = sz[k] = 0.0; // contact open: history forgotten
                 continue;
             }
             const double r = std::sqrt(r2);
             const Vec3 nrm = (1.0 / r) * Vec3{dx, dy, dz};
-            const Vec3 wsum = ri * wi + rj * Vec3{p.wx[j], p.wy[j], p.wz[j]};
-            const Vec3 vrel = vi - Vec3{p.vx[j], p.vy[j], p.vz[j]} - cross(wsum, nrm);
-            const double mj = p.mass[j];
+            const Vec3 wsum = ri * wi + rj * Vec3{wx[j], wy[j], wz[j]};
+            const Vec3 vrel = vi - Vec3{vx[j], vy[j], vz[j]} - cross(wsum, nrm);
+            const double mj = mass[j];
             Vec3 shear{sx[k], sy[k], sz[k]};
-            const ContactLoad c =
-                grain_law_.apply({nrm, contact - r, vrel, mi * mj / (mi + mj)}, shear);
+            const ContactLoad c = law.apply({nrm, contact - r, vrel, mi * mj / (mi + mj)}, shear);
             sx[k] = shear.x;
             sy[k] = shear.y;
             sz[k] = shear.z;

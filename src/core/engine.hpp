@@ -97,6 +97,7 @@ private:
     WallShear wall_shear_;
     std::vector<ThreadLoads> loads_;
     std::vector<std::size_t> block_;   // thread t owns rows [block_[t], block_[t + 1])
+    std::vector<double> work_;         // cumulative work estimate (balance_threads)
     std::vector<double> x0_, y0_, z0_; // positions at the last rebuild
     Vec3 drift_{};                      // mean displacement since then (see kick_drift)
     bool stale_ = false;
