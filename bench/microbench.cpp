@@ -1,0 +1,63 @@
+// Google Benchmark micro-benchmarks of the engine's pieces. Items are grain-steps (or
+// contacts): the reported items_per_second is the throughput on one core.
+#include "core/contact_law.hpp"
+#include "core/engine.hpp"
+#include "core/time_step.hpp"
+#include "setup/lattice_packing.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+
+using namespace chuteflow;
+
+namespace {
+core::EngineParams channel_params(double length, double width, int threads) {
+    core::EngineParams p;
+    p.channel = {length, width, false};
+    p.grain_contact = {2e5, 2.0 / 7.0, 0.972, 0.33, 0.0};
+    p.wall_contact = {2e5, 2.0 / 7.0, 0.8, 0.596, 0.0};
+    const double t = 35.0 * std::numbers::pi / 180.0;
+    p.gravity = {std::sin(t), 0.0, -std::cos(t)};
+    p.dt = 1e-4;
+    p.threads = threads;
+    return p;
+}
+
+// A settled, flowing bed: the packing is let fall for one time unit first.
+core::Engine settled_bed(std::size_t grains, int threads) {
+    const auto params = channel_params(20.0, 68.0 * static_cast<double>(grains) / 12987.0, threads);
+    setup::PackingSpec spec{params.channel, grains, 1.0, 0.0, 0.1, 1};
+    core::Engine engine(params, setup::lattice_packing(spec));
+    engine.advance(10000);
+    return engine;
+}
+} // namespace
+
+static void BM_ContactLaw(benchmark::State& state) {
+    const core::LinearSpringDashpot law({2e5, 2.0 / 7.0, 0.972, 0.33, 0.0}, 1e-4);
+    core::Vec3 shear{1e-5, 0, 0};
+    const core::ContactKinematics c{{0.0, 0.6, 0.8}, 1e-4, {0.1, -0.2, -0.05}, 0.5};
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(law.apply(c, shear));
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ContactLaw);
+
+static void BM_EngineStep(benchmark::State& state) {
+    core::Engine engine = settled_bed(static_cast<std::size_t>(state.range(0)),
+                                      static_cast<int>(state.range(1)));
+    for (auto _ : state) engine.advance(100);
+    state.SetItemsProcessed(state.iterations() * 100 * state.range(0));
+    state.counters["rebuilds"] = static_cast<double>(engine.rebuilds());
+}
+BENCHMARK(BM_EngineStep)
+    ->Args({12987, 1})
+    ->Args({12987, 2})
+    ->Args({51948, 1})
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
