@@ -12,11 +12,18 @@ target_include_directories(chuteflow_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(chuteflow_core PUBLIC OpenMP::OpenMP_CXX)
 
 add_library(chuteflow_analysis
+  analysis/atmosphere.cpp
+  analysis/blocking.cpp
+  analysis/saturation_fit.cpp
   analysis/statistics.cpp
+  analysis/steady_state.cpp
+  analysis/summary.cpp
 )
 target_include_directories(chuteflow_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(chuteflow_analysis PRIVATE GSL::gsl)
 
 add_library(chuteflow_measure
+  measure/field_accumulator.cpp
   measure/timeseries_observer.cpp
 )
 target_link_libraries(chuteflow_measure PUBLIC chuteflow_core chuteflow_analysis)
@@ -29,15 +36,19 @@ add_library(chuteflow_setup
 target_link_libraries(chuteflow_setup PUBLIC chuteflow_core PRIVATE fmt::fmt)
 
 add_library(chuteflow_io
-  io/config.cpp
-  io/csv_writer.cpp
   io/atomic_file.cpp
+  io/config.cpp
+  io/csv_reader.cpp
+  io/csv_writer.cpp
+  io/run_files.cpp
 )
-target_link_libraries(chuteflow_io PUBLIC chuteflow_core PRIVATE fmt::fmt PkgConfig::TOMLPP)
+target_link_libraries(chuteflow_io PUBLIC chuteflow_core chuteflow_analysis
+  PRIVATE fmt::fmt PkgConfig::TOMLPP)
 
 add_library(chuteflow_app
   app/prepared_run.cpp
   app/progress.cpp
+  app/run_directory.cpp
   app/run_simulation.cpp
 )
 target_link_libraries(chuteflow_app PUBLIC chuteflow_setup chuteflow_measure chuteflow_io PRIVATE fmt::fmt)

@@ -12,6 +12,9 @@ add_executable(chuteflow_tests
   test_setup.cpp
   test_run.cpp
   test_cli.cpp
+  test_fields.cpp
+  test_analysis.cpp
+  test_measurements.cpp
 )
 target_link_libraries(chuteflow_tests PRIVATE chuteflow_app fmt::fmt GTest::gtest_main)
 target_compile_definitions(chuteflow_tests PRIVATE

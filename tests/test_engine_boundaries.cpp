@@ -50,7 +50,7 @@ TEST(Periodic, PeriodicYReplacesTheSideWalls) {
     core::Engine engine(params, p);
     engine.advance(static_cast<std::uint64_t>(1.0 / params.dt));
     EXPECT_NEAR(engine.particles().vy[0], 3.0, 1e-12); // never touched a wall
-    EXPECT_EQ(engine.boundary_forces().walls.y, 0.0);
+    EXPECT_EQ(engine.boundary_forces().walls().y, 0.0);
 }
 
 TEST(Walls, FastGrainsDoNotPenetrateBaseOrSideWalls) {

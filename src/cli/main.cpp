@@ -1,5 +1,6 @@
 // The chuteflow command: argument parsing and dispatch only.
 #include "app/prepared_run.hpp"
+#include "app/run_directory.hpp"
 #include "app/run_simulation.hpp"
 #include "core/engine.hpp"
 #include "io/config.hpp"
@@ -55,6 +56,11 @@ int main(int argc, char** argv) {
     run->add_option("--set", overrides, "Override a key: section.key=value (repeatable)");
     run->add_flag("--fresh", fresh, "Replace a run already in the output directory");
 
+    auto* analyze = cli.add_subcommand("analyze", "Recompute summary.json of a finished or "
+                                                  "interrupted run from its files");
+    std::string analyze_dir;
+    analyze->add_option("dir", analyze_dir, "Run directory")->required();
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -62,6 +68,13 @@ int main(int argc, char** argv) {
     }
     try {
         if (*run) return run_command(config_path, out_dir, overrides, fresh);
+        if (*analyze) {
+            const auto s = chuteflow::app::analyze_run_directory(analyze_dir);
+            std::cerr << fmt::format("chuteflow: {}/summary.json rewritten (V_L = {:.4g}, mu_b = "
+                                     "{:.4g}, steady = {})\n",
+                                     analyze_dir, s.fit.v_limit, s.mu_b.value, s.steady.steady);
+            return 0;
+        }
     } catch (const chuteflow::core::SimulationFault& e) {
         std::cerr << "\nchuteflow: error: the run stopped: " << e.what() << '\n';
         return 3;

@@ -145,8 +145,9 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
         ++step_;
         if (!observers.empty()) {
             StepView v = view();
-            v.step_boundary_forces = {0.5 * (before.base + boundary_.base),
-                                      0.5 * (before.walls + boundary_.walls)};
+            v.step_boundary_forces = before;
+            v.step_boundary_forces += boundary_;
+            v.step_boundary_forces = 0.5 * v.step_boundary_forces;
             for (Observer* o : observers) o->on_step(v);
         }
     }
@@ -285,8 +286,7 @@ void Engine::compute_forces() {
     boundary_ = {};
     max_overlap_ = 0.0;
     for (const ThreadLoads& l : loads_) {
-        boundary_.base += l.boundary.base;
-        boundary_.walls += l.boundary.walls;
+        boundary_ += l.boundary;
         max_overlap_ = std::max(max_overlap_, l.max_overlap);
     }
     if (max_overlap_ > params_.max_overlap_fraction) {
@@ -419,7 +419,7 @@ void Engine::wall_forces(int thread) {
             l.tx[q] += r * c.torque_per_radius.x;
             l.ty[q] += r * c.torque_per_radius.y;
             l.tz[q] += r * c.torque_per_radius.z;
-            Vec3& on_boundary = (w == 0) ? l.boundary.base : l.boundary.walls;
+            Vec3& on_boundary = w == 0 ? l.boundary.base : w == 1 ? l.boundary.left : l.boundary.right;
             on_boundary += -c.force;
             max_overlap = std::max(max_overlap, (r - distance[w]) / (2.0 * r));
         }

@@ -8,11 +8,24 @@
 
 namespace chuteflow::core {
 
-// Forces exerted by the grains on the base and on the side walls together (mg).
+// Forces exerted by the grains on the base and on each side wall (mg).
 struct BoundaryForces {
     Vec3 base;
-    Vec3 walls;
+    Vec3 left;  // the wall at y = 0
+    Vec3 right; // the wall at y = W
+    Vec3 walls() const { return left + right; }
+    // Normal load the grains put on the side walls (> 0 when they press on them).
+    double walls_normal() const { return right.y - left.y; }
+    BoundaryForces& operator+=(const BoundaryForces& o) {
+        base += o.base;
+        left += o.left;
+        right += o.right;
+        return *this;
+    }
 };
+inline BoundaryForces operator*(double s, const BoundaryForces& f) {
+    return {s * f.base, s * f.left, s * f.right};
+}
 
 struct StepView {
     std::uint64_t step; // steps taken since t = 0

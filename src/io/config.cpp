@@ -71,6 +71,7 @@ std::vector<Binding> bindings(Config& c) {
         {"run", "skin", &c.run.skin, positive()},
         {"run", "seed", &c.run.seed, non_negative()},
         {"run", "threads", &c.run.threads, non_negative()},
+        {"run", "stop_when_steady", &c.run.stop_when_steady, any()},
         {"init", "file", &c.init.file, any()},
         {"init", "temperature", &c.init.temperature, non_negative()},
         {"output", "sample_interval", &c.output.sample_interval, positive()},

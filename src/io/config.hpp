@@ -47,6 +47,7 @@ struct Config {
         double skin = 0.1;
         std::int64_t seed = 1;
         std::int64_t threads = 0; // 0: all cores
+        bool stop_when_steady = false;
     } run;
     struct Init {
         std::string file; // absolute once loaded

@@ -38,13 +38,12 @@ void TimeseriesObserver::sample_now(const core::StepView& view) {
 }
 
 void TimeseriesObserver::on_step(const core::StepView& view) {
-    sum_.base += view.step_boundary_forces.base;
-    sum_.walls += view.step_boundary_forces.walls;
+    sum_ += view.step_boundary_forces;
     ++count_;
     if (view.step % every_ != 0) return;
     TimeseriesRow row = sample_state(view.particles, view.time);
     const double inv = 1.0 / static_cast<double>(count_);
-    row.boundary = {inv * sum_.base, inv * sum_.walls};
+    row.boundary = inv * sum_;
     sink_(row);
     sum_ = {};
     count_ = 0;

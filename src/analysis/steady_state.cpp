@@ -1,0 +1,23 @@
+#include "analysis/steady_state.hpp"
+
+#include "analysis/blocking.hpp"
+
+#include <cmath>
+
+namespace chuteflow::analysis {
+
+SteadyState kinetic_energy_steady(std::span<const double> ke) {
+    SteadyState s;
+    if (ke.size() < 2 * kMinBlocks) return s;
+    const std::size_t half = ke.size() / 2;
+    const Estimate a = mean_with_error(ke.subspan(0, half));
+    const Estimate b = mean_with_error(ke.subspan(ke.size() - half, half));
+    const double mean = 0.5 * (a.value + b.value), change = b.value - a.value;
+    const double sigma = std::sqrt(a.error * a.error + b.error * b.error);
+    s.relative_change = mean != 0.0 ? change / mean : 0.0;
+    s.change_sigma = sigma > 0.0 ? std::abs(change) / sigma : (change == 0.0 ? 0.0 : INFINITY);
+    s.steady = s.change_sigma <= kSteadySigmas || std::abs(s.relative_change) <= kSteadyRelativeTolerance;
+    return s;
+}
+
+} // namespace chuteflow::analysis

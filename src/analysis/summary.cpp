@@ -1,0 +1,64 @@
+#include "analysis/summary.hpp"
+
+#include <cmath>
+#include <span>
+#include <stdexcept>
+
+namespace chuteflow::analysis {
+
+namespace {
+const std::vector<double>& column(const Columns& c, const std::string& name) {
+    const auto it = c.find(name);
+    if (it == c.end()) throw std::invalid_argument("the time series has no column '" + name + "'");
+    return it->second;
+}
+} // namespace
+
+Summary summarize(const SummaryInputs& in) {
+    const Columns& ts = *in.timeseries;
+    const auto& t = column(ts, "t");
+    if (t.empty()) throw std::invalid_argument("the time series holds no row");
+    Summary s;
+    s.grains = in.grains;
+    s.mass_holdup = in.mass_holdup;
+    s.angle_deg = in.angle_deg;
+    s.fit = fit_saturation(t, column(ts, "vx_mean"));
+
+    // The window: rows with t >= t_end - field_window, excluding the t = 0 row (its forces
+    // are instantaneous, not interval averages).
+    s.window_end = t.back();
+    std::size_t first = 1;
+    while (first < t.size() && t[first] < s.window_end - in.field_window - 1e-9) ++first;
+    if (first >= t.size()) first = t.size() - 1;
+    s.window_start = t[first];
+    s.window_samples = t.size() - first;
+    auto win = [&](const std::string& name) {
+        const auto& c = column(ts, name);
+        return std::span<const double>(c).subspan(first);
+    };
+
+    s.vx_mean = mean_with_error(win("vx_mean"));
+    s.com_z = mean_with_error(win("com_z"));
+    s.median_z = mean_with_error(win("median_z"));
+    s.com_y = mean_with_error(win("com_y"));
+    s.kinetic_energy = mean_with_error(win("kinetic_energy"));
+    s.steady = kinetic_energy_steady(win("kinetic_energy"));
+    // Effective frictions: tangential over normal force, of the window-averaged forces.
+    s.mu_b = function_of_means({win("base_fx"), win("base_fy"), win("base_fz")}, [](const auto& m) {
+        return std::hypot(m[0], m[1]) / std::abs(m[2]);
+    });
+    s.mu_w = function_of_means({win("walls_fx"), win("walls_fz"), win("walls_fn")}, [](const auto& m) {
+        return m[2] > 0.0 ? std::hypot(m[0], m[1]) / m[2] : NAN;
+    });
+    // Vertical force of the grains on the walls over that on the base: positive when the
+    // grains push down on the walls (both forces then point down).
+    s.wall_weight_ratio = function_of_means({win("walls_fz"), win("base_fz")},
+                                            [](const auto& m) { return m[0] / m[1]; });
+    if (in.profile) {
+        s.has_profile = true;
+        s.profile = analyse_profile(in.profile->first, in.profile->second);
+    }
+    return s;
+}
+
+} // namespace chuteflow::analysis

@@ -1,0 +1,45 @@
+#pragma once
+// The summary of a run (summary.json): what the paper reports for one point, from the time
+// series and the centre profile, with error bars.
+#include "analysis/atmosphere.hpp"
+#include "analysis/blocking.hpp"
+#include "analysis/saturation_fit.hpp"
+#include "analysis/steady_state.hpp"
+
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace chuteflow::analysis {
+
+// A table of named columns (as read from timeseries.csv).
+using Columns = std::map<std::string, std::vector<double>>;
+
+struct SummaryInputs {
+    std::size_t grains = 0;
+    double mass_holdup = 0;
+    double angle_deg = 0;
+    double field_window = 0; // averages are over the last field_window of the series
+    const Columns* timeseries = nullptr;
+    // The centre profile (z, nu), when it was written.
+    std::optional<std::pair<std::vector<double>, std::vector<double>>> profile;
+};
+
+struct Summary {
+    std::size_t grains = 0;
+    double mass_holdup = 0, angle_deg = 0;
+    double window_start = 0, window_end = 0;
+    std::size_t window_samples = 0;
+    SaturationFit fit;
+    Estimate mu_b, mu_w, com_z, median_z, com_y, wall_weight_ratio, kinetic_energy, vx_mean;
+    SteadyState steady;
+    ProfileStructure profile;
+    bool has_profile = false;
+};
+
+// Throws std::invalid_argument if the time series lacks a needed column or holds no row.
+Summary summarize(const SummaryInputs& in);
+
+} // namespace chuteflow::analysis

@@ -1,0 +1,57 @@
+#include "app/run_directory.hpp"
+
+#include "io/atomic_file.hpp"
+#include "io/config.hpp"
+#include "io/csv_reader.hpp"
+#include "io/run_files.hpp"
+
+#include <filesystem>
+
+namespace chuteflow::app {
+
+namespace fs = std::filesystem;
+
+void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
+                  const analysis::Profile& profile) {
+    io::write_file_atomically((fs::path(dir) / kFieldsFile).string(), io::fields_csv(maps));
+    io::write_file_atomically((fs::path(dir) / kProfileFile).string(), io::profile_csv(profile));
+}
+
+analysis::Summary write_summary(const std::string& dir, const PreparedRun& run,
+                                const analysis::Columns& timeseries,
+                                const std::optional<analysis::Profile>& profile) {
+    analysis::SummaryInputs in;
+    in.grains = run.particles.size();
+    in.mass_holdup = run.mass_holdup;
+    in.angle_deg = run.config.flow.angle_deg;
+    in.field_window = run.config.output.field_window;
+    in.timeseries = &timeseries;
+    if (profile) {
+        std::vector<double> z(profile->bins.nu.size());
+        for (std::size_t k = 0; k < z.size(); ++k) z[k] = (k + 0.5) * profile->bin;
+        in.profile = std::make_pair(z, profile->bins.nu);
+    }
+    const analysis::Summary s = analysis::summarize(in);
+    io::write_file_atomically((fs::path(dir) / kSummaryFile).string(), io::summary_json(s));
+    return s;
+}
+
+analysis::Summary analyze_run_directory(const std::string& dir) {
+    const fs::path d(dir);
+    if (!fs::exists(d / kConfigFile))
+        throw std::runtime_error(dir + ": holds no run (no " + kConfigFile + ")");
+    const PreparedRun run = prepare_run(io::load_config((d / kConfigFile).string()));
+    const analysis::Columns ts = io::read_csv_columns((d / kTimeseriesFile).string());
+    std::optional<analysis::Profile> profile;
+    if (fs::exists(d / kProfileFile)) {
+        const analysis::Columns p = io::read_csv_columns((d / kProfileFile).string());
+        analysis::Profile pr;
+        const auto& z = p.at("z");
+        pr.bin = z.size() > 1 ? z[1] - z[0] : 2.0 * (z.empty() ? 0.0 : z[0]);
+        pr.bins.nu = p.at("nu");
+        profile = pr;
+    }
+    return write_summary(dir, run, ts, profile);
+}
+
+} // namespace chuteflow::app

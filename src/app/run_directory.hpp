@@ -1,0 +1,34 @@
+#pragma once
+// The files of a run directory, and the summary computed from them (used by `run` at the
+// end and by `analyze` on a finished or interrupted run).
+#include "analysis/fields.hpp"
+#include "analysis/summary.hpp"
+#include "app/prepared_run.hpp"
+
+#include <optional>
+#include <string>
+
+namespace chuteflow::app {
+
+inline constexpr const char* kConfigFile = "config.toml";
+inline constexpr const char* kTimeseriesFile = "timeseries.csv";
+inline constexpr const char* kFieldsFile = "fields.csv";
+inline constexpr const char* kProfileFile = "profile.csv";
+inline constexpr const char* kSummaryFile = "summary.json";
+inline constexpr const char* kPerformanceFile = "performance.json";
+
+// Writes fields.csv and profile.csv (atomically).
+void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
+                  const analysis::Profile& profile);
+
+// Computes the summary from the time series (and the profile, if given) and writes
+// summary.json atomically; returns it.
+analysis::Summary write_summary(const std::string& dir, const PreparedRun& run,
+                                const analysis::Columns& timeseries,
+                                const std::optional<analysis::Profile>& profile);
+
+// `chuteflow analyze DIR`: reads config.toml, timeseries.csv and profile.csv (if present)
+// and rewrites summary.json. Throws io::ConfigError or std::runtime_error naming the file.
+analysis::Summary analyze_run_directory(const std::string& dir);
+
+} // namespace chuteflow::app

@@ -1,0 +1,96 @@
+#include "io/run_files.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <utility>
+#include <vector>
+
+namespace chuteflow::io {
+
+namespace {
+// Numbers in their shortest exact form; NaN and infinities become JSON null.
+std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
+
+class JsonObject {
+public:
+    void number(const std::string& key, double v) { items_.emplace_back(key, json_number(v)); }
+    void integer(const std::string& key, std::size_t v) { items_.emplace_back(key, std::to_string(v)); }
+    void boolean(const std::string& key, bool v) { items_.emplace_back(key, v ? "true" : "false"); }
+    void null(const std::string& key) { items_.emplace_back(key, "null"); }
+    void estimate(const std::string& key, const analysis::Estimate& e) {
+        number(key, e.value);
+        number(key + "_err", e.error);
+    }
+    std::string text() const {
+        std::string out = "{\n";
+        for (std::size_t k = 0; k < items_.size(); ++k)
+            out += fmt::format("  \"{}\": {}{}\n", items_[k].first, items_[k].second,
+                               k + 1 < items_.size() ? "," : "");
+        return out + "}\n";
+    }
+
+private:
+    std::vector<std::pair<std::string, std::string>> items_;
+};
+
+std::string bins_row(const analysis::BinAverages& b, std::size_t k) {
+    return fmt::format("{},{},{},{},{}", b.nu[k], b.vx[k], b.vy[k], b.vz[k], b.T[k]);
+}
+} // namespace
+
+std::string fields_csv(const analysis::FieldMaps& m) {
+    std::string out = "y,z,nu,vx,vy,vz,T\n";
+    for (std::size_t iz = 0; iz < m.nz; ++iz)
+        for (std::size_t iy = 0; iy < m.ny; ++iy)
+            out += fmt::format("{},{},{}\n", (iy + 0.5) * m.bin_y, (iz + 0.5) * m.bin_z,
+                               bins_row(m.bins, iz * m.ny + iy));
+    return out;
+}
+
+std::string profile_csv(const analysis::Profile& p) {
+    std::string out = "z,nu,vx,vy,vz,T\n";
+    for (std::size_t iz = 0; iz < p.bins.nu.size(); ++iz)
+        out += fmt::format("{},{}\n", (iz + 0.5) * p.bin, bins_row(p.bins, iz));
+    return out;
+}
+
+std::string summary_json(const analysis::Summary& s) {
+    JsonObject j;
+    j.integer("N", s.grains);
+    j.number("mass_holdup", s.mass_holdup);
+    j.number("angle_deg", s.angle_deg);
+    j.number("V_L", s.fit.v_limit);
+    j.number("V_L_err", s.fit.v_limit_err);
+    j.number("V_0", s.fit.v_initial);
+    j.number("V_0_err", s.fit.v_initial_err);
+    j.number("tau", s.fit.tau);
+    j.number("tau_err", s.fit.tau_err);
+    j.boolean("fit_converged", s.fit.converged);
+    j.number("fit_residual_rms", s.fit.residual_rms);
+    j.estimate("mu_b", s.mu_b);
+    j.estimate("mu_w", s.mu_w);
+    j.estimate("com_z", s.com_z);
+    j.estimate("median_z", s.median_z);
+    j.estimate("com_y", s.com_y);
+    j.estimate("wall_weight_ratio", s.wall_weight_ratio);
+    j.estimate("kinetic_energy", s.kinetic_energy);
+    j.estimate("vx_mean", s.vx_mean);
+    j.boolean("steady", s.steady.steady);
+    j.number("steady_relative_change", s.steady.relative_change);
+    j.null("regime"); // the regime classifier is not part of this version
+    j.number("window_start", s.window_start);
+    j.number("window_end", s.window_end);
+    j.integer("window_samples", s.window_samples);
+    if (s.has_profile) {
+        j.boolean("dense_core", s.profile.dense_core);
+        j.number("nu_core_max", s.profile.core_nu_max);
+        j.number("z_core", s.profile.core_z);
+        j.number("nu_basal_min", s.profile.basal_nu_min);
+        j.number("H_C", s.profile.scale_height);
+        j.number("H_C_err", s.profile.scale_height_err);
+    }
+    return j.text();
+}
+
+} // namespace chuteflow::io

@@ -1,0 +1,32 @@
+#pragma once
+// Feeds a FieldAccumulator every `sample_every` steps inside a time window [start, stop].
+#include "core/observer.hpp"
+#include "measure/field_accumulator.hpp"
+
+#include <cstdint>
+
+namespace chuteflow::measure {
+
+class FieldObserver : public core::Observer {
+public:
+    FieldObserver(FieldAccumulator& fields, std::uint64_t sample_every, double start, double stop)
+        : fields_(fields), every_(sample_every == 0 ? 1 : sample_every), start_(start), stop_(stop) {}
+    void set_window(double start, double stop) {
+        start_ = start;
+        stop_ = stop;
+    }
+    double start() const { return start_; }
+    void on_step(const core::StepView& view) override {
+        if (view.step % every_ != 0) return;
+        // Half a step of slack: sample times are whole multiples of dt.
+        const double slack = 0.5 * view.dt;
+        if (view.time + slack >= start_ && view.time - slack <= stop_) fields_.add_sample(view.particles);
+    }
+
+private:
+    FieldAccumulator& fields_;
+    std::uint64_t every_;
+    double start_, stop_;
+};
+
+} // namespace chuteflow::measure

@@ -1,0 +1,95 @@
+// What the paper measures, through whole runs: boundary frictions, the wall weight ratio,
+// the files of the run directory and `analyze`.
+#include "app/prepared_run.hpp"
+#include "app/run_directory.hpp"
+#include "app/run_simulation.hpp"
+#include "io/config.hpp"
+#include "io/csv_reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace chuteflow;
+namespace fs = std::filesystem;
+
+namespace {
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+analysis::Summary run_with_grains(const std::string& name, const std::string& grains_csv,
+                                  const std::vector<std::string>& overrides) {
+    const fs::path dir = fs::temp_directory_path() / ("chuteflow_meas_" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "grains.csv") << "x,y,z,vx,vy,vz\n" << grains_csv;
+    std::vector<std::string> all = {"geometry.length=20", "geometry.width=10", "flow.angle_deg=0",
+                                    "run.threads=1", "init.file=" + (dir / "grains.csv").string()};
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    const app::PreparedRun run = app::prepare_run(io::parse_config("", "test", "/tmp", all));
+    app::run_simulation(run, {(dir / "run").string(), false, nullptr, false});
+    return app::analyze_run_directory((dir / "run").string());
+}
+} // namespace
+
+// Grains launched along a horizontal base slide until friction has spun them up to rolling
+// (at t = 2 v0 / (7 mu g) = 2.4 for v0 = 5): meanwhile the base friction is mu_m exactly.
+TEST(Measurements, BaseFrictionOfSlidingGrainsIsTheWallFrictionCoefficient) {
+    std::string grains;
+    for (int k = 0; k < 10; ++k)
+        grains += std::to_string(1.0 + 2.0 * k) + "," + std::to_string(2.0 + 0.6 * k) + ",0.499995,5,0,0\n";
+    const auto s = run_with_grains("sliding", grains, {"run.duration=2", "output.field_window=1.5"});
+    EXPECT_NEAR(s.mu_b.value, 0.596, 1e-4);
+    EXPECT_LT(s.mu_b.error, 1e-3);
+    EXPECT_TRUE(std::isnan(s.mu_w.value)); // no wall contact at all
+    // Decelerating at mu g: the mean velocity drops by 0.596 per time unit.
+    EXPECT_NEAR(s.vx_mean.value, 5.0 - 0.596 * 1.25, 1e-3);
+}
+
+// A grain brushing down the side wall drags it down (friction up on the grain): the grains
+// push down on the walls and the ratio is positive; brushing up, negative (the paper's
+// supported flows, where grains rebound upward on the walls).
+TEST(Measurements, WallWeightRatioIsPositiveWhenGrainsPushDownOnTheWalls) {
+    const std::string resting = "10,5,0.499995,0,0,0\n";
+    const auto down = run_with_grains("wall_down", resting + "5,0.52,3,0,-0.5,-2\n",
+                                      {"run.duration=0.3", "output.sample_interval=0.01",
+                                       "output.field_window=0.3"});
+    const auto up = run_with_grains("wall_up", resting + "5,0.52,3,0,-0.5,2\n",
+                                    {"run.duration=0.3", "output.sample_interval=0.01",
+                                     "output.field_window=0.3"});
+    EXPECT_GT(down.wall_weight_ratio.value, 0.0);
+    EXPECT_LT(up.wall_weight_ratio.value, 0.0);
+    EXPECT_GT(down.mu_w.value, 0.0);
+}
+
+TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {
+    const fs::path dir = fs::temp_directory_path() / "chuteflow_meas_files";
+    fs::remove_all(dir);
+    const app::PreparedRun run = app::prepare_run(io::parse_config(
+        "", "test", "/tmp",
+        {"geometry.length=8", "geometry.width=12", "flow.angle_deg=30", "flow.mass_holdup=3",
+         "run.duration=3", "output.field_window=2", "run.threads=2"}));
+    app::run_simulation(run, {dir.string(), false, nullptr, false});
+    for (const char* f : {"config.toml", "timeseries.csv", "fields.csv", "profile.csv", "summary.json"})
+        EXPECT_TRUE(fs::exists(dir / f)) << f;
+    const auto fields = io::read_csv_columns((dir / "fields.csv").string());
+    for (const char* c : {"y", "z", "nu", "vx", "vy", "vz", "T"}) EXPECT_TRUE(fields.count(c)) << c;
+    const auto profile = io::read_csv_columns((dir / "profile.csv").string());
+    for (const char* c : {"z", "nu", "vx", "vy", "vz", "T"}) EXPECT_TRUE(profile.count(c)) << c;
+    // The base layer is dense and flows downstream.
+    EXPECT_GT(profile.at("nu")[1], 0.3);
+    EXPECT_GT(profile.at("vx")[1], 0.0);
+    const std::string summary = slurp(dir / "summary.json");
+    for (const char* k : {"\"N\"", "\"mass_holdup\"", "\"angle_deg\"", "\"V_L\"", "\"V_0\"", "\"tau\"",
+                          "\"mu_b\"", "\"mu_w\"", "\"com_z\"", "\"median_z\"", "\"wall_weight_ratio\"",
+                          "\"steady\"", "\"regime\"", "\"mu_b_err\"", "\"com_z_err\""})
+        EXPECT_NE(summary.find(k), std::string::npos) << k;
+    app::analyze_run_directory(dir.string());
+    EXPECT_EQ(slurp(dir / "summary.json"), summary);
+}
