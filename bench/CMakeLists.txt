@@ -1,2 +1,2 @@
 add_executable(chuteflow_microbench microbench.cpp)
-target_link_libraries(chuteflow_microbench PRIVATE chuteflow_setup benchmark::benchmark)
+target_link_libraries(chuteflow_microbench PRIVATE chuteflow_setup chuteflow_measure benchmark::benchmark)

@@ -3,6 +3,10 @@
 #include "core/contact_law.hpp"
 #include "core/engine.hpp"
 #include "core/time_step.hpp"
+#include "core/cell_grid.hpp"
+#include "core/neighbor_list.hpp"
+#include "measure/field_accumulator.hpp"
+#include "measure/timeseries_observer.hpp"
 #include "setup/lattice_packing.hpp"
 
 #include <benchmark/benchmark.h>
@@ -59,5 +63,51 @@ BENCHMARK(BM_EngineStep)
     ->Args({12987, 2})
     ->Args({51948, 1})
     ->Unit(benchmark::kMillisecond);
+
+// Neighbour search from scratch: binning, re-ordering, list construction.
+static void BM_NeighborListBuild(benchmark::State& state) {
+    const core::Engine engine = settled_bed(12987, 1);
+    const core::Channel ch = engine.params().channel;
+    core::NeighborList list;
+    for (auto _ : state) {
+        core::Particles p = engine.particles();
+        core::CellGrid grid;
+        grid.bin(p, ch, 1.1);
+        p.permute(grid.order());
+        list.rebuild(p, grid, ch, 0.1, grid.order(), static_cast<int>(state.range(0)));
+        benchmark::DoNotOptimize(list.pairs());
+    }
+    state.SetItemsProcessed(state.iterations() * 12987);
+}
+BENCHMARK(BM_NeighborListBuild)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// Wall contacts alone: a spaced monolayer of grains sliding on the base between side walls.
+static void BM_WallContacts(benchmark::State& state) {
+    auto params = channel_params(20.0, 68.0, 1);
+    core::Particles p;
+    for (int i = 0; i < 18; ++i)
+        for (int j = 0; j < 60; ++j)
+            p.add(0.5 + 1.1 * i, 0.5 + 1.12 * j, 0.5 - 1e-5, 1.0, 0, 0, 0, 0, 0, 1.0);
+    core::Engine engine(params, p);
+    for (auto _ : state) engine.advance(100);
+    state.SetItemsProcessed(state.iterations() * 100 * static_cast<std::int64_t>(p.size()));
+}
+BENCHMARK(BM_WallContacts)->Unit(benchmark::kMillisecond);
+
+// The observers' cost per sample, to compare with 1000 steps (a sample every 0.1 at dt = 1e-4).
+static void BM_TimeseriesSample(benchmark::State& state) {
+    const core::Engine engine = settled_bed(12987, 1);
+    for (auto _ : state) benchmark::DoNotOptimize(measure::sample_state(engine.particles(), 0.0));
+    state.SetItemsProcessed(state.iterations() * 12987);
+}
+BENCHMARK(BM_TimeseriesSample)->Unit(benchmark::kMicrosecond);
+
+static void BM_FieldSample(benchmark::State& state) {
+    const core::Engine engine = settled_bed(12987, 1);
+    measure::FieldAccumulator fields(engine.params().channel, 1.0, static_cast<int>(state.range(0)));
+    for (auto _ : state) fields.add_sample(engine.particles());
+    state.SetItemsProcessed(state.iterations() * 12987);
+}
+BENCHMARK(BM_FieldSample)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -32,6 +32,7 @@ add_library(chuteflow_setup
   setup/holdup.cpp
   setup/lattice_packing.cpp
   setup/init_file.cpp
+  setup/orthorhombic_lattice.cpp
 )
 target_link_libraries(chuteflow_setup PUBLIC chuteflow_core PRIVATE fmt::fmt)
 
@@ -46,6 +47,8 @@ target_link_libraries(chuteflow_io PUBLIC chuteflow_core chuteflow_analysis
   PRIVATE fmt::fmt PkgConfig::TOMLPP)
 
 add_library(chuteflow_app
+  app/benchmark.cpp
+  app/checkpoint.cpp
   app/prepared_run.cpp
   app/progress.cpp
   app/run_directory.cpp

@@ -15,6 +15,7 @@ add_executable(chuteflow_tests
   test_fields.cpp
   test_analysis.cpp
   test_measurements.cpp
+  test_checkpoint.cpp
 )
 target_link_libraries(chuteflow_tests PRIVATE chuteflow_app fmt::fmt GTest::gtest_main)
 target_compile_definitions(chuteflow_tests PRIVATE

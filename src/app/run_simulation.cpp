@@ -1,9 +1,11 @@
 #include "app/run_simulation.hpp"
 
 #include "analysis/steady_state.hpp"
+#include "app/checkpoint.hpp"
 #include "app/progress.hpp"
 #include "app/run_directory.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv_reader.hpp"
 #include "io/csv_writer.hpp"
 #include "measure/field_accumulator.hpp"
 #include "measure/field_observer.hpp"
@@ -13,7 +15,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <span>
+#include <sstream>
 #include <vector>
 
 namespace chuteflow::app {
@@ -43,25 +47,60 @@ std::vector<double> row_values(const measure::TimeseriesRow& r) {
             r.boundary.walls_normal()};
 }
 
-void prepare_directory(const RunOptions& o) {
+// The first line where two TOML texts differ, as "section.key" (or the line itself).
+std::string first_difference(const std::string& a, const std::string& b) {
+    std::istringstream sa(a), sb(b);
+    std::string la, lb, section;
+    while (true) {
+        const bool ga = static_cast<bool>(std::getline(sa, la));
+        const bool gb = static_cast<bool>(std::getline(sb, lb));
+        if (!ga && !gb) return {};
+        if (ga && !la.empty() && la.front() == '[') section = la.substr(1, la.find(']') - 1);
+        if (la != lb) {
+            const std::string line = ga ? la : lb;
+            const auto eq = line.find(" =");
+            return eq == std::string::npos ? line : section + "." + line.substr(0, eq);
+        }
+    }
+}
+
+// Opens the run directory: a fresh start, or the checkpoint to continue from.
+std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOptions& o,
+                                            std::string& notice) {
     const fs::path dir(o.out_dir);
-    if (fs::exists(dir / kConfigFile) && !o.fresh)
-        throw io::ConfigError(fmt::format(
-            "--out {}: already holds a run; choose another directory or pass --fresh to replace it",
-            o.out_dir));
+    const std::vector<const char*> files = {kConfigFile,    kTimeseriesFile,         kFieldsFile,
+                                            kProfileFile,   kSummaryFile,            kPerformanceFile,
+                                            kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile};
+    if (fs::exists(dir / kConfigFile) && !o.fresh) {
+        io::Config existing = io::load_config((dir / kConfigFile).string());
+        // What may change between a run and its continuation.
+        existing.run.duration = run.config.run.duration;
+        existing.run.threads = run.config.run.threads;
+        existing.output.checkpoint_interval = run.config.output.checkpoint_interval;
+        const std::string diff = first_difference(io::to_toml(existing), io::to_toml(run.config));
+        if (!diff.empty())
+            throw io::ConfigError(fmt::format("--out {}: holds a run with another configuration ({} "
+                                              "differs); choose another directory or pass --fresh",
+                                              o.out_dir, diff));
+        std::optional<RunCheckpoint> c = load_latest_checkpoint(o.out_dir, notice);
+        if (c) return c;
+        notice += "no checkpoint yet: starting again from t = 0\n";
+    }
     fs::create_directories(dir);
-    if (o.fresh)
-        for (const char* f : {kConfigFile, kTimeseriesFile, kFieldsFile, kProfileFile, kSummaryFile,
-                              kPerformanceFile})
-            fs::remove(dir / f);
+    for (const char* f : files) fs::remove(dir / f);
+    return std::nullopt;
 }
 
 // The time series as it is written, kept in memory for the steady-state test and summary.
 class TimeseriesSink {
 public:
-    explicit TimeseriesSink(const std::string& path) : csv_(path, kTimeseriesColumns) {
+    // A new file, or (append) the existing one, read back first.
+    TimeseriesSink(const std::string& path, bool append)
+        : columns_(append ? io::read_csv_columns(path) : analysis::Columns{}),
+          csv_(path, kTimeseriesColumns, append) {
         for (const auto& c : kTimeseriesColumns) columns_[c];
     }
+    std::uint64_t bytes() const { return csv_.bytes(); }
     void operator()(const measure::TimeseriesRow& r) {
         const auto values = row_values(r);
         csv_.row(values);
@@ -79,8 +118,8 @@ public:
     }
 
 private:
-    io::CsvWriter csv_;
     analysis::Columns columns_;
+    io::CsvWriter csv_;
 };
 
 std::string performance_json(const PreparedRun& run, const core::Engine& engine, const RunResult& r) {
@@ -94,15 +133,30 @@ std::string performance_json(const PreparedRun& run, const core::Engine& engine,
 } // namespace
 
 RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
-    core::Engine engine(run.params, run.particles);
-    prepare_directory(options);
+    std::string notice;
+    std::optional<RunCheckpoint> resume = open_directory(run, options, notice);
     const std::string dir = options.out_dir;
-    io::write_file_atomically((fs::path(dir) / kConfigFile).string(),
-                              io::to_toml(run.config, run.derived_comment));
+    const fs::path d(dir);
+    if (resume) {
+        if (resume->engine.step > run.total_steps)
+            throw io::ConfigError(fmt::format("run.duration: {} is shorter than the {} already "
+                                              "simulated in {}",
+                                              run.config.run.duration,
+                                              static_cast<double>(resume->engine.step) * run.params.dt, dir));
+        if (!fs::exists(d / kTimeseriesFile) || fs::file_size(d / kTimeseriesFile) < resume->timeseries_bytes)
+            throw CheckpointError(dir + "/" + kTimeseriesFile + " is shorter than at the checkpoint");
+    }
+    core::Engine engine = resume ? core::Engine(run.params, std::move(resume->engine))
+                                 : core::Engine(run.params, run.particles);
+    if (resume) {
+        // Drop the rows written after the checkpoint: they will be written again.
+        fs::resize_file(d / kTimeseriesFile, resume->timeseries_bytes);
+    }
+    io::write_file_atomically((d / kConfigFile).string(), io::to_toml(run.config, run.derived_comment));
 
-    TimeseriesSink sink((fs::path(dir) / kTimeseriesFile).string());
+    TimeseriesSink sink((d / kTimeseriesFile).string(), resume.has_value());
     measure::TimeseriesObserver timeseries(run.sample_every, [&](const measure::TimeseriesRow& r) { sink(r); });
-    timeseries.sample_now(engine.view());
+    if (!resume) timeseries.sample_now(engine.view());
 
     const io::Config& c = run.config;
     const double dt = run.params.dt;
@@ -110,44 +164,86 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     measure::FieldAccumulator fields(run.params.channel, c.output.field_bin, run.params.threads);
     measure::FieldObserver field_observer(fields, run.sample_every, duration - c.output.field_window,
                                           duration);
+    std::uint64_t end_step = run.total_steps;
+    bool steady_seen = false;
+    if (resume) {
+        steady_seen = resume->steady_seen;
+        if (steady_seen) {
+            end_step = std::min(end_step, resume->end_step);
+            field_observer.set_window(resume->field_start, resume->field_stop);
+            fields.restore(std::move(resume->fields));
+        } else if (resume->field_stop == duration) {
+            fields.restore(std::move(resume->fields));
+        } // else the duration changed: the averaging window moved, its sums start over
+    }
+    auto checkpoint = [&] {
+        write_fields(dir, fields.maps(), fields.profile());
+        RunCheckpoint ck{engine.state(), fields.state(), field_observer.start(), field_observer.stop(),
+                         steady_seen, end_step, sink.bytes()};
+        write_checkpoint(dir, ck);
+    };
+
+    RunResult result;
+    result.resumed = resume.has_value();
+    result.resumed_from = engine.time();
+    if (options.log && !notice.empty()) *options.log << notice;
+    if (options.log && resume)
+        *options.log << fmt::format("chuteflow: continuing from the checkpoint at t = {}\n", engine.time());
 
     std::ostream null_stream(nullptr);
     ProgressReporter progress(options.log ? *options.log : null_stream, options.log_is_terminal,
-                              run.total_steps, engine.particles().size());
+                              end_step, engine.particles().size());
     std::vector<core::Observer*> observers{&timeseries, &field_observer};
     if (options.log) observers.push_back(&progress);
 
-    // Advance in slices: between them the fields are flushed (an interrupted run keeps its
-    // averages so far) and, with run.stop_when_steady, steadiness is tested.
-    std::uint64_t end_step = run.total_steps;
-    const std::uint64_t slice = std::max<std::uint64_t>(
-        run.sample_every, (run.total_steps / 20 / run.sample_every) * run.sample_every);
-    bool steady_seen = false;
+    // Advance sample by sample; between samples (where the time series' interval sums are
+    // empty, so a checkpoint holds the whole state) come checkpoints, field flushes, the
+    // steady-state test of run.stop_when_steady, and stop requests.
+    const std::uint64_t start_step = engine.step();
+    const auto steps_of = [dt](double t) { return static_cast<std::uint64_t>(std::llround(t / dt)); };
+    const std::uint64_t checkpoint_every =
+        c.output.checkpoint_interval > 0 ? std::max<std::uint64_t>(1, steps_of(c.output.checkpoint_interval)) : 0;
+    const std::uint64_t flush_every = std::max<std::uint64_t>(run.sample_every, run.total_steps / 20);
+    std::uint64_t last_checkpoint = engine.step(), last_flush = engine.step();
     while (engine.step() < end_step) {
-        engine.advance(std::min(slice, end_step - engine.step()), observers);
-        if (c.run.stop_when_steady && !steady_seen && sink.steady_over(c.output.field_window)) {
+        engine.advance(std::min(run.sample_every - engine.step() % run.sample_every,
+                                end_step - engine.step()),
+                       observers);
+        const std::uint64_t step = engine.step();
+        if (c.run.stop_when_steady && !steady_seen && step % (10 * run.sample_every) == 0 &&
+            sink.steady_over(c.output.field_window)) {
             // Steady: average the fields over one more window, then stop.
             steady_seen = true;
-            const double now = engine.time();
             fields.reset();
-            field_observer.set_window(now, now + c.output.field_window);
-            end_step = std::min<std::uint64_t>(
-                run.total_steps, engine.step() + static_cast<std::uint64_t>(std::llround(c.output.field_window / dt)));
+            field_observer.set_window(engine.time(), engine.time() + c.output.field_window);
+            end_step = std::min(run.total_steps, step + steps_of(c.output.field_window));
         }
-        if (fields.samples() > 0) write_fields(dir, fields.maps(), fields.profile());
+        if (options.stop_requested && options.stop_requested->load()) {
+            checkpoint();
+            result.interrupted = true;
+            break;
+        }
+        if (checkpoint_every && step - last_checkpoint >= checkpoint_every) {
+            checkpoint();
+            last_checkpoint = last_flush = step;
+        } else if (step - last_flush >= flush_every && fields.samples() > 0) {
+            write_fields(dir, fields.maps(), fields.profile());
+            last_flush = step;
+        }
     }
     if (options.log) progress.finish(engine.view());
 
-    RunResult result;
-    result.steps = engine.step();
+    result.steps = engine.step() - start_step;
+    result.t_end = engine.time();
     result.elapsed_s = progress.elapsed_s();
     result.grain_steps_per_s = static_cast<double>(result.steps) *
                                static_cast<double>(engine.particles().size()) / result.elapsed_s;
+    if (result.interrupted) return result;
+    checkpoint(); // the final state: a later, longer run continues from here
     std::optional<analysis::Profile> profile;
     if (fields.samples() > 0) profile = fields.profile();
     write_summary(dir, run, sink.columns(), profile);
-    io::write_file_atomically((fs::path(dir) / kPerformanceFile).string(),
-                              performance_json(run, engine, result));
+    io::write_file_atomically((d / kPerformanceFile).string(), performance_json(run, engine, result));
     return result;
 }
 

@@ -2,6 +2,7 @@
 // One run: from a prepared configuration to a finished run directory.
 #include "app/prepared_run.hpp"
 
+#include <atomic>
 #include <ostream>
 #include <string>
 
@@ -12,17 +13,27 @@ struct RunOptions {
     bool fresh = false;           // replace a run already in out_dir
     std::ostream* log = nullptr;  // progress and notices (stderr in the CLI); null: silent
     bool log_is_terminal = false;
+    // Polled between samples: when set, the run writes a checkpoint and returns.
+    const std::atomic<bool>* stop_requested = nullptr;
 };
 
 struct RunResult {
-    std::uint64_t steps = 0;
+    std::uint64_t steps = 0; // taken in this call
     double elapsed_s = 0;
     double grain_steps_per_s = 0;
+    bool resumed = false;     // continued from a checkpoint
+    double resumed_from = 0;  // its time
+    bool interrupted = false; // stopped on request, checkpoint written
+    double t_end = 0;
 };
 
-// Writes config.toml, timeseries.csv and summary.json into out_dir. Throws io::ConfigError
-// if out_dir already holds a run (and !fresh), core::SimulationFault if the run had to stop
-// (the files written so far are kept).
+// Writes the run directory (DESIGN.md): config.toml, timeseries.csv, fields.csv,
+// profile.csv, summary.json, performance.json and checkpoints. A directory that holds a run
+// with the same configuration (run.duration, run.threads and output.checkpoint_interval
+// aside) is continued from its latest valid checkpoint; one with another configuration is
+// refused (io::ConfigError) unless `fresh`. Throws core::SimulationFault if the run had to
+// stop (the files and the last checkpoint are kept), CheckpointError if the directory's
+// checkpoints are all corrupt.
 RunResult run_simulation(const PreparedRun& run, const RunOptions& options);
 
 } // namespace chuteflow::app

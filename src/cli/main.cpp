@@ -1,5 +1,6 @@
 // The chuteflow command: argument parsing and dispatch only.
 #include "app/prepared_run.hpp"
+#include "app/benchmark.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_simulation.hpp"
 #include "core/engine.hpp"
@@ -10,10 +11,22 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
 namespace {
+
+std::atomic<bool> g_stop_requested{false};
+std::atomic<int> g_signal{0};
+
+// SIGINT / SIGTERM: ask the run to checkpoint and return (a second signal kills at once).
+void request_stop(int signal) {
+    g_signal = signal;
+    g_stop_requested = true;
+    std::signal(signal, SIG_DFL);
+}
 
 int run_command(const std::string& config_path, std::string out_dir,
                 const std::vector<std::string>& overrides, bool fresh) {
@@ -25,19 +38,25 @@ int run_command(const std::string& config_path, std::string out_dir,
     if (config.output.snapshot_interval > 0)
         std::cerr << "chuteflow: warning: output.snapshot_interval: snapshots are not written "
                      "by this version\n";
-    if (config.output.checkpoint_interval > 0)
-        std::cerr << "chuteflow: warning: output.checkpoint_interval: checkpoints are not "
-                     "written by this version\n";
     std::cerr << fmt::format("chuteflow: {} grains (mass holdup {:.4g}), theta = {} deg, dt = {:.4g} "
                              "(contact time {:.4g}), {} steps, {} threads -> {}\n",
                              prepared.particles.size(), prepared.mass_holdup,
                              prepared.config.flow.angle_deg, prepared.params.dt,
                              prepared.contact_time, prepared.total_steps, prepared.params.threads,
                              out_dir);
-    app::RunOptions options{out_dir, fresh, &std::cerr, static_cast<bool>(isatty(STDERR_FILENO))};
+    app::RunOptions options{out_dir, fresh, &std::cerr, static_cast<bool>(isatty(STDERR_FILENO)),
+                            &g_stop_requested};
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
     const app::RunResult result = app::run_simulation(prepared, options);
-    std::cerr << fmt::format("chuteflow: done, {} steps in {:.1f} s, {:.3g} grain-steps/s\n",
-                             result.steps, result.elapsed_s, result.grain_steps_per_s);
+    if (result.interrupted) {
+        std::cerr << fmt::format("chuteflow: interrupted at t = {}, checkpoint written; run the "
+                                 "same command again to continue\n",
+                                 result.t_end);
+        return 128 + g_signal.load();
+    }
+    std::cerr << fmt::format("chuteflow: done at t = {}, {} steps in {:.1f} s, {:.3g} grain-steps/s\n",
+                             result.t_end, result.steps, result.elapsed_s, result.grain_steps_per_s);
     return 0;
 }
 
@@ -61,6 +80,15 @@ int main(int argc, char** argv) {
     std::string analyze_dir;
     analyze->add_option("dir", analyze_dir, "Run directory")->required();
 
+    auto* bench = cli.add_subcommand("bench", "Throughput on a standard problem (grain-steps/s)");
+    chuteflow::app::BenchOptions bench_options;
+    bench->add_option("name", bench_options.name, "protocol (default), dense or scaling");
+    bench->add_option("--threads", bench_options.threads, "Thread counts to measure (default 1 2)")
+        ->delimiter(',');
+    bench->add_option("--time-scale", bench_options.time_scale,
+                      "Multiply every phase's duration (default 1)")
+        ->check(CLI::PositiveNumber);
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -68,6 +96,10 @@ int main(int argc, char** argv) {
     }
     try {
         if (*run) return run_command(config_path, out_dir, overrides, fresh);
+        if (*bench) {
+            chuteflow::app::run_benchmark(bench_options, std::cout);
+            return 0;
+        }
         if (*analyze) {
             const auto s = chuteflow::app::analyze_run_directory(analyze_dir);
             std::cerr << fmt::format("chuteflow: {}/summary.json rewritten (V_L = {:.4g}, mu_b = "

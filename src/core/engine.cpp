@@ -123,7 +123,12 @@ void Engine::balance_threads() {
     for (int t = 1; t < threads; ++t)
         block_[t] = static_cast<std::size_t>(
             std::lower_bound(work_.begin(), work_.end(), work_[n] * t / threads) - work_.begin());
-    for (int u = 0; u < threads; ++u) {
+    size_thread_buffers();
+}
+
+void Engine::size_thread_buffers() {
+    const auto& partners = list_.partners();
+    for (int u = 0; u < params_.threads; ++u) {
         ThreadLoads& l = loads_[u];
         std::size_t last = block_[u + 1];
         if (block_[u + 1] > block_[u])
@@ -236,6 +241,57 @@ void Engine::kick() {
         wx[i] += hi * tx[i];
         wy[i] += hi * ty[i];
         wz[i] += hi * tz[i];
+    }
+}
+
+EngineState Engine::state() const {
+    EngineState s;
+    s.step = step_;
+    s.rebuilds = rebuilds_;
+    s.particles = p_;
+    s.wall_shear = wall_shear_;
+    s.row_start = list_.row_starts();
+    s.partner = list_.partners();
+    s.shear_x = list_.shear_x_values();
+    s.shear_y = list_.shear_y_values();
+    s.shear_z = list_.shear_z_values();
+    s.x0 = x0_;
+    s.y0 = y0_;
+    s.z0 = z0_;
+    s.drift = drift_;
+    s.boundary = boundary_;
+    s.max_overlap = max_overlap_;
+    s.block = block_;
+    return s;
+}
+
+Engine::Engine(const EngineParams& params, EngineState s)
+    : params_(params), p_(std::move(s.particles)), grain_law_(params.grain_contact, params.dt),
+      wall_law_(params.wall_contact, params.dt), wall_shear_(std::move(s.wall_shear)),
+      x0_(std::move(s.x0)), y0_(std::move(s.y0)), z0_(std::move(s.z0)), drift_(s.drift),
+      boundary_(s.boundary), max_overlap_(s.max_overlap), step_(s.step), rebuilds_(s.rebuilds) {
+    const std::size_t n = p_.size();
+    const auto sized = [n](std::size_t size) { return size == n; };
+    bool ok = n > 0 && s.row_start.size() == n + 1 && sized(x0_.size()) && sized(y0_.size()) &&
+              sized(z0_.size()) && sized(wall_shear_.touching.size()) &&
+              s.partner.size() == s.shear_x.size() && s.partner.size() == s.shear_y.size() &&
+              s.partner.size() == s.shear_z.size() && s.row_start.back() == s.partner.size();
+    for (int w = 0; w < WallShear::kWalls; ++w)
+        ok = ok && sized(wall_shear_.x[w].size()) && sized(wall_shear_.y[w].size()) &&
+             sized(wall_shear_.z[w].size());
+    for (std::uint32_t j : s.partner) ok = ok && j < n;
+    if (!ok) throw std::invalid_argument("inconsistent engine state");
+    max_radius_ = *std::max_element(p_.radius.begin(), p_.radius.end());
+    list_.restore(std::move(s.row_start), std::move(s.partner), std::move(s.shear_x),
+                  std::move(s.shear_y), std::move(s.shear_z));
+    loads_.resize(params_.threads);
+    // The row split is kept when the thread count is the same (bitwise-identical
+    // continuation); otherwise it is recomputed.
+    if (s.block.size() == static_cast<std::size_t>(params_.threads) + 1 && s.block.back() == n) {
+        block_ = std::move(s.block);
+        size_thread_buffers();
+    } else {
+        balance_threads();
     }
 }
 

@@ -45,6 +45,21 @@ struct WallShear {
     std::vector<std::uint8_t> touching;
 };
 
+// Everything the step loop carries from one step to the next: a checkpoint of it continues
+// the run bitwise identically (with the same thread count).
+struct EngineState {
+    std::uint64_t step = 0, rebuilds = 0;
+    Particles particles;
+    WallShear wall_shear;
+    std::vector<std::uint32_t> row_start, partner;  // the neighbour list
+    std::vector<double> shear_x, shear_y, shear_z; // its shear histories
+    std::vector<double> x0, y0, z0;                 // positions at the last rebuild
+    Vec3 drift;
+    BoundaryForces boundary;
+    double max_overlap = 0;
+    std::vector<std::size_t> block; // rows per thread
+};
+
 class Engine {
 public:
     // Above this common drift of the grains since the last rebuild, positions are wrapped
@@ -53,6 +68,10 @@ public:
 
     // Throws std::invalid_argument for parameters the loop cannot run with.
     Engine(const EngineParams& params, Particles initial);
+
+    // Continues from a saved state. Throws std::invalid_argument if it is inconsistent.
+    Engine(const EngineParams& params, EngineState state);
+    EngineState state() const;
 
     // Takes `steps` steps, calling each observer after each step.
     void advance(std::uint64_t steps, std::span<Observer* const> observers = {});
@@ -73,6 +92,7 @@ public:
 private:
     void rebuild();
     void balance_threads();
+    void size_thread_buffers();
     void kick_drift();
     void kick();
     void compute_forces();

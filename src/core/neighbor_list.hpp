@@ -21,6 +21,17 @@ public:
     void rebuild(const Particles& p, const CellGrid& grid, const Channel& channel, double skin,
                  const std::vector<std::uint32_t>& previous_index, int threads = 1);
 
+    // Reinstates a saved list (see EngineState); the next rebuild carries its histories.
+    void restore(std::vector<std::uint32_t> row_start, std::vector<std::uint32_t> partner,
+                 std::vector<double> shear_x, std::vector<double> shear_y,
+                 std::vector<double> shear_z) {
+        row_start_ = std::move(row_start);
+        partner_ = std::move(partner);
+        shear_x_ = std::move(shear_x);
+        shear_y_ = std::move(shear_y);
+        shear_z_ = std::move(shear_z);
+    }
+
     std::size_t grains() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
     std::size_t pairs() const { return partner_.size(); }
     std::uint32_t row_begin(std::size_t i) const { return row_start_[i]; }
@@ -31,6 +42,9 @@ public:
     double* shear_x() { return shear_x_.data(); }
     double* shear_y() { return shear_y_.data(); }
     double* shear_z() { return shear_z_.data(); }
+    const std::vector<double>& shear_x_values() const { return shear_x_; }
+    const std::vector<double>& shear_y_values() const { return shear_y_; }
+    const std::vector<double>& shear_z_values() const { return shear_z_; }
     const std::vector<std::uint32_t>& partners() const { return partner_; }
     const std::vector<std::uint32_t>& row_starts() const { return row_start_; }
 

@@ -58,7 +58,7 @@ struct Config {
         double field_window = 500.0;
         double field_bin = 1.0;
         double snapshot_interval = 0.0;
-        double checkpoint_interval = 0.0;
+        double checkpoint_interval = 100.0;
     } output;
 };
 

@@ -6,12 +6,21 @@
 
 namespace chuteflow::io {
 
-CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns)
-    : path_(path), columns_(columns.size()), out_(path, std::ios::trunc) {
+CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns, bool append)
+    : path_(path), columns_(columns.size()) {
+    if (append) {
+        out_.open(path, std::ios::app);
+        std::ifstream existing(path, std::ios::ate | std::ios::binary);
+        bytes_ = static_cast<std::uint64_t>(existing.tellg());
+    } else {
+        out_.open(path, std::ios::trunc);
+    }
     if (!out_) throw std::runtime_error(path + ": cannot be written");
+    if (append) return;
     std::string header;
     for (std::size_t c = 0; c < columns.size(); ++c) header += (c ? "," : "") + columns[c];
     out_ << header << '\n';
+    bytes_ = header.size() + 1;
 }
 
 void CsvWriter::row(std::span<const double> values) {
@@ -23,6 +32,7 @@ void CsvWriter::row(std::span<const double> values) {
     }
     line += '\n';
     out_ << line;
+    bytes_ += line.size();
     if (!out_) throw std::runtime_error(path_ + ": write failed (disk full?)");
 }
 

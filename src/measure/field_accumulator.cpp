@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace chuteflow::measure {
 
@@ -91,6 +92,14 @@ void FieldAccumulator::reset() {
     grid_ = {};
     centre_ = {};
     samples_ = 0;
+}
+
+void FieldAccumulator::restore(State s) {
+    if (s.grid.size() % ny_ != 0 || s.centre.size() != s.grid.size() / ny_)
+        throw std::invalid_argument("field sums do not fit the grid");
+    samples_ = s.samples;
+    grid_ = std::move(s.grid);
+    centre_ = std::move(s.centre);
 }
 
 BinAverages FieldAccumulator::average(const BinSums& s, const std::vector<double>& bin_volume) const {

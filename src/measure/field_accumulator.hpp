@@ -34,6 +34,15 @@ public:
 
     void add_sample(const core::Particles& p);
     void reset(); // forget every sample
+
+    // The accumulated sums, for checkpoints.
+    struct State {
+        std::size_t samples = 0;
+        BinSums grid, centre;
+    };
+    State state() const { return {samples_, grid_, centre_}; }
+    // Throws std::invalid_argument if the state does not fit this grid.
+    void restore(State s);
     std::size_t samples() const { return samples_; }
     FieldMaps maps() const;
     Profile profile() const;

@@ -16,6 +16,7 @@ public:
         stop_ = stop;
     }
     double start() const { return start_; }
+    double stop() const { return stop_; }
     void on_step(const core::StepView& view) override {
         if (view.step % every_ != 0) return;
         // Half a step of slack: sample times are whole multiples of dt.

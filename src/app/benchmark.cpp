@@ -1,0 +1,104 @@
+#include "app/benchmark.hpp"
+
+#include "core/engine.hpp"
+#include "setup/orthorhombic_lattice.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace chuteflow::app {
+
+namespace {
+
+struct Phase {
+    const char* name;
+    double duration;
+    bool timed;
+    double angle_deg;
+};
+
+core::EngineParams protocol_params(double width, int threads) {
+    core::EngineParams p;
+    p.channel = {20.0, width, false};
+    p.grain_contact = {2e5, 2.0 / 7.0, 0.97, 0.33, 0.0};
+    p.wall_contact = {2e5, 2.0 / 7.0, 0.97, 0.596, 0.0};
+    p.dt = 1e-4;
+    p.skin = 0.1;
+    p.threads = threads;
+    return p;
+}
+
+core::Vec3 gravity(double angle_deg) {
+    const double t = angle_deg * std::numbers::pi / 180.0;
+    return {std::sin(t), 0.0, -std::cos(t)};
+}
+
+core::Particles protocol_lattice(double widen) {
+    setup::OrthorhombicSpec s;
+    s.spacing = {20.0 / 19.0, 1.09, 1.1};
+    s.lo = {0.0, 0.5, 0.5};
+    s.hi = {20.0 - 0.5 * 20.0 / 19.0, 0.5 + 1.09 * (62.0 * widen - 1.0) + 1e-9, 13.0};
+    s.grains = static_cast<std::size_t>(std::llround(12987.0 * widen));
+    s.temperature = 0.1;
+    s.seed = 2015;
+    return setup::orthorhombic_lattice(s);
+}
+
+void run_phases(const std::string& name, double widen, const std::vector<Phase>& phases, int threads,
+                double scale, std::vector<BenchResult>& results, std::ostream& out) {
+    // The widened lattice keeps 62 sites per 67.58 D of width.
+    const double width = 68.0 + 1.09 * 62.0 * (widen - 1.0);
+    core::EngineParams params = protocol_params(width, threads);
+    double angle = phases.front().angle_deg;
+    params.gravity = gravity(angle);
+    core::Engine engine(params, protocol_lattice(widen));
+    for (const Phase& ph : phases) {
+        if (ph.angle_deg != angle) { // a change of inclination: a fresh engine
+            angle = ph.angle_deg;
+            params.gravity = gravity(angle);
+            engine = core::Engine(params, engine.particles());
+        }
+        const auto steps = static_cast<std::uint64_t>(std::llround(ph.duration * scale / params.dt));
+        const auto start = std::chrono::steady_clock::now();
+        engine.advance(steps);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (!ph.timed) continue;
+        BenchResult r{name, ph.name, threads, engine.particles().size(), steps, s};
+        out << fmt::format("{:<9} {:<9} threads {}  N {:>8}  {:>7} steps  {:8.2f} s  {:6.2f} M "
+                           "grain-steps/s  ({:.2f} M per thread)\n",
+                           r.name, r.phase, threads, r.grains, steps, s, r.grain_steps_per_s() / 1e6,
+                           r.grain_steps_per_s() / 1e6 / threads)
+            << std::flush;
+        results.push_back(r);
+    }
+}
+
+} // namespace
+
+std::vector<BenchResult> run_benchmark(const BenchOptions& o, std::ostream& out) {
+    std::vector<BenchResult> results;
+    for (int threads : o.threads) {
+        if (threads < 1) throw std::invalid_argument("bench: thread counts must be at least 1");
+        if (o.name == "protocol") {
+            run_phases(o.name, 1.0, {{"collapse", 10.0, true, 35.0}, {"flowing", 5.0, true, 35.0}},
+                       threads, o.time_scale, results, out);
+        } else if (o.name == "dense") {
+            run_phases(o.name, 1.0, {{"settle", 5.0, false, 0.0}, {"settled", 2.0, true, 0.0}}, threads,
+                       o.time_scale, results, out);
+        } else if (o.name == "scaling") {
+            for (double widen : {1.0, 8.0, 77.0})
+                run_phases(o.name, widen, {{"collapse", 0.5, true, 35.0}}, threads, o.time_scale,
+                           results, out);
+        } else {
+            throw std::invalid_argument("bench: unknown benchmark '" + o.name +
+                                        "' (protocol, dense or scaling)");
+        }
+    }
+    return results;
+}
+
+} // namespace chuteflow::app

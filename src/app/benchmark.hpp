@@ -1,0 +1,37 @@
+#pragma once
+// `chuteflow bench`: throughput of the engine on standard problems, in grain-steps/s.
+//
+// "protocol": the LAMMPS comparison of docs/performance.md: L = 20, W = 68, 12,987 grains on
+//   an orthorhombic lattice (20/19, 1.09, 1.1) in 0.5 <= y <= 67.5, 0.5 <= z <= 13 with
+//   1,149 sites deleted at random, Gaussian velocities of temperature 0.1, theta = 35 deg,
+//   k_n = 2e5, k_t = 2/7 k_n, e = 0.97 (grains and walls), mu = 0.33 / 0.596, dt = 1e-4,
+//   skin 0.1. Phase "collapse" times the first 10 time units, phase "flowing" the next 5.
+// "dense": the same grains settled at theta = 0 for 5 time units, then timed for 2.
+// "scaling": the protocol lattice widened f times (N = 12,987 f), the first 0.5 time units
+//   timed, for f = 1, 8, 77 (N up to 10^6).
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace chuteflow::app {
+
+struct BenchOptions {
+    std::string name = "protocol";
+    std::vector<int> threads{1, 2};
+    double time_scale = 1.0; // multiplies every phase's duration (quick checks)
+};
+
+struct BenchResult {
+    std::string name, phase;
+    int threads = 0;
+    std::size_t grains = 0;
+    std::uint64_t steps = 0;
+    double seconds = 0;
+    double grain_steps_per_s() const { return static_cast<double>(grains) * steps / seconds; }
+};
+
+// Runs the named benchmark, printing one line per measurement to `out` as it goes.
+// Throws std::invalid_argument for an unknown name.
+std::vector<BenchResult> run_benchmark(const BenchOptions& options, std::ostream& out);
+
+} // namespace chuteflow::app

@@ -1,0 +1,175 @@
+#include "app/checkpoint.hpp"
+
+#include "io/atomic_file.hpp"
+#include "io/binary_stream.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace chuteflow::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr char kMagic[8] = {'C', 'H', 'U', 'T', 'E', 'C', 'K', 'P'};
+
+void put(io::BinaryWriter& w, const core::Vec3& v) {
+    w.value(v.x);
+    w.value(v.y);
+    w.value(v.z);
+}
+core::Vec3 get_vec3(io::BinaryReader& r) {
+    core::Vec3 v;
+    v.x = r.value<double>();
+    v.y = r.value<double>();
+    v.z = r.value<double>();
+    return v;
+}
+
+void put(io::BinaryWriter& w, const measure::BinSums& s) {
+    for (const auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz, &s.mv2}) w.vector(*v);
+}
+measure::BinSums get_sums(io::BinaryReader& r) {
+    measure::BinSums s;
+    for (auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz, &s.mv2}) *v = r.vector<double>();
+    return s;
+}
+
+// The per-grain arrays of Particles, in a fixed order.
+template <typename P>
+auto particle_arrays(P& p) {
+    return std::array{&p.x,  &p.y,  &p.z,  &p.vx, &p.vy,     &p.vz,   &p.wx,       &p.wy,
+                      &p.wz, &p.fx, &p.fy, &p.fz, &p.tx,     &p.ty,   &p.tz,       &p.radius,
+                      &p.mass, &p.inv_mass, &p.inv_inertia};
+}
+} // namespace
+
+std::string encode_checkpoint(const RunCheckpoint& c) {
+    io::BinaryWriter w;
+    for (char ch : kMagic) w.value(ch);
+    w.value(kCheckpointVersion);
+    const core::EngineState& e = c.engine;
+    w.value(e.step);
+    w.value(e.rebuilds);
+    for (const auto* a : particle_arrays(e.particles)) w.vector(*a);
+    w.vector(e.particles.id);
+    for (int k = 0; k < core::WallShear::kWalls; ++k) {
+        w.vector(e.wall_shear.x[k]);
+        w.vector(e.wall_shear.y[k]);
+        w.vector(e.wall_shear.z[k]);
+    }
+    w.vector(e.wall_shear.touching);
+    w.vector(e.row_start);
+    w.vector(e.partner);
+    w.vector(e.shear_x);
+    w.vector(e.shear_y);
+    w.vector(e.shear_z);
+    w.vector(e.x0);
+    w.vector(e.y0);
+    w.vector(e.z0);
+    put(w, e.drift);
+    put(w, e.boundary.base);
+    put(w, e.boundary.left);
+    put(w, e.boundary.right);
+    w.value(e.max_overlap);
+    std::vector<std::uint64_t> block(e.block.begin(), e.block.end());
+    w.vector(block);
+    w.value<std::uint64_t>(c.fields.samples);
+    put(w, c.fields.grid);
+    put(w, c.fields.centre);
+    w.value(c.field_start);
+    w.value(c.field_stop);
+    w.value<std::uint8_t>(c.steady_seen ? 1 : 0);
+    w.value(c.end_step);
+    w.value(c.timeseries_bytes);
+    std::string bytes = w.bytes();
+    const std::uint64_t sum = io::fnv1a(bytes.data(), bytes.size());
+    bytes.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+    return bytes;
+}
+
+RunCheckpoint decode_checkpoint(const std::string& bytes) {
+    if (bytes.size() < sizeof(kMagic) + 4 + 8 || bytes.compare(0, 8, kMagic, 8) != 0)
+        throw CheckpointError("not a chuteflow checkpoint");
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+    if (stored != io::fnv1a(bytes.data(), bytes.size() - 8))
+        throw CheckpointError("checksum mismatch (corrupted or truncated)");
+    io::BinaryReader r(bytes, 8, bytes.size() - 8);
+    const auto version = r.value<std::uint32_t>();
+    if (version != kCheckpointVersion)
+        throw CheckpointError("version " + std::to_string(version) + ", this build reads " +
+                              std::to_string(kCheckpointVersion));
+    RunCheckpoint c;
+    try {
+        core::EngineState& e = c.engine;
+        e.step = r.value<std::uint64_t>();
+        e.rebuilds = r.value<std::uint64_t>();
+        for (auto* a : particle_arrays(e.particles)) *a = r.vector<double>();
+        e.particles.id = r.vector<std::uint32_t>();
+        for (int k = 0; k < core::WallShear::kWalls; ++k) {
+            e.wall_shear.x[k] = r.vector<double>();
+            e.wall_shear.y[k] = r.vector<double>();
+            e.wall_shear.z[k] = r.vector<double>();
+        }
+        e.wall_shear.touching = r.vector<std::uint8_t>();
+        e.row_start = r.vector<std::uint32_t>();
+        e.partner = r.vector<std::uint32_t>();
+        e.shear_x = r.vector<double>();
+        e.shear_y = r.vector<double>();
+        e.shear_z = r.vector<double>();
+        e.x0 = r.vector<double>();
+        e.y0 = r.vector<double>();
+        e.z0 = r.vector<double>();
+        e.drift = get_vec3(r);
+        e.boundary.base = get_vec3(r);
+        e.boundary.left = get_vec3(r);
+        e.boundary.right = get_vec3(r);
+        e.max_overlap = r.value<double>();
+        const auto block = r.vector<std::uint64_t>();
+        e.block.assign(block.begin(), block.end());
+        c.fields.samples = r.value<std::uint64_t>();
+        c.fields.grid = get_sums(r);
+        c.fields.centre = get_sums(r);
+        c.field_start = r.value<double>();
+        c.field_stop = r.value<double>();
+        c.steady_seen = r.value<std::uint8_t>() != 0;
+        c.end_step = r.value<std::uint64_t>();
+        c.timeseries_bytes = r.value<std::uint64_t>();
+    } catch (const std::runtime_error& e) {
+        throw CheckpointError(e.what());
+    }
+    if (!r.at_end()) throw CheckpointError("trailing data");
+    return c;
+}
+
+void write_checkpoint(const std::string& dir, const RunCheckpoint& c) {
+    const fs::path d(dir);
+    io::write_file_atomically((d / kNewCheckpointFile).string(), encode_checkpoint(c));
+    if (fs::exists(d / kCheckpointFile)) fs::rename(d / kCheckpointFile, d / kPreviousCheckpointFile);
+    fs::rename(d / kNewCheckpointFile, d / kCheckpointFile);
+}
+
+std::optional<RunCheckpoint> load_latest_checkpoint(const std::string& dir, std::string& skipped) {
+    std::optional<RunCheckpoint> best;
+    bool any = false;
+    for (const char* name : {kCheckpointFile, kNewCheckpointFile, kPreviousCheckpointFile}) {
+        const fs::path path = fs::path(dir) / name;
+        if (!fs::exists(path)) continue;
+        any = true;
+        std::ifstream in(path, std::ios::binary);
+        std::stringstream s;
+        s << in.rdbuf();
+        try {
+            RunCheckpoint c = decode_checkpoint(s.str());
+            if (!best || c.engine.step > best->engine.step) best = std::move(c);
+        } catch (const CheckpointError& e) {
+            skipped += path.string() + ": " + e.what() + "\n";
+        }
+    }
+    if (any && !best) throw CheckpointError(dir + ": no valid checkpoint:\n" + skipped);
+    return best;
+}
+
+} // namespace chuteflow::app

@@ -1,0 +1,50 @@
+#pragma once
+// Checkpoints of a run: everything needed to continue it exactly where it stopped.
+//
+// Format (version 1): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
+// accumulated fields, the run loop's state, the length of timeseries.csv at the
+// checkpoint), and a 64-bit FNV-1a checksum of all that precedes it. Values are in the
+// machine's native layout. Writing is atomic and keeps the previous checkpoint: the new one
+// is written and synced under a temporary name, then the current one becomes
+// checkpoint.prev.bin and the new one checkpoint.bin.
+#include "core/engine.hpp"
+#include "measure/field_accumulator.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace chuteflow::app {
+
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";
+inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
+inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+struct RunCheckpoint {
+    core::EngineState engine;
+    measure::FieldAccumulator::State fields;
+    double field_start = 0, field_stop = 0;
+    bool steady_seen = false;
+    std::uint64_t end_step = 0;
+    std::uint64_t timeseries_bytes = 0; // timeseries.csv's length at the checkpoint
+};
+
+class CheckpointError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+std::string encode_checkpoint(const RunCheckpoint& c);
+// Throws CheckpointError naming what is wrong (magic, version, checksum, truncation).
+RunCheckpoint decode_checkpoint(const std::string& bytes);
+
+void write_checkpoint(const std::string& dir, const RunCheckpoint& c);
+
+// The newest valid checkpoint in `dir`: corrupt or truncated files are skipped (each
+// skipped file adds a line to `skipped`). Empty when there is none at all; throws
+// CheckpointError when checkpoint files exist but none is valid.
+std::optional<RunCheckpoint> load_latest_checkpoint(const std::string& dir, std::string& skipped);
+
+} // namespace chuteflow::app

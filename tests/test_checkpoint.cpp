@@ -1,0 +1,173 @@
+// Checkpoints and exact resume, through the command line: kills, signals, corruption,
+// changed configurations, extension, and a run that blows up.
+#include "app/checkpoint.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kRoot = fs::temp_directory_path() / "chuteflow_ckpt";
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+struct Result {
+    int status;
+    std::string output;
+};
+
+// Per test: ctest runs the tests of this file in parallel processes.
+std::string test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
+
+Result shell(const std::string& cmd) {
+    const fs::path log = kRoot / (test_name() + ".log");
+    const int raw = std::system((cmd + " > " + log.string() + " 2>&1").c_str());
+    return {WEXITSTATUS(raw), slurp(log)};
+}
+
+std::string config(const std::string& extra = "") {
+    fs::create_directories(kRoot);
+    const fs::path path = kRoot / (test_name() + ".toml");
+    std::ofstream(path) << "[geometry]\nlength = 10\nwidth = 10\n[flow]\nangle_deg = 30\n"
+                           "mass_holdup = 3\n[run]\nduration = 4\nthreads = 2\n[output]\n"
+                           "checkpoint_interval = 0.3\nfield_window = 2\n"
+                        << extra;
+    return path.string();
+}
+
+std::string run_cmd(const fs::path& out, const std::string& extra = "") {
+    return std::string(CHUTEFLOW_BINARY) + " run " + config() + " --out " + out.string() + " " + extra;
+}
+
+// The uninterrupted reference, computed once per test.
+const fs::path& reference() {
+    static const fs::path dir = [] {
+        const fs::path d = kRoot / ("reference_" + test_name());
+        fs::remove_all(d);
+        EXPECT_EQ(shell(run_cmd(d)).status, 0);
+        return d;
+    }();
+    return dir;
+}
+
+void expect_same_results(const fs::path& dir) {
+    for (const char* f : {"timeseries.csv", "fields.csv", "profile.csv", "summary.json"})
+        EXPECT_EQ(slurp(dir / f), slurp(reference() / f)) << f;
+}
+
+// Starts a run in the background and signals it after `delay_s`.
+Result interrupted(const fs::path& out, const char* signal, double delay_s) {
+    return shell("(" + run_cmd(out) + " & pid=$!; sleep " + std::to_string(delay_s) + "; kill -" +
+                 signal + " $pid; wait $pid)");
+}
+} // namespace
+
+TEST(Checkpoint, KillNineAtARandomMomentThenResumeGivesIdenticalFiles) {
+    std::random_device device;
+    std::uniform_real_distribution<double> moment(0.3, 1.2);
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        const fs::path dir = kRoot / ("kill9_" + std::to_string(attempt));
+        fs::remove_all(dir);
+        const double at = moment(device);
+        interrupted(dir, "9", at);
+        const Result resumed = shell(run_cmd(dir));
+        ASSERT_EQ(resumed.status, 0) << resumed.output;
+        expect_same_results(dir);
+        SCOPED_TRACE("killed after " + std::to_string(at) + " s");
+    }
+}
+
+TEST(Checkpoint, SigintWritesACheckpointAndExitsThenResumes) {
+    const fs::path dir = kRoot / "sigint";
+    fs::remove_all(dir);
+    const Result r = interrupted(dir, "INT", 0.8);
+    EXPECT_EQ(r.status, 130) << r.output;
+    EXPECT_NE(r.output.find("checkpoint written"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "checkpoint.bin"));
+    EXPECT_EQ(shell(run_cmd(dir)).status, 0);
+    expect_same_results(dir);
+}
+
+TEST(Checkpoint, CorruptedCheckpointIsDetectedAndThePreviousOneUsed) {
+    const fs::path dir = kRoot / "corrupt";
+    fs::remove_all(dir);
+    interrupted(dir, "9", 0.9);
+    ASSERT_TRUE(fs::exists(dir / "checkpoint.bin"));
+    ASSERT_TRUE(fs::exists(dir / "checkpoint.prev.bin"));
+    {
+        std::fstream f(dir / "checkpoint.bin", std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(200);
+        f.put('\x5a');
+    }
+    const Result r = shell(run_cmd(dir));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("checksum mismatch"), std::string::npos) << r.output;
+    expect_same_results(dir);
+}
+
+TEST(Checkpoint, TruncatedCheckpointsAreRefusedAndNothingIsTouched) {
+    const fs::path dir = kRoot / "truncated";
+    fs::remove_all(dir);
+    interrupted(dir, "9", 0.9);
+    for (const char* f : {"checkpoint.bin", "checkpoint.prev.bin"})
+        if (fs::exists(dir / f)) fs::resize_file(dir / f, fs::file_size(dir / f) / 2);
+    const std::string before = slurp(dir / "timeseries.csv");
+    const Result r = shell(run_cmd(dir));
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.output.find("no valid checkpoint"), std::string::npos) << r.output;
+    EXPECT_EQ(slurp(dir / "timeseries.csv"), before);
+}
+
+TEST(Checkpoint, AnotherConfigurationIsRefusedNamingTheKey) {
+    const fs::path dir = kRoot / "other";
+    fs::remove_all(dir);
+    ASSERT_EQ(shell(run_cmd(dir, "--set run.duration=0.5")).status, 0);
+    const Result r = shell(run_cmd(dir, "--set run.duration=0.5 --set flow.angle_deg=31"));
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.output.find("flow.angle_deg differs"), std::string::npos) << r.output;
+    EXPECT_EQ(shell(run_cmd(dir, "--set run.duration=0.5 --set flow.angle_deg=31 --fresh")).status, 0);
+}
+
+TEST(Checkpoint, AFinishedRunExtendedWithALongerDurationContinues) {
+    const fs::path dir = kRoot / "extend";
+    fs::remove_all(dir);
+    ASSERT_EQ(shell(run_cmd(dir, "--set run.duration=2")).status, 0);
+    const Result r = shell(run_cmd(dir));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("continuing from the checkpoint at t = 2"), std::string::npos) << r.output;
+    // The trajectory is the same; the averaging window moved with the end of the run.
+    EXPECT_EQ(slurp(dir / "timeseries.csv"), slurp(reference() / "timeseries.csv"));
+    EXPECT_NE(shell(run_cmd(dir, "--set run.duration=1")).status, 0); // shorter: refused
+}
+
+TEST(Checkpoint, RunThatBlowsUpStopsWithItsMessageAndKeepsAValidCheckpoint) {
+    const fs::path dir = kRoot / "unstable";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // A grain thrown at the base at 150 sqrt(gD): its overlap would pass 0.3 D.
+    std::ofstream(dir / "grains.csv") << "x,y,z,vx,vy,vz\n5,5,100,0,0,-150\n2,2,0.5,0,0,0\n";
+    std::ofstream(dir / "run.toml") << "[geometry]\nlength = 10\nwidth = 10\n[run]\nduration = 2\n"
+                                       "[init]\nfile = \"grains.csv\"\n[output]\ncheckpoint_interval = 0.2\n";
+    const std::string cmd = std::string(CHUTEFLOW_BINARY) + " run " + (dir / "run.toml").string() +
+                            " --out " + (dir / "run").string();
+    const Result r = shell(cmd);
+    EXPECT_EQ(r.status, 3) << r.output;
+    EXPECT_NE(r.output.find("raise contact.stiffness or lower run.dt"), std::string::npos) << r.output;
+    std::string skipped;
+    const auto c = chuteflow::app::load_latest_checkpoint((dir / "run").string(), skipped);
+    ASSERT_TRUE(c.has_value());
+    EXPECT_TRUE(skipped.empty());
+    EXPECT_GT(c->engine.step, 0u);
+    EXPECT_TRUE(fs::exists(dir / "run" / "timeseries.csv"));
+}
