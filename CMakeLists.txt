@@ -13,6 +13,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(CHUTEFLOW_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 option(CHUTEFLOW_BUILD_TESTS "Build the test suite" ON)
 option(CHUTEFLOW_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(CHUTEFLOW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CHUTEFLOW_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CHUTEFLOW_NATIVE)
@@ -21,6 +23,14 @@ endif()
 # Floating-point contraction is kept off so that a given binary and thread count give
 # bitwise-identical runs whatever the optimiser decides to fuse.
 add_compile_options(-ffp-contract=off)
+if(CHUTEFLOW_SANITIZE OR CHUTEFLOW_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CHUTEFLOW_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(fmt REQUIRED)
@@ -31,6 +41,9 @@ pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
 add_subdirectory(src)
 
+if(CHUTEFLOW_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(CHUTEFLOW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -23,14 +23,17 @@ public:
     std::uint32_t cell_end(std::size_t c) const { return start_[c + 1]; }
     std::size_t cell_count() const { return start_.size() - 1; }
     std::array<int, 3> dims() const { return {nx_, ny_, nz_}; }
+    // Cells are ordered y-major: a contiguous range of grains is a slab across the channel
+    // holding whole columns (base, core, gas), so that the threads' blocks have similar
+    // work and share only a thin interface of partners.
     std::size_t cell_index(int cx, int cy, int cz) const {
-        return (static_cast<std::size_t>(cz) * ny_ + cy) * nx_ + cx;
+        return (static_cast<std::size_t>(cy) * nz_ + cz) * nx_ + cx;
     }
     // Cell of the grain that sorts to position i (i.e. of grain i once permuted).
     std::uint32_t sorted_cell(std::size_t i) const { return sorted_cell_[i]; }
     std::array<int, 3> cell_coordinates(std::size_t c) const {
         const int cx = static_cast<int>(c % nx_), rest = static_cast<int>(c / nx_);
-        return {cx, rest % ny_, rest / ny_};
+        return {cx, rest / nz_, rest % nz_};
     }
     // The distinct cells adjacent to (and including) `c` along one axis, periodic or not.
     static int adjacent(int c, int n, bool periodic, std::array<int, 3>& out);

@@ -50,7 +50,7 @@ Engine::Engine(const EngineParams& params, Particles initial)
     wall_shear_.touching.assign(n, 0);
     loads_.resize(params_.threads);
     rebuild();
-    compute_forces();
+    compute_forces(0.0);
 }
 
 void Engine::check_positions() const {
@@ -104,11 +104,15 @@ void Engine::rebuild() {
 void Engine::balance_threads() {
     const std::size_t n = p_.size();
     const int threads = params_.threads;
-    constexpr double kGrainCost = 2.0, kPairCost = 1.0, kContactCost = 3.0;
+    constexpr double kGrainCost = 2.0, kPairCost = 1.0, kContactCost = 3.0, kWallCost = 3.0;
+    const double width = params_.channel.width;
+    const bool side_walls = !params_.channel.periodic_y;
     work_.assign(n + 1, 0.0);
     const auto& partners = list_.partners();
     for (std::size_t i = 0; i < n; ++i) {
-        double w = kGrainCost;
+        const double r = p_.radius[i];
+        const bool wall = p_.z[i] < r || (side_walls && (p_.y[i] < r || width - p_.y[i] < r));
+        double w = kGrainCost + (wall ? kWallCost : 0.0);
         for (std::uint32_t k = list_.row_begin(i); k < list_.row_end(i); ++k) {
             const std::uint32_t j = partners[k];
             double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
@@ -145,8 +149,7 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
         const BoundaryForces before = boundary_;
         kick_drift();
         if (stale_) rebuild();
-        compute_forces();
-        kick();
+        compute_forces(0.5 * params_.dt);
         ++step_;
         if (!observers.empty()) {
             StepView v = view();
@@ -215,35 +218,6 @@ void Engine::kick_drift() {
     stale_ = stale || !(norm2(drift_) <= kMaxCommonDrift * kMaxCommonDrift);
 }
 
-void Engine::kick() {
-    const std::size_t n = p_.size();
-    const double half = 0.5 * params_.dt;
-    double* __restrict vx = p_.vx.data();
-    double* __restrict vy = p_.vy.data();
-    double* __restrict vz = p_.vz.data();
-    double* __restrict wx = p_.wx.data();
-    double* __restrict wy = p_.wy.data();
-    double* __restrict wz = p_.wz.data();
-    const double* __restrict fx = p_.fx.data();
-    const double* __restrict fy = p_.fy.data();
-    const double* __restrict fz = p_.fz.data();
-    const double* __restrict tx = p_.tx.data();
-    const double* __restrict ty = p_.ty.data();
-    const double* __restrict tz = p_.tz.data();
-    const double* __restrict im = p_.inv_mass.data();
-    const double* __restrict ii = p_.inv_inertia.data();
-#pragma omp parallel for simd num_threads(params_.threads) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-        const double hm = half * im[i], hi = half * ii[i];
-        vx[i] += hm * fx[i];
-        vy[i] += hm * fy[i];
-        vz[i] += hm * fz[i];
-        wx[i] += hi * tx[i];
-        wy[i] += hi * ty[i];
-        wz[i] += hi * tz[i];
-    }
-}
-
 EngineState Engine::state() const {
     EngineState s;
     s.step = step_;
@@ -299,7 +273,7 @@ StepView Engine::view() const {
     return {step_, time(), params_.dt, p_, params_.gravity, boundary_};
 }
 
-void Engine::compute_forces() {
+void Engine::compute_forces(double kick) {
     const int threads = params_.threads;
     const Vec3 g = params_.gravity;
 #pragma omp parallel num_threads(threads)
@@ -337,6 +311,14 @@ void Engine::compute_forces() {
             p_.tx[i] = tx;
             p_.ty[i] = ty;
             p_.tz[i] = tz;
+            // The second half kick, while the loads are in cache.
+            const double hm = kick * p_.inv_mass[i], hi = kick * p_.inv_inertia[i];
+            p_.vx[i] += hm * fx;
+            p_.vy[i] += hm * fy;
+            p_.vz[i] += hm * fz;
+            p_.wx[i] += hi * tx;
+            p_.wy[i] += hi * ty;
+            p_.wz[i] += hi * tz;
         }
     }
     boundary_ = {};

@@ -94,8 +94,9 @@ private:
     void balance_threads();
     void size_thread_buffers();
     void kick_drift();
-    void kick();
-    void compute_forces();
+    // Loads at the current positions; then v += kick * F / m (the second half kick; 0 for
+    // none), fused with the threads' reduction while the loads are in cache.
+    void compute_forces(double kick);
     void pair_forces(int thread);
     void wall_forces(int thread);
     void check_positions() const;

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang (ASan + UBSan) into build-fuzz/ and runs each
+# for FUZZ_SECONDS (default 20) from the seed corpus in fuzz/corpus. A crash fails.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${FUZZ_SECONDS:-20}"
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  -DCHUTEFLOW_FUZZ=ON -DCHUTEFLOW_BUILD_TESTS=OFF -DCHUTEFLOW_BUILD_BENCH=OFF > /dev/null
+cmake --build build-fuzz -j "$(nproc)" --target fuzz_config fuzz_init_file
+for target in config init_file; do
+  work="build-fuzz/corpus_${target}"
+  mkdir -p "$work"
+  echo "fuzzing ${target} for ${seconds} s"
+  ./build-fuzz/fuzz/fuzz_${target} -max_total_time="$seconds" -max_len=4096 \
+    -print_final_stats=1 "$work" "fuzz/corpus/${target}" 2>&1 | tail -n 4
+done
+echo "fuzzing: no crash"
