@@ -33,6 +33,7 @@ add_library(chuteflow_setup
   setup/lattice_packing.cpp
   setup/init_file.cpp
   setup/orthorhombic_lattice.cpp
+  setup/packing_helpers.cpp
 )
 target_link_libraries(chuteflow_setup PUBLIC chuteflow_core PRIVATE fmt::fmt)
 
@@ -41,10 +42,13 @@ add_library(chuteflow_io
   io/config.cpp
   io/csv_reader.cpp
   io/csv_writer.cpp
+  io/fields_hdf5.cpp
   io/run_files.cpp
 )
 target_link_libraries(chuteflow_io PUBLIC chuteflow_core chuteflow_analysis
   PRIVATE fmt::fmt PkgConfig::TOMLPP)
+target_include_directories(chuteflow_io PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(chuteflow_io PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 
 add_library(chuteflow_app
   app/benchmark.cpp

@@ -7,6 +7,7 @@
 #include "io/csv_reader.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <filesystem>
 #include <fstream>
@@ -92,4 +93,21 @@ TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {
         EXPECT_NE(summary.find(k), std::string::npos) << k;
     app::analyze_run_directory(dir.string());
     EXPECT_EQ(slurp(dir / "summary.json"), summary);
+
+    // fields.h5 holds the same map as fields.csv.
+    const hid_t file = H5Fopen((dir / "fields.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    const hid_t set = H5Dopen2(file, "nu", H5P_DEFAULT);
+    ASSERT_GE(set, 0);
+    const hid_t space = H5Dget_space(set);
+    hsize_t dims[2] = {0, 0};
+    ASSERT_EQ(H5Sget_simple_extent_ndims(space), 2);
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    std::vector<double> nu(dims[0] * dims[1]);
+    EXPECT_GE(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, nu.data()), 0);
+    H5Sclose(space);
+    H5Dclose(set);
+    H5Fclose(file);
+    EXPECT_EQ(dims[1], 12u); // y bins of the 12 D wide channel
+    EXPECT_EQ(nu, fields.at("nu"));
 }

@@ -63,15 +63,20 @@ void run_phases(const std::string& name, double widen, const std::vector<Phase>&
             engine = core::Engine(params, engine.particles());
         }
         const auto steps = static_cast<std::uint64_t>(std::llround(ph.duration * scale / params.dt));
+        const std::uint64_t rebuilds_before = engine.rebuilds();
         const auto start = std::chrono::steady_clock::now();
         engine.advance(steps);
+        const std::uint64_t rebuilds = engine.rebuilds() - rebuilds_before;
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!ph.timed) continue;
         BenchResult r{name, ph.name, threads, engine.particles().size(), steps, s};
         out << fmt::format("{:<9} {:<9} threads {}  N {:>8}  {:>7} steps  {:8.2f} s  {:6.2f} M "
-                           "grain-steps/s  ({:.2f} M per thread)\n",
+                           "grain-steps/s  ({:.2f} M per thread)  {:.2f} listed pairs/grain, "
+                           "rebuild every {:.0f} steps\n",
                            r.name, r.phase, threads, r.grains, steps, s, r.grain_steps_per_s() / 1e6,
-                           r.grain_steps_per_s() / 1e6 / threads)
+                           r.grain_steps_per_s() / 1e6 / threads,
+                           static_cast<double>(engine.neighbor_pairs()) / r.grains,
+                           rebuilds ? static_cast<double>(steps) / rebuilds : INFINITY)
             << std::flush;
         results.push_back(r);
     }

@@ -3,6 +3,7 @@
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "io/csv_reader.hpp"
+#include "io/fields_hdf5.hpp"
 #include "io/run_files.hpp"
 
 #include <filesystem>
@@ -14,6 +15,7 @@ namespace fs = std::filesystem;
 void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
                   const analysis::Profile& profile) {
     io::write_file_atomically((fs::path(dir) / kFieldsFile).string(), io::fields_csv(maps));
+    io::write_fields_hdf5((fs::path(dir) / kFieldsHdf5File).string(), maps);
     io::write_file_atomically((fs::path(dir) / kProfileFile).string(), io::profile_csv(profile));
 }
 

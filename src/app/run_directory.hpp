@@ -13,11 +13,12 @@ namespace chuteflow::app {
 inline constexpr const char* kConfigFile = "config.toml";
 inline constexpr const char* kTimeseriesFile = "timeseries.csv";
 inline constexpr const char* kFieldsFile = "fields.csv";
+inline constexpr const char* kFieldsHdf5File = "fields.h5";
 inline constexpr const char* kProfileFile = "profile.csv";
 inline constexpr const char* kSummaryFile = "summary.json";
 inline constexpr const char* kPerformanceFile = "performance.json";
 
-// Writes fields.csv and profile.csv (atomically).
+// Writes fields.csv, fields.h5 and profile.csv (atomically).
 void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
                   const analysis::Profile& profile);
 

@@ -68,7 +68,7 @@ std::string first_difference(const std::string& a, const std::string& b) {
 std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOptions& o,
                                             std::string& notice) {
     const fs::path dir(o.out_dir);
-    const std::vector<const char*> files = {kConfigFile,    kTimeseriesFile,         kFieldsFile,
+    const std::vector<const char*> files = {kConfigFile, kTimeseriesFile, kFieldsFile, kFieldsHdf5File,
                                             kProfileFile,   kSummaryFile,            kPerformanceFile,
                                             kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {

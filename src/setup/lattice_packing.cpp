@@ -1,6 +1,6 @@
 #include "setup/lattice_packing.hpp"
 
-#include "setup/random.hpp"
+#include "setup/packing_helpers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -44,10 +44,7 @@ core::Particles lattice_packing(const PackingSpec& spec) {
 
     Random rng(spec.seed);
     // Sites of the partial top layer: a seeded random choice of `remainder` sites.
-    std::vector<std::size_t> top(per_layer);
-    std::iota(top.begin(), top.end(), 0);
-    for (std::size_t k = 0; k < remainder; ++k) std::swap(top[k], top[k + rng.below(per_layer - k)]);
-    std::sort(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(remainder));
+    const std::vector<std::size_t> top = random_subset(per_layer, remainder, rng);
 
     core::Particles p;
     const double z0 = (0.5 + kMargin) * d_max, dz = kSpacing * d_max;
@@ -61,19 +58,7 @@ core::Particles lattice_packing(const PackingSpec& spec) {
         for (std::size_t site = 0; site < per_layer; ++site) place(layer, site);
     for (std::size_t k = 0; k < remainder; ++k) place(full_layers, top[k]);
 
-    // Remove the mean (mass-weighted) velocity: the flow starts from rest.
-    double m = 0, px = 0, py = 0, pz = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        m += p.mass[i];
-        px += p.mass[i] * p.vx[i];
-        py += p.mass[i] * p.vy[i];
-        pz += p.mass[i] * p.vz[i];
-    }
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        p.vx[i] -= px / m;
-        p.vy[i] -= py / m;
-        p.vz[i] -= pz / m;
-    }
+    remove_mean_velocity(p); // the flow starts from rest
     return p;
 }
 

@@ -1,6 +1,6 @@
 #include "setup/orthorhombic_lattice.hpp"
 
-#include "setup/random.hpp"
+#include "setup/packing_helpers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,10 +20,7 @@ core::Particles orthorhombic_lattice(const OrthorhombicSpec& s) {
                                     std::to_string(s.grains) + " grains");
     Random rng(s.seed);
     // Keep a seeded random subset of the sites, in site order.
-    std::vector<std::size_t> order(sites);
-    std::iota(order.begin(), order.end(), 0);
-    for (std::size_t k = 0; k < s.grains; ++k) std::swap(order[k], order[k + rng.below(sites - k)]);
-    std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(s.grains));
+    const std::vector<std::size_t> order = random_subset(sites, s.grains, rng);
     core::Particles p;
     const double sigma = std::sqrt(s.temperature);
     for (std::size_t k = 0; k < s.grains; ++k) {
@@ -32,18 +29,7 @@ core::Particles orthorhombic_lattice(const OrthorhombicSpec& s) {
         p.add(s.lo[0] + ix * s.spacing[0], s.lo[1] + iy * s.spacing[1], s.lo[2] + iz * s.spacing[2],
               sigma * rng.normal(), sigma * rng.normal(), sigma * rng.normal(), 0, 0, 0, s.diameter);
     }
-    double m = 0, px = 0, py = 0, pz = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        m += p.mass[i];
-        px += p.mass[i] * p.vx[i];
-        py += p.mass[i] * p.vy[i];
-        pz += p.mass[i] * p.vz[i];
-    }
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        p.vx[i] -= px / m;
-        p.vy[i] -= py / m;
-        p.vz[i] -= pz / m;
-    }
+    remove_mean_velocity(p);
     return p;
 }
 

@@ -1,0 +1,17 @@
+#pragma once
+// Pieces shared by the initial packings.
+#include "core/particles.hpp"
+#include "setup/random.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace chuteflow::setup {
+
+// A seeded random choice of `k` of the indices [0, n), in increasing order.
+std::vector<std::size_t> random_subset(std::size_t n, std::size_t k, Random& rng);
+
+// Removes the mass-weighted mean velocity: the packing starts from rest as a whole.
+void remove_mean_velocity(core::Particles& p);
+
+} // namespace chuteflow::setup
