@@ -139,7 +139,7 @@ void Engine::size_thread_buffers() {
             for (std::uint32_t k = list_.row_begin(block_[u]); k < list_.row_end(block_[u + 1] - 1);
                  ++k)
                 last = std::max<std::size_t>(last, partners[k] + 1);
-        l.first = block_[u];
+        l.first = block_[u + 1]; // the interface: grains past the block that its rows reach
         for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) a->resize(last - l.first);
     }
 }
@@ -280,6 +280,14 @@ void Engine::compute_forces(double kick) {
     {
         const int t = omp_get_thread_num();
         ThreadLoads& l = loads_[t];
+        // A thread writes the loads of its own block directly, starting from gravity, and
+        // those it puts on grains past its block into its interface buffer.
+        for (std::size_t i = block_[t]; i < block_[t + 1]; ++i) {
+            p_.fx[i] = p_.mass[i] * g.x;
+            p_.fy[i] = p_.mass[i] * g.y;
+            p_.fz[i] = p_.mass[i] * g.z;
+            p_.tx[i] = p_.ty[i] = p_.tz[i] = 0.0;
+        }
         for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz})
             std::fill(a->begin(), a->end(), 0.0);
         l.boundary = {};
@@ -287,13 +295,11 @@ void Engine::compute_forces(double kick) {
         pair_forces(t);
         wall_forces(t);
 #pragma omp barrier
-        // Own block first, then what earlier threads' rows put on these grains, always in
-        // thread order: bitwise reproducible.
+        // Add what earlier threads' rows put on this block, always in thread order (bitwise
+        // reproducible), then the second half kick while the loads are in cache.
         for (std::size_t i = block_[t]; i < block_[t + 1]; ++i) {
-            const std::size_t k = i - l.first;
-            double fx = p_.mass[i] * g.x + l.fx[k], fy = p_.mass[i] * g.y + l.fy[k];
-            double fz = p_.mass[i] * g.z + l.fz[k];
-            double tx = l.tx[k], ty = l.ty[k], tz = l.tz[k];
+            double fx = p_.fx[i], fy = p_.fy[i], fz = p_.fz[i];
+            double tx = p_.tx[i], ty = p_.ty[i], tz = p_.tz[i];
             for (int u = 0; u < t; ++u) {
                 const ThreadLoads& o = loads_[u];
                 if (i - o.first >= o.fx.size()) continue;
@@ -311,7 +317,6 @@ void Engine::compute_forces(double kick) {
             p_.tx[i] = tx;
             p_.ty[i] = ty;
             p_.tz[i] = tz;
-            // The second half kick, while the loads are in cache.
             const double hm = kick * p_.inv_mass[i], hi = kick * p_.inv_inertia[i];
             p_.vx[i] += hm * fx;
             p_.vy[i] += hm * fy;
@@ -357,14 +362,20 @@ void Engine::pair_forces(int thread) {
     double* __restrict sx = list_.shear_x();
     double* __restrict sy = list_.shear_y();
     double* __restrict sz = list_.shear_z();
-    // Indexed by grain - l.first.
+    // Loads on the block's own grains, and on the interface past it (index grain - end).
+    double* __restrict fx = p_.fx.data();
+    double* __restrict fy = p_.fy.data();
+    double* __restrict fz = p_.fz.data();
+    double* __restrict tx = p_.tx.data();
+    double* __restrict ty = p_.ty.data();
+    double* __restrict tz = p_.tz.data();
     double* __restrict lfx = l.fx.data();
     double* __restrict lfy = l.fy.data();
     double* __restrict lfz = l.fz.data();
     double* __restrict ltx = l.tx.data();
     double* __restrict lty = l.ty.data();
     double* __restrict ltz = l.tz.data();
-    const std::size_t first = l.first;
+    const std::size_t end = block_[thread + 1];
     const Channel ch = params_.channel;
     const LinearSpringDashpot law = grain_law_;
     double max_overlap = 0.0;
@@ -395,22 +406,31 @@ void Engine::pair_forces(int thread) {
             sz[k] = shear.z;
             fi += c.force;
             ti += ri * c.torque_per_radius;
-            const std::size_t q = j - first;
-            lfx[q] -= c.force.x;
-            lfy[q] -= c.force.y;
-            lfz[q] -= c.force.z;
-            ltx[q] += rj * c.torque_per_radius.x;
-            lty[q] += rj * c.torque_per_radius.y;
-            ltz[q] += rj * c.torque_per_radius.z;
+            const Vec3 tj = rj * c.torque_per_radius;
+            if (j < end) {
+                fx[j] -= c.force.x;
+                fy[j] -= c.force.y;
+                fz[j] -= c.force.z;
+                tx[j] += tj.x;
+                ty[j] += tj.y;
+                tz[j] += tj.z;
+            } else {
+                const std::size_t q = j - end;
+                lfx[q] -= c.force.x;
+                lfy[q] -= c.force.y;
+                lfz[q] -= c.force.z;
+                ltx[q] += tj.x;
+                lty[q] += tj.y;
+                ltz[q] += tj.z;
+            }
             max_overlap = std::max(max_overlap, (contact - r) / (2.0 * std::min(ri, rj)));
         }
-        const std::size_t q = i - first;
-        lfx[q] += fi.x;
-        lfy[q] += fi.y;
-        lfz[q] += fi.z;
-        ltx[q] += ti.x;
-        lty[q] += ti.y;
-        ltz[q] += ti.z;
+        fx[i] += fi.x;
+        fy[i] += fi.y;
+        fz[i] += fi.z;
+        tx[i] += ti.x;
+        ty[i] += ti.y;
+        tz[i] += ti.z;
     }
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
@@ -450,13 +470,12 @@ void Engine::wall_forces(int thread) {
             shy[i] = shear.y;
             shz[i] = shear.z;
             touching[i] |= bit;
-            const std::size_t q = i - l.first;
-            l.fx[q] += c.force.x;
-            l.fy[q] += c.force.y;
-            l.fz[q] += c.force.z;
-            l.tx[q] += r * c.torque_per_radius.x;
-            l.ty[q] += r * c.torque_per_radius.y;
-            l.tz[q] += r * c.torque_per_radius.z;
+            p_.fx[i] += c.force.x;
+            p_.fy[i] += c.force.y;
+            p_.fz[i] += c.force.z;
+            p_.tx[i] += r * c.torque_per_radius.x;
+            p_.ty[i] += r * c.torque_per_radius.y;
+            p_.tz[i] += r * c.torque_per_radius.z;
             Vec3& on_boundary = w == 0 ? l.boundary.base : w == 1 ? l.boundary.left : l.boundary.right;
             on_boundary += -c.force;
             max_overlap = std::max(max_overlap, (r - distance[w]) / (2.0 * r));

@@ -101,8 +101,9 @@ private:
     void wall_forces(int thread);
     void check_positions() const;
 
-    // What one thread accumulates: loads on grains [first, first + fx.size()), which covers
-    // its own block of rows and the partners those rows reach beyond it.
+    // What one thread accumulates besides its own block's loads: those on the grains
+    // [first, first + fx.size()) past its block that its rows reach (an interface one cell
+    // slab thick), and its share of the boundary forces.
     struct ThreadLoads {
         std::size_t first = 0;
         std::vector<double> fx, fy, fz, tx, ty, tz;
