@@ -1,10 +1,10 @@
 // Google Benchmark micro-benchmarks of the engine's pieces. Items are grain-steps (or
 // contacts): the reported items_per_second is the throughput on one core.
+#include "core/cell_grid.hpp"
 #include "core/contact_law.hpp"
 #include "core/engine.hpp"
-#include "core/time_step.hpp"
-#include "core/cell_grid.hpp"
 #include "core/neighbor_list.hpp"
+#include "core/time_step.hpp"
 #include "measure/field_accumulator.hpp"
 #include "measure/timeseries_observer.hpp"
 #include "setup/lattice_packing.hpp"
@@ -52,8 +52,8 @@ static void BM_ContactLaw(benchmark::State& state) {
 BENCHMARK(BM_ContactLaw);
 
 static void BM_EngineStep(benchmark::State& state) {
-    core::Engine engine = settled_bed(static_cast<std::size_t>(state.range(0)),
-                                      static_cast<int>(state.range(1)));
+    core::Engine engine =
+        settled_bed(static_cast<std::size_t>(state.range(0)), static_cast<int>(state.range(1)));
     for (auto _ : state) engine.advance(100);
     state.SetItemsProcessed(state.iterations() * 100 * state.range(0));
     state.counters["rebuilds"] = static_cast<double>(engine.rebuilds());
@@ -104,7 +104,8 @@ BENCHMARK(BM_TimeseriesSample)->Unit(benchmark::kMicrosecond);
 
 static void BM_FieldSample(benchmark::State& state) {
     const core::Engine engine = settled_bed(12987, 1);
-    measure::FieldAccumulator fields(engine.params().channel, 1.0, static_cast<int>(state.range(0)));
+    measure::FieldAccumulator fields(engine.params().channel, 1.0,
+                                     static_cast<int>(state.range(0)));
     for (auto _ : state) fields.add_sample(engine.particles());
     state.SetItemsProcessed(state.iterations() * 12987);
 }

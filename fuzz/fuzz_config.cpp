@@ -13,8 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const auto config = chuteflow::io::parse_config(text, "fuzz.toml", "/tmp");
         // Resolve it too, but keep the packing small: the fuzzer is not here to fill memory.
         if (config.flow.particles && *config.flow.particles > 2000) return 0;
-        if (config.flow.mass_holdup && *config.flow.mass_holdup * config.geometry.length *
-                                               config.geometry.width > 4000)
+        if (config.flow.mass_holdup &&
+            *config.flow.mass_holdup * config.geometry.length * config.geometry.width > 4000)
             return 0;
         if (!config.init.file.empty()) return 0;
         (void)chuteflow::app::prepare_run(config);

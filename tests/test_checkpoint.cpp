@@ -28,7 +28,9 @@ struct Result {
 };
 
 // Per test: ctest runs the tests of this file in parallel processes.
-std::string test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
+std::string test_name() {
+    return ::testing::UnitTest::GetInstance()->current_test_info()->name();
+}
 
 Result shell(const std::string& cmd) {
     const fs::path log = kRoot / (test_name() + ".log");
@@ -47,7 +49,8 @@ std::string config(const std::string& extra = "") {
 }
 
 std::string run_cmd(const fs::path& out, const std::string& extra = "") {
-    return std::string(CHUTEFLOW_BINARY) + " run " + config() + " --out " + out.string() + " " + extra;
+    return std::string(CHUTEFLOW_BINARY) + " run " + config() + " --out " + out.string() + " " +
+           extra;
 }
 
 // The uninterrupted reference, computed once per test.
@@ -136,7 +139,8 @@ TEST(Checkpoint, AnotherConfigurationIsRefusedNamingTheKey) {
     const Result r = shell(run_cmd(dir, "--set run.duration=0.5 --set flow.angle_deg=31"));
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.output.find("flow.angle_deg differs"), std::string::npos) << r.output;
-    EXPECT_EQ(shell(run_cmd(dir, "--set run.duration=0.5 --set flow.angle_deg=31 --fresh")).status, 0);
+    EXPECT_EQ(shell(run_cmd(dir, "--set run.duration=0.5 --set flow.angle_deg=31 --fresh")).status,
+              0);
 }
 
 TEST(Checkpoint, AFinishedRunExtendedWithALongerDurationContinues) {
@@ -145,7 +149,8 @@ TEST(Checkpoint, AFinishedRunExtendedWithALongerDurationContinues) {
     ASSERT_EQ(shell(run_cmd(dir, "--set run.duration=2")).status, 0);
     const Result r = shell(run_cmd(dir));
     ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("continuing from the checkpoint at t = 2"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("continuing from the checkpoint at t = 2"), std::string::npos)
+        << r.output;
     // The trajectory is the same; the averaging window moved with the end of the run.
     EXPECT_EQ(slurp(dir / "timeseries.csv"), slurp(reference() / "timeseries.csv"));
     EXPECT_NE(shell(run_cmd(dir, "--set run.duration=1")).status, 0); // shorter: refused
@@ -157,13 +162,15 @@ TEST(Checkpoint, RunThatBlowsUpStopsWithItsMessageAndKeepsAValidCheckpoint) {
     fs::create_directories(dir);
     // A grain thrown at the base at 150 sqrt(gD): its overlap would pass 0.3 D.
     std::ofstream(dir / "grains.csv") << "x,y,z,vx,vy,vz\n5,5,100,0,0,-150\n2,2,0.5,0,0,0\n";
-    std::ofstream(dir / "run.toml") << "[geometry]\nlength = 10\nwidth = 10\n[run]\nduration = 2\n"
-                                       "[init]\nfile = \"grains.csv\"\n[output]\ncheckpoint_interval = 0.2\n";
+    std::ofstream(dir / "run.toml")
+        << "[geometry]\nlength = 10\nwidth = 10\n[run]\nduration = 2\n"
+           "[init]\nfile = \"grains.csv\"\n[output]\ncheckpoint_interval = 0.2\n";
     const std::string cmd = std::string(CHUTEFLOW_BINARY) + " run " + (dir / "run.toml").string() +
                             " --out " + (dir / "run").string();
     const Result r = shell(cmd);
     EXPECT_EQ(r.status, 3) << r.output;
-    EXPECT_NE(r.output.find("raise contact.stiffness or lower run.dt"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("raise contact.stiffness or lower run.dt"), std::string::npos)
+        << r.output;
     std::string skipped;
     const auto c = chuteflow::app::load_latest_checkpoint((dir / "run").string(), skipped);
     ASSERT_TRUE(c.has_value());

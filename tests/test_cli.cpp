@@ -38,7 +38,8 @@ TEST(Cli, HelpExitsZero) {
 TEST(Cli, BadKeyGivesOneLineNamingItAndNonZeroExit) {
     const auto out_dir = std::filesystem::temp_directory_path() / "chuteflow_cli_bad";
     std::filesystem::remove_all(out_dir);
-    const Result r = run("run " + write_config("[flow]\nangle = 30\n") + " --out " + out_dir.string());
+    const Result r =
+        run("run " + write_config("[flow]\nangle = 30\n") + " --out " + out_dir.string());
     EXPECT_NE(r.status, 0);
     EXPECT_EQ(r.output, "chuteflow: error: flow.angle: unknown key\n");
     EXPECT_FALSE(std::filesystem::exists(out_dir)); // nothing written

@@ -61,7 +61,7 @@ threads = 2
 
 TEST(Config, SetOverridesTheFile) {
     const io::Config c = parse("[flow]\nangle_deg = 30\n", {"flow.angle_deg=40", "run.duration = 3",
-                                                             "geometry.periodic_y=true"});
+                                                            "geometry.periodic_y=true"});
     EXPECT_EQ(c.flow.angle_deg, 40.0);
     EXPECT_EQ(c.run.duration, 3.0);
     EXPECT_TRUE(c.geometry.periodic_y);
@@ -91,7 +91,8 @@ TEST(Config, RefusesUnknownKeysWrongTypesAndImpossibleValues) {
 TEST(Config, RefusesGrainsThatDoNotFit) {
     EXPECT_NE(refusal("[geometry]\nwidth = 0.9\n").find("geometry.width"), std::string::npos);
     EXPECT_NE(refusal("[geometry]\nlength = 1.5\n").find("geometry.length"), std::string::npos);
-    EXPECT_NE(refusal("[grains]\ndiameter = 30\n[geometry]\nwidth=20\nlength=100\n").find("geometry.width"),
+    EXPECT_NE(refusal("[grains]\ndiameter = 30\n[geometry]\nwidth=20\nlength=100\n")
+                  .find("geometry.width"),
               std::string::npos);
 }
 

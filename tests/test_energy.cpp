@@ -21,7 +21,8 @@ double total_energy(const core::Engine& engine) {
     for (std::size_t i = 0; i < p.size(); ++i) {
         const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
         const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
-        e += 0.5 * p.mass[i] * v2 + 0.5 * w2 / p.inv_inertia[i] - p.mass[i] * prm.gravity.z * p.z[i];
+        e +=
+            0.5 * p.mass[i] * v2 + 0.5 * w2 / p.inv_inertia[i] - p.mass[i] * prm.gravity.z * p.z[i];
         const double r = p.radius[i];
         const double wall_gap[3] = {p.z[i], p.y[i], prm.channel.width - p.y[i]};
         for (double h : wall_gap)

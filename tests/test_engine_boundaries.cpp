@@ -57,8 +57,8 @@ TEST(Walls, FastGrainsDoNotPenetrateBaseOrSideWalls) {
     auto params = paper_params();
     params.gravity = {0, 0, -1};
     core::Particles p;
-    p.add(5.0, 1.0, 3.0, 0.0, -20.0, 0, 0, 0, 0, 1.0);  // into the wall at y = 0
-    p.add(5.0, 19.0, 3.0, 0.0, 20.0, 0, 0, 0, 0, 1.0);  // into the wall at y = W
+    p.add(5.0, 1.0, 3.0, 0.0, -20.0, 0, 0, 0, 0, 1.0);   // into the wall at y = 0
+    p.add(5.0, 19.0, 3.0, 0.0, 20.0, 0, 0, 0, 0, 1.0);   // into the wall at y = W
     p.add(12.0, 10.0, 1.0, 0.0, 0.0, -20, 0, 0, 0, 1.0); // into the base
     core::Engine engine(params, p);
     double worst = 0;
@@ -74,7 +74,8 @@ TEST(Walls, FastGrainsDoNotPenetrateBaseOrSideWalls) {
     }
     // Damped linear spring against an immovable wall (m_eff = m): the deepest overlap is
     // (v / omega_0) exp(-zeta/s atan(s/zeta)), s = sqrt(1 - zeta^2); ~0.040 D at v = 20.
-    const double zeta = core::LinearSpringDashpot::damping_ratio(0.8), s = std::sqrt(1 - zeta * zeta);
+    const double zeta = core::LinearSpringDashpot::damping_ratio(0.8),
+                 s = std::sqrt(1 - zeta * zeta);
     const double deepest = 20.0 / std::sqrt(2e5) * std::exp(-zeta / s * std::atan(s / zeta));
     EXPECT_NEAR(worst, deepest, 0.01 * deepest); // the base impact is at 20.03 (gravity)
     const auto& q = engine.particles();

@@ -19,10 +19,12 @@ double nu_at(const analysis::FieldMaps& m, std::size_t iy, std::size_t iz) {
 TEST(CoarseGraining, SlabFractionsOfASphereSumToOneAndMatchTheCapVolume) {
     // A cap of height h has volume pi h^2 (3r - h) / 3.
     const double r = 0.5, h = 0.2;
-    const double cap = std::numbers::pi * h * h * (3 * r - h) / 3 / (4.0 / 3 * std::numbers::pi * r * r * r);
+    const double cap =
+        std::numbers::pi * h * h * (3 * r - h) / 3 / (4.0 / 3 * std::numbers::pi * r * r * r);
     EXPECT_NEAR(measure::sphere_slab_fraction(0.0, r, r - h, 10.0), cap, 1e-15);
     double total = 0;
-    measure::for_each_slab_share(3.37, 0.5, 0.3, 100, false, [&](std::size_t, double f) { total += f; });
+    measure::for_each_slab_share(3.37, 0.5, 0.3, 100, false,
+                                 [&](std::size_t, double f) { total += f; });
     EXPECT_NEAR(total, 1.0, 1e-14);
 }
 
@@ -55,14 +57,15 @@ TEST(Fields, FccLatticeHasItsPackingFractionWhereBinsResolveIt) {
         for (int j = 0; j < cells; ++j)
             for (int k = 0; k < cells; ++k)
                 for (const auto& b : basis)
-                    p.add((i + b[0]) * a + 0.1, (j + b[1]) * a + 0.1, (k + b[2]) * a + 1.0, 0, 0, 0, 0,
-                          0, 0, 1.0);
+                    p.add((i + b[0]) * a + 0.1, (j + b[1]) * a + 0.1, (k + b[2]) * a + 1.0, 0, 0, 0,
+                          0, 0, 0, 1.0);
     measure::FieldAccumulator f(ch, a / 2, 1);
     f.add_sample(p);
     const auto m = f.maps();
     const double fcc = std::numbers::pi / (3 * std::sqrt(2.0)); // 0.7405
     for (std::size_t iy = 0; iy < m.ny; ++iy)
-        for (std::size_t iz = 4; iz < 2 * cells - 2; ++iz) EXPECT_NEAR(nu_at(m, iy, iz), fcc, 1e-12);
+        for (std::size_t iz = 4; iz < 2 * cells - 2; ++iz)
+            EXPECT_NEAR(nu_at(m, iy, iz), fcc, 1e-12);
 }
 
 TEST(Fields, GrainVolumeIsConservedIncludingAtWallsAndBase) {
@@ -72,7 +75,8 @@ TEST(Fields, GrainVolumeIsConservedIncludingAtWallsAndBase) {
     for (int i = 0; i < 400; ++i) {
         const double d = 0.8 + 0.4 * rng.uniform();
         // Some pressed slightly into the walls and the base.
-        p.add(10 * rng.uniform(), 0.38 + 6.54 * rng.uniform(), 0.38 + 5 * rng.uniform(), 0, 0, 0, 0, 0, 0, d);
+        p.add(10 * rng.uniform(), 0.38 + 6.54 * rng.uniform(), 0.38 + 5 * rng.uniform(), 0, 0, 0, 0,
+              0, 0, d);
     }
     measure::FieldAccumulator f(ch, 0.7, 2);
     f.add_sample(p);

@@ -44,8 +44,10 @@ analysis::Summary run_with_grains(const std::string& name, const std::string& gr
 TEST(Measurements, BaseFrictionOfSlidingGrainsIsTheWallFrictionCoefficient) {
     std::string grains;
     for (int k = 0; k < 10; ++k)
-        grains += std::to_string(1.0 + 2.0 * k) + "," + std::to_string(2.0 + 0.6 * k) + ",0.499995,5,0,0\n";
-    const auto s = run_with_grains("sliding", grains, {"run.duration=2", "output.field_window=1.5"});
+        grains += std::to_string(1.0 + 2.0 * k) + "," + std::to_string(2.0 + 0.6 * k) +
+                  ",0.499995,5,0,0\n";
+    const auto s =
+        run_with_grains("sliding", grains, {"run.duration=2", "output.field_window=1.5"});
     EXPECT_NEAR(s.mu_b.value, 0.596, 1e-4);
     EXPECT_LT(s.mu_b.error, 1e-3);
     EXPECT_TRUE(std::isnan(s.mu_w.value)); // no wall contact at all
@@ -58,12 +60,12 @@ TEST(Measurements, BaseFrictionOfSlidingGrainsIsTheWallFrictionCoefficient) {
 // supported flows, where grains rebound upward on the walls).
 TEST(Measurements, WallWeightRatioIsPositiveWhenGrainsPushDownOnTheWalls) {
     const std::string resting = "10,5,0.499995,0,0,0\n";
-    const auto down = run_with_grains("wall_down", resting + "5,0.52,3,0,-0.5,-2\n",
-                                      {"run.duration=0.3", "output.sample_interval=0.01",
-                                       "output.field_window=0.3"});
-    const auto up = run_with_grains("wall_up", resting + "5,0.52,3,0,-0.5,2\n",
-                                    {"run.duration=0.3", "output.sample_interval=0.01",
-                                     "output.field_window=0.3"});
+    const auto down = run_with_grains(
+        "wall_down", resting + "5,0.52,3,0,-0.5,-2\n",
+        {"run.duration=0.3", "output.sample_interval=0.01", "output.field_window=0.3"});
+    const auto up = run_with_grains(
+        "wall_up", resting + "5,0.52,3,0,-0.5,2\n",
+        {"run.duration=0.3", "output.sample_interval=0.01", "output.field_window=0.3"});
     EXPECT_GT(down.wall_weight_ratio.value, 0.0);
     EXPECT_LT(up.wall_weight_ratio.value, 0.0);
     EXPECT_GT(down.mu_w.value, 0.0);
@@ -77,7 +79,8 @@ TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {
         {"geometry.length=8", "geometry.width=12", "flow.angle_deg=30", "flow.mass_holdup=3",
          "run.duration=3", "output.field_window=2", "run.threads=2"}));
     app::run_simulation(run, {dir.string(), false, nullptr, false});
-    for (const char* f : {"config.toml", "timeseries.csv", "fields.csv", "profile.csv", "summary.json"})
+    for (const char* f :
+         {"config.toml", "timeseries.csv", "fields.csv", "profile.csv", "summary.json"})
         EXPECT_TRUE(fs::exists(dir / f)) << f;
     const auto fields = io::read_csv_columns((dir / "fields.csv").string());
     for (const char* c : {"y", "z", "nu", "vx", "vy", "vz", "T"}) EXPECT_TRUE(fields.count(c)) << c;
@@ -87,9 +90,10 @@ TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {
     EXPECT_GT(profile.at("nu")[1], 0.3);
     EXPECT_GT(profile.at("vx")[1], 0.0);
     const std::string summary = slurp(dir / "summary.json");
-    for (const char* k : {"\"N\"", "\"mass_holdup\"", "\"angle_deg\"", "\"V_L\"", "\"V_0\"", "\"tau\"",
-                          "\"mu_b\"", "\"mu_w\"", "\"com_z\"", "\"median_z\"", "\"wall_weight_ratio\"",
-                          "\"steady\"", "\"regime\"", "\"mu_b_err\"", "\"com_z_err\""})
+    for (const char* k :
+         {"\"N\"", "\"mass_holdup\"", "\"angle_deg\"", "\"V_L\"", "\"V_0\"", "\"tau\"", "\"mu_b\"",
+          "\"mu_w\"", "\"com_z\"", "\"median_z\"", "\"wall_weight_ratio\"", "\"steady\"",
+          "\"regime\"", "\"mu_b_err\"", "\"com_z_err\""})
         EXPECT_NE(summary.find(k), std::string::npos) << k;
     app::analyze_run_directory(dir.string());
     EXPECT_EQ(slurp(dir / "summary.json"), summary);

@@ -11,17 +11,18 @@
 using namespace chuteflow;
 
 namespace {
-core::Particles random_grains(std::size_t n, const core::Channel& ch, double zmax, std::uint64_t seed) {
+core::Particles random_grains(std::size_t n, const core::Channel& ch, double zmax,
+                              std::uint64_t seed) {
     setup::Random rng(seed);
     core::Particles p;
     for (std::size_t i = 0; i < n; ++i)
-        p.add(rng.uniform() * ch.length, rng.uniform() * ch.width, rng.uniform() * zmax, 0, 0, 0,
-              0, 0, 0, 0.8 + 0.4 * rng.uniform());
+        p.add(rng.uniform() * ch.length, rng.uniform() * ch.width, rng.uniform() * zmax, 0, 0, 0, 0,
+              0, 0, 0.8 + 0.4 * rng.uniform());
     return p;
 }
 
-std::set<std::pair<std::uint32_t, std::uint32_t>> brute_force(const core::Particles& p,
-                                                              const core::Channel& ch, double skin) {
+std::set<std::pair<std::uint32_t, std::uint32_t>>
+brute_force(const core::Particles& p, const core::Channel& ch, double skin) {
     std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::size_t j = i + 1; j < p.size(); ++j) {
@@ -49,7 +50,8 @@ void expect_matches_brute_force(const core::Channel& ch) {
         for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
             const std::uint32_t j = list.partner(k);
             EXPECT_GT(j, i);
-            const bool inserted = found.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])}).second;
+            const bool inserted =
+                found.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])}).second;
             EXPECT_TRUE(inserted) << "pair listed twice";
         }
     EXPECT_EQ(found, expected);
@@ -57,7 +59,9 @@ void expect_matches_brute_force(const core::Channel& ch) {
 }
 } // namespace
 
-TEST(NeighborList, MatchesBruteForceWithSideWalls) { expect_matches_brute_force({10.0, 7.0, false}); }
+TEST(NeighborList, MatchesBruteForceWithSideWalls) {
+    expect_matches_brute_force({10.0, 7.0, false});
+}
 
 TEST(NeighborList, MatchesBruteForceWhenPeriodicInBothDirections) {
     expect_matches_brute_force({10.0, 7.0, true});
@@ -84,7 +88,8 @@ TEST(NeighborList, CarriesShearHistoryThroughReordering) {
             list.shear_y()[k] = std::min(p.id[i], p.id[list.partner(k)]);
         }
     // Move grains a little and rebuild (the order changes).
-    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] = std::fmod(p.x[i] + 0.01 * (i % 5) + 5.0, 10.0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        p.x[i] = std::fmod(p.x[i] + 0.01 * (i % 5) + 5.0, 10.0);
     grid.bin(p, ch, 1.3);
     const auto order = grid.order();
     p.permute(order);

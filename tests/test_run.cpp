@@ -52,8 +52,8 @@ double read_number(const fs::path& json, const std::string& key) {
 fs::path run_small(const std::string& name, const std::vector<std::string>& overrides) {
     const fs::path dir = fs::temp_directory_path() / ("chuteflow_test_" + name);
     fs::remove_all(dir);
-    std::vector<std::string> all = {"geometry.length=8", "geometry.width=10", "flow.angle_deg=35",
-                                    "flow.mass_holdup=3", "run.duration=1.5", "run.threads=2"};
+    std::vector<std::string> all = {"geometry.length=8",  "geometry.width=10", "flow.angle_deg=35",
+                                    "flow.mass_holdup=3", "run.duration=1.5",  "run.threads=2"};
     all.insert(all.end(), overrides.begin(), overrides.end());
     const app::PreparedRun run = app::prepare_run(io::parse_config("", "test", "/tmp", all));
     app::run_simulation(run, {dir.string(), false, nullptr, false});
@@ -109,9 +109,8 @@ TEST(Run, RepeatedRunGivesTheSameTimeSeriesByteForByte) {
 
 TEST(Run, RefusesToOverwriteAnExistingRun) {
     const fs::path dir = run_small("overwrite", {"run.duration=0.1"});
-    const app::PreparedRun run =
-        app::prepare_run(io::parse_config("", "test", "/tmp", {"geometry.length=8", "run.duration=0.1",
-                                                                "flow.particles=10"}));
+    const app::PreparedRun run = app::prepare_run(io::parse_config(
+        "", "test", "/tmp", {"geometry.length=8", "run.duration=0.1", "flow.particles=10"}));
     EXPECT_THROW(app::run_simulation(run, {dir.string(), false, nullptr, false}), io::ConfigError);
     EXPECT_TRUE(fs::exists(dir / "timeseries.csv"));
 }

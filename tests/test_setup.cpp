@@ -79,10 +79,9 @@ std::string init_error(const std::string& content) {
 } // namespace
 
 TEST(InitFile, ReadsGrainsWithOptionalSpinAndDiameter) {
-    const std::string path = write_file("chuteflow_init_ok.csv",
-                                        "x,y,z,vx,vy,vz,wx,wy,wz,d\n"
-                                        "1,2,0.6,0.1,0,0,0,1,0,1.2\n"
-                                        "12,5,3,0,0,0,0,0,0,1\n");
+    const std::string path = write_file("chuteflow_init_ok.csv", "x,y,z,vx,vy,vz,wx,wy,wz,d\n"
+                                                                 "1,2,0.6,0.1,0,0,0,1,0,1.2\n"
+                                                                 "12,5,3,0,0,0,0,0,0,1\n");
     const core::Particles p = setup::read_init_file(path, {10.0, 10.0, false}, 1.0);
     ASSERT_EQ(p.size(), 2u);
     EXPECT_EQ(p.radius[0], 0.6);
@@ -96,7 +95,8 @@ TEST(InitFile, RefusesBadFilesNamingTheRow) {
     EXPECT_EQ(init_error("x,y,z,vx,vy,vz,q\n"), "row 1: unknown column 'q'");
     EXPECT_EQ(init_error("x,y,z,vx,vy,vz\n1,1,1,0,0,0\n1,2,abc,0,0,0\n"),
               "row 3: column z: 'abc' is not a number");
-    EXPECT_EQ(init_error("x,y,z,vx,vy,vz\n1,1,1,0,nan,0\n"), "row 2: column vy: value is not finite");
+    EXPECT_EQ(init_error("x,y,z,vx,vy,vz\n1,1,1,0,nan,0\n"),
+              "row 2: column vy: value is not finite");
     EXPECT_EQ(init_error("x,y,z,vx,vy,vz\n1,1,1,0,0\n"), "row 2: 5 values for 6 columns");
     EXPECT_EQ(init_error("x,y,z,vx,vy,vz\n1,11,1,0,0,0\n"),
               "row 2: grain centre (1, 11, 1) is outside the channel");
@@ -105,7 +105,8 @@ TEST(InitFile, RefusesBadFilesNamingTheRow) {
     EXPECT_EQ(init_error("x,y,z,vx,vy,vz\n1,5,3,0,0,0\n1.5,5,3,0,0,0\n"),
               "rows 2 and 3 overlap by 0.5 D (more than 0.05 of a diameter)");
     EXPECT_EQ(init_error("x,y,z,vx,vy,vz\n"), "holds no grains");
-    EXPECT_EQ(init_error("x,y,z,vx,vy,vz,wx\n1,5,3,0,0,0,0\n"), "row 1: give all of wx, wy, wz or none");
+    EXPECT_EQ(init_error("x,y,z,vx,vy,vz,wx\n1,5,3,0,0,0,0\n"),
+              "row 1: give all of wx, wy, wz or none");
 }
 
 TEST(InitFile, MissingFileIsNamed) {

@@ -15,7 +15,8 @@ ProfileStructure analyse_profile(std::span<const double> z, std::span<const doub
         s.core_nu_max = s.core_z = s.basal_nu_min = nan;
         return s;
     }
-    const std::size_t peak = static_cast<std::size_t>(std::max_element(nu.begin(), nu.end()) - nu.begin());
+    const std::size_t peak =
+        static_cast<std::size_t>(std::max_element(nu.begin(), nu.end()) - nu.begin());
     s.core_nu_max = nu[peak];
     s.core_z = z[peak];
     // The basal layer: from the second bin (the first is cut by the base) up to the core.

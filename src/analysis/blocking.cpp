@@ -28,7 +28,8 @@ double block_standard_error(std::span<const double> series) {
 }
 
 Estimate mean_with_error(std::span<const double> s) {
-    if (s.empty()) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    if (s.empty())
+        return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
     return {std::accumulate(s.begin(), s.end(), 0.0) / static_cast<double>(s.size()),
             block_standard_error(s)};
 }

@@ -60,7 +60,8 @@ SaturationFit fit_saturation(std::span<const double> t, std::span<const double> 
     gsl_multifit_nlinear_init(&x0.vector, &fdf, w);
     gsl_error_handler_t* previous = gsl_set_error_handler_off();
     int info = 0;
-    const int status = gsl_multifit_nlinear_driver(200, 1e-10, 1e-10, 1e-10, nullptr, nullptr, &info, w);
+    const int status =
+        gsl_multifit_nlinear_driver(200, 1e-10, 1e-10, 1e-10, nullptr, nullptr, &info, w);
     gsl_matrix* cov = gsl_matrix_alloc(3, 3);
     gsl_matrix* jac = gsl_multifit_nlinear_jac(w);
     gsl_multifit_nlinear_covar(jac, 0.0, cov);

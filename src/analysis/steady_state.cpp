@@ -16,7 +16,8 @@ SteadyState kinetic_energy_steady(std::span<const double> ke) {
     const double sigma = std::sqrt(a.error * a.error + b.error * b.error);
     s.relative_change = mean != 0.0 ? change / mean : 0.0;
     s.change_sigma = sigma > 0.0 ? std::abs(change) / sigma : (change == 0.0 ? 0.0 : INFINITY);
-    s.steady = s.change_sigma <= kSteadySigmas || std::abs(s.relative_change) <= kSteadyRelativeTolerance;
+    s.steady =
+        s.change_sigma <= kSteadySigmas || std::abs(s.relative_change) <= kSteadyRelativeTolerance;
     return s;
 }
 

@@ -47,9 +47,10 @@ Summary summarize(const SummaryInputs& in) {
     s.mu_b = function_of_means({win("base_fx"), win("base_fy"), win("base_fz")}, [](const auto& m) {
         return std::hypot(m[0], m[1]) / std::abs(m[2]);
     });
-    s.mu_w = function_of_means({win("walls_fx"), win("walls_fz"), win("walls_fn")}, [](const auto& m) {
-        return m[2] > 0.0 ? std::hypot(m[0], m[1]) / m[2] : NAN;
-    });
+    s.mu_w =
+        function_of_means({win("walls_fx"), win("walls_fz"), win("walls_fn")}, [](const auto& m) {
+            return m[2] > 0.0 ? std::hypot(m[0], m[1]) / m[2] : NAN;
+        });
     // Vertical force of the grains on the walls over that on the base: positive when the
     // grains push down on the walls (both forces then point down).
     s.wall_weight_ratio = function_of_means({win("walls_fz"), win("base_fz")},

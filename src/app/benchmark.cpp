@@ -48,8 +48,8 @@ core::Particles protocol_lattice(double widen) {
     return setup::orthorhombic_lattice(s);
 }
 
-void run_phases(const std::string& name, double widen, const std::vector<Phase>& phases, int threads,
-                double scale, std::vector<BenchResult>& results, std::ostream& out) {
+void run_phases(const std::string& name, double widen, const std::vector<Phase>& phases,
+                int threads, double scale, std::vector<BenchResult>& results, std::ostream& out) {
     // The widened lattice keeps 62 sites per 67.58 D of width.
     const double width = 68.0 + 1.09 * 62.0 * (widen - 1.0);
     core::EngineParams params = protocol_params(width, threads);
@@ -62,19 +62,21 @@ void run_phases(const std::string& name, double widen, const std::vector<Phase>&
             params.gravity = gravity(angle);
             engine = core::Engine(params, engine.particles());
         }
-        const auto steps = static_cast<std::uint64_t>(std::llround(ph.duration * scale / params.dt));
+        const auto steps =
+            static_cast<std::uint64_t>(std::llround(ph.duration * scale / params.dt));
         const std::uint64_t rebuilds_before = engine.rebuilds();
         const auto start = std::chrono::steady_clock::now();
         engine.advance(steps);
         const std::uint64_t rebuilds = engine.rebuilds() - rebuilds_before;
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!ph.timed) continue;
         BenchResult r{name, ph.name, threads, engine.particles().size(), steps, s};
         out << fmt::format("{:<9} {:<9} threads {}  N {:>8}  {:>7} steps  {:8.2f} s  {:6.2f} M "
                            "grain-steps/s  ({:.2f} M per thread)  {:.2f} listed pairs/grain, "
                            "rebuild every {:.0f} steps\n",
-                           r.name, r.phase, threads, r.grains, steps, s, r.grain_steps_per_s() / 1e6,
-                           r.grain_steps_per_s() / 1e6 / threads,
+                           r.name, r.phase, threads, r.grains, steps, s,
+                           r.grain_steps_per_s() / 1e6, r.grain_steps_per_s() / 1e6 / threads,
                            static_cast<double>(engine.neighbor_pairs()) / r.grains,
                            rebuilds ? static_cast<double>(steps) / rebuilds : INFINITY)
             << std::flush;
@@ -92,8 +94,8 @@ std::vector<BenchResult> run_benchmark(const BenchOptions& o, std::ostream& out)
             run_phases(o.name, 1.0, {{"collapse", 10.0, true, 35.0}, {"flowing", 5.0, true, 35.0}},
                        threads, o.time_scale, results, out);
         } else if (o.name == "dense") {
-            run_phases(o.name, 1.0, {{"settle", 5.0, false, 0.0}, {"settled", 2.0, true, 0.0}}, threads,
-                       o.time_scale, results, out);
+            run_phases(o.name, 1.0, {{"settle", 5.0, false, 0.0}, {"settled", 2.0, true, 0.0}},
+                       threads, o.time_scale, results, out);
         } else if (o.name == "scaling") {
             for (double widen : {1.0, 8.0, 77.0})
                 run_phases(o.name, widen, {{"collapse", 0.5, true, 35.0}}, threads, o.time_scale,

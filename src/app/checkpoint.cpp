@@ -39,9 +39,9 @@ measure::BinSums get_sums(io::BinaryReader& r) {
 // The per-grain arrays of Particles, in a fixed order.
 template <typename P>
 auto particle_arrays(P& p) {
-    return std::array{&p.x,  &p.y,  &p.z,  &p.vx, &p.vy,     &p.vz,   &p.wx,       &p.wy,
-                      &p.wz, &p.fx, &p.fy, &p.fz, &p.tx,     &p.ty,   &p.tz,       &p.radius,
-                      &p.mass, &p.inv_mass, &p.inv_inertia};
+    return std::array{&p.x,  &p.y,      &p.z,    &p.vx,       &p.vy,         &p.vz, &p.wx,
+                      &p.wy, &p.wz,     &p.fx,   &p.fy,       &p.fz,         &p.tx, &p.ty,
+                      &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia};
 }
 } // namespace
 
@@ -147,7 +147,8 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
 void write_checkpoint(const std::string& dir, const RunCheckpoint& c) {
     const fs::path d(dir);
     io::write_file_atomically((d / kNewCheckpointFile).string(), encode_checkpoint(c));
-    if (fs::exists(d / kCheckpointFile)) fs::rename(d / kCheckpointFile, d / kPreviousCheckpointFile);
+    if (fs::exists(d / kCheckpointFile))
+        fs::rename(d / kCheckpointFile, d / kPreviousCheckpointFile);
     fs::rename(d / kNewCheckpointFile, d / kCheckpointFile);
 }
 

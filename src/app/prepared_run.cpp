@@ -25,15 +25,20 @@ PreparedRun prepare_run(const io::Config& config) {
     } else {
         if (!c.flow.mass_holdup && !c.flow.particles) c.flow.mass_holdup = io::kDefaultMassHoldup;
         const std::size_t n =
-            c.flow.particles ? static_cast<std::size_t>(*c.flow.particles)
-                             : setup::grains_for_holdup(*c.flow.mass_holdup, c.geometry.length,
-                                                        c.geometry.width, c.grains.diameter,
-                                                        c.grains.polydispersity);
+            c.flow.particles
+                ? static_cast<std::size_t>(*c.flow.particles)
+                : setup::grains_for_holdup(*c.flow.mass_holdup, c.geometry.length, c.geometry.width,
+                                           c.grains.diameter, c.grains.polydispersity);
         if (n == 0) throw io::ConfigError("flow.mass_holdup: too small to hold a single grain");
         if (n > 50'000'000)
-            throw io::ConfigError(fmt::format("flow: {} grains is more than this build handles", n));
-        setup::PackingSpec spec{channel, n, c.grains.diameter, c.grains.polydispersity,
-                                c.init.temperature, static_cast<std::uint64_t>(c.run.seed)};
+            throw io::ConfigError(
+                fmt::format("flow: {} grains is more than this build handles", n));
+        setup::PackingSpec spec{channel,
+                                n,
+                                c.grains.diameter,
+                                c.grains.polydispersity,
+                                c.init.temperature,
+                                static_cast<std::uint64_t>(c.run.seed)};
         try {
             r.particles = setup::lattice_packing(spec);
         } catch (const std::invalid_argument& e) {
@@ -44,14 +49,16 @@ PreparedRun prepare_run(const io::Config& config) {
     for (double rad : r.particles.radius) volume += std::numbers::pi / 6.0 * std::pow(2.0 * rad, 3);
     r.mass_holdup = volume / (c.geometry.length * c.geometry.width);
     const std::size_t n = r.particles.size();
-    r.derived_comment = c.flow.particles || !c.init.file.empty()
-                            ? fmt::format("mass_holdup = {} (derived from {} grains)", r.mass_holdup, n)
-                            : fmt::format("particles = {} (derived from mass_holdup)", n);
+    r.derived_comment =
+        c.flow.particles || !c.init.file.empty()
+            ? fmt::format("mass_holdup = {} (derived from {} grains)", r.mass_holdup, n)
+            : fmt::format("particles = {} (derived from mass_holdup)", n);
 
     core::EngineParams& p = r.params;
     p.channel = channel;
     p.grain_contact = {c.contact.stiffness, c.contact.tangential_stiffness_ratio,
-                       c.contact.restitution, c.contact.friction, c.contact.tangential_damping_ratio};
+                       c.contact.restitution, c.contact.friction,
+                       c.contact.tangential_damping_ratio};
     p.wall_contact = {c.contact.stiffness, c.contact.tangential_stiffness_ratio, c.wall.restitution,
                       c.wall.friction, c.contact.tangential_damping_ratio};
     const double theta = c.flow.angle_deg * std::numbers::pi / 180.0;

@@ -14,8 +14,8 @@ struct PreparedRun {
     io::Config config; // resolved: run.dt and run.threads as used, the flow key given
     core::EngineParams params;
     core::Particles particles;
-    double mass_holdup = 0;      // of the grains actually placed
-    double contact_time = 0;     // shortest binary contact
+    double mass_holdup = 0;  // of the grains actually placed
+    double contact_time = 0; // shortest binary contact
     std::uint64_t total_steps = 0;
     std::uint64_t sample_every = 0; // steps between timeseries rows
     std::string derived_comment;    // the flow quantity that was not given

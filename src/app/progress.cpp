@@ -41,8 +41,10 @@ void ProgressReporter::report(const core::StepView& view) {
                     static_cast<double>(total_) * view.dt,
                     100.0 * static_cast<double>(view.step) / static_cast<double>(total_), rate,
                     duration_text(eta));
-    if (terminal_) out_ << '\r' << line << "\x1b[K" << std::flush;
-    else out_ << line << '\n' << std::flush;
+    if (terminal_)
+        out_ << '\r' << line << "\x1b[K" << std::flush;
+    else
+        out_ << line << '\n' << std::flush;
 }
 
 void ProgressReporter::finish(const core::StepView& view) {

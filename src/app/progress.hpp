@@ -12,8 +12,8 @@ namespace chuteflow::app {
 
 class ProgressReporter : public core::Observer {
 public:
-    ProgressReporter(std::ostream& out, bool terminal, std::uint64_t total_steps, std::size_t grains,
-                     double interval_s = 1.0);
+    ProgressReporter(std::ostream& out, bool terminal, std::uint64_t total_steps,
+                     std::size_t grains, double interval_s = 1.0);
     void on_step(const core::StepView& view) override;
     // Ends the in-place line (a terminal) once the run is over.
     void finish(const core::StepView& view);

@@ -32,19 +32,9 @@ const std::vector<std::string> kTimeseriesColumns = {
 
 std::vector<double> row_values(const measure::TimeseriesRow& r) {
     const core::Vec3 walls = r.boundary.walls();
-    return {r.t,
-            r.vx_mean,
-            r.kinetic_energy,
-            r.com_z,
-            r.median_z,
-            r.com_y,
-            r.boundary.base.x,
-            r.boundary.base.y,
-            r.boundary.base.z,
-            walls.x,
-            walls.y,
-            walls.z,
-            r.boundary.walls_normal()};
+    return {r.t,     r.vx_mean,         r.kinetic_energy,         r.com_z,           r.median_z,
+            r.com_y, r.boundary.base.x, r.boundary.base.y,        r.boundary.base.z, walls.x,
+            walls.y, walls.z,           r.boundary.walls_normal()};
 }
 
 // The first line where two TOML texts differ, as "section.key" (or the line itself).
@@ -68,9 +58,11 @@ std::string first_difference(const std::string& a, const std::string& b) {
 std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOptions& o,
                                             std::string& notice) {
     const fs::path dir(o.out_dir);
-    const std::vector<const char*> files = {kConfigFile, kTimeseriesFile, kFieldsFile, kFieldsHdf5File,
-                                            kProfileFile,   kSummaryFile,            kPerformanceFile,
-                                            kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile};
+    const std::vector<const char*> files = {
+        kConfigFile,       kTimeseriesFile, kFieldsFile,
+        kFieldsHdf5File,   kProfileFile,    kSummaryFile,
+        kPerformanceFile,  kCheckpointFile, kPreviousCheckpointFile,
+        kNewCheckpointFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {
         io::Config existing = io::load_config((dir / kConfigFile).string());
         // What may change between a run and its continuation.
@@ -79,9 +71,10 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
         existing.output.checkpoint_interval = run.config.output.checkpoint_interval;
         const std::string diff = first_difference(io::to_toml(existing), io::to_toml(run.config));
         if (!diff.empty())
-            throw io::ConfigError(fmt::format("--out {}: holds a run with another configuration ({} "
-                                              "differs); choose another directory or pass --fresh",
-                                              o.out_dir, diff));
+            throw io::ConfigError(
+                fmt::format("--out {}: holds a run with another configuration ({} "
+                            "differs); choose another directory or pass --fresh",
+                            o.out_dir, diff));
         std::optional<RunCheckpoint> c = load_latest_checkpoint(o.out_dir, notice);
         if (c) return c;
         notice += "no checkpoint yet: starting again from t = 0\n";
@@ -105,7 +98,8 @@ public:
         const auto values = row_values(r);
         csv_.row(values);
         csv_.flush();
-        for (std::size_t c = 0; c < values.size(); ++c) columns_[kTimeseriesColumns[c]].push_back(values[c]);
+        for (std::size_t c = 0; c < values.size(); ++c)
+            columns_[kTimeseriesColumns[c]].push_back(values[c]);
     }
     const analysis::Columns& columns() const { return columns_; }
     // Kinetic energy over the last `window` of simulated time.
@@ -122,7 +116,8 @@ private:
     io::CsvWriter csv_;
 };
 
-std::string performance_json(const PreparedRun& run, const core::Engine& engine, const RunResult& r) {
+std::string performance_json(const PreparedRun& run, const core::Engine& engine,
+                             const RunResult& r) {
     return fmt::format("{{\n  \"threads\": {},\n  \"steps\": {},\n  \"elapsed_s\": {},\n"
                        "  \"grain_steps_per_s\": {},\n  \"neighbor_rebuilds\": {},\n"
                        "  \"dt\": {},\n  \"contact_time\": {}\n}}\n",
@@ -139,12 +134,15 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     const fs::path d(dir);
     if (resume) {
         if (resume->engine.step > run.total_steps)
-            throw io::ConfigError(fmt::format("run.duration: {} is shorter than the {} already "
-                                              "simulated in {}",
-                                              run.config.run.duration,
-                                              static_cast<double>(resume->engine.step) * run.params.dt, dir));
-        if (!fs::exists(d / kTimeseriesFile) || fs::file_size(d / kTimeseriesFile) < resume->timeseries_bytes)
-            throw CheckpointError(dir + "/" + kTimeseriesFile + " is shorter than at the checkpoint");
+            throw io::ConfigError(
+                fmt::format("run.duration: {} is shorter than the {} already "
+                            "simulated in {}",
+                            run.config.run.duration,
+                            static_cast<double>(resume->engine.step) * run.params.dt, dir));
+        if (!fs::exists(d / kTimeseriesFile) ||
+            fs::file_size(d / kTimeseriesFile) < resume->timeseries_bytes)
+            throw CheckpointError(dir + "/" + kTimeseriesFile +
+                                  " is shorter than at the checkpoint");
     }
     core::Engine engine = resume ? core::Engine(run.params, std::move(resume->engine))
                                  : core::Engine(run.params, run.particles);
@@ -152,18 +150,20 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
         // Drop the rows written after the checkpoint: they will be written again.
         fs::resize_file(d / kTimeseriesFile, resume->timeseries_bytes);
     }
-    io::write_file_atomically((d / kConfigFile).string(), io::to_toml(run.config, run.derived_comment));
+    io::write_file_atomically((d / kConfigFile).string(),
+                              io::to_toml(run.config, run.derived_comment));
 
     TimeseriesSink sink((d / kTimeseriesFile).string(), resume.has_value());
-    measure::TimeseriesObserver timeseries(run.sample_every, [&](const measure::TimeseriesRow& r) { sink(r); });
+    measure::TimeseriesObserver timeseries(run.sample_every,
+                                           [&](const measure::TimeseriesRow& r) { sink(r); });
     if (!resume) timeseries.sample_now(engine.view());
 
     const io::Config& c = run.config;
     const double dt = run.params.dt;
     const double duration = static_cast<double>(run.total_steps) * dt;
     measure::FieldAccumulator fields(run.params.channel, c.output.field_bin, run.params.threads);
-    measure::FieldObserver field_observer(fields, run.sample_every, duration - c.output.field_window,
-                                          duration);
+    measure::FieldObserver field_observer(fields, run.sample_every,
+                                          duration - c.output.field_window, duration);
     std::uint64_t end_step = run.total_steps;
     bool steady_seen = false;
     if (resume) {
@@ -178,8 +178,9 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     }
     auto checkpoint = [&] {
         write_fields(dir, fields.maps(), fields.profile());
-        RunCheckpoint ck{engine.state(), fields.state(), field_observer.start(), field_observer.stop(),
-                         steady_seen, end_step, sink.bytes()};
+        RunCheckpoint ck{engine.state(),        fields.state(), field_observer.start(),
+                         field_observer.stop(), steady_seen,    end_step,
+                         sink.bytes()};
         write_checkpoint(dir, ck);
     };
 
@@ -188,7 +189,8 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     result.resumed_from = engine.time();
     if (options.log && !notice.empty()) *options.log << notice;
     if (options.log && resume)
-        *options.log << fmt::format("chuteflow: continuing from the checkpoint at t = {}\n", engine.time());
+        *options.log << fmt::format("chuteflow: continuing from the checkpoint at t = {}\n",
+                                    engine.time());
 
     std::ostream null_stream(nullptr);
     ProgressReporter progress(options.log ? *options.log : null_stream, options.log_is_terminal,
@@ -200,15 +202,20 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     // empty, so a checkpoint holds the whole state) come checkpoints, field flushes, the
     // steady-state test of run.stop_when_steady, and stop requests.
     const std::uint64_t start_step = engine.step();
-    const auto steps_of = [dt](double t) { return static_cast<std::uint64_t>(std::llround(t / dt)); };
+    const auto steps_of = [dt](double t) {
+        return static_cast<std::uint64_t>(std::llround(t / dt));
+    };
     const std::uint64_t checkpoint_every =
-        c.output.checkpoint_interval > 0 ? std::max<std::uint64_t>(1, steps_of(c.output.checkpoint_interval)) : 0;
-    const std::uint64_t flush_every = std::max<std::uint64_t>(run.sample_every, run.total_steps / 20);
+        c.output.checkpoint_interval > 0
+            ? std::max<std::uint64_t>(1, steps_of(c.output.checkpoint_interval))
+            : 0;
+    const std::uint64_t flush_every =
+        std::max<std::uint64_t>(run.sample_every, run.total_steps / 20);
     std::uint64_t last_checkpoint = engine.step(), last_flush = engine.step();
     while (engine.step() < end_step) {
-        engine.advance(std::min(run.sample_every - engine.step() % run.sample_every,
-                                end_step - engine.step()),
-                       observers);
+        engine.advance(
+            std::min(run.sample_every - engine.step() % run.sample_every, end_step - engine.step()),
+            observers);
         const std::uint64_t step = engine.step();
         if (c.run.stop_when_steady && !steady_seen && step % (10 * run.sample_every) == 0 &&
             sink.steady_over(c.output.field_window)) {
@@ -243,7 +250,8 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     std::optional<analysis::Profile> profile;
     if (fields.samples() > 0) profile = fields.profile();
     write_summary(dir, run, sink.columns(), profile);
-    io::write_file_atomically((d / kPerformanceFile).string(), performance_json(run, engine, result));
+    io::write_file_atomically((d / kPerformanceFile).string(),
+                              performance_json(run, engine, result));
     return result;
 }
 

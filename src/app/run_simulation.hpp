@@ -10,8 +10,8 @@ namespace chuteflow::app {
 
 struct RunOptions {
     std::string out_dir;
-    bool fresh = false;           // replace a run already in out_dir
-    std::ostream* log = nullptr;  // progress and notices (stderr in the CLI); null: silent
+    bool fresh = false;          // replace a run already in out_dir
+    std::ostream* log = nullptr; // progress and notices (stderr in the CLI); null: silent
     bool log_is_terminal = false;
     // Polled between samples: when set, the run writes a checkpoint and returns.
     const std::atomic<bool>* stop_requested = nullptr;

@@ -1,6 +1,6 @@
 // The chuteflow command: argument parsing and dispatch only.
-#include "app/prepared_run.hpp"
 #include "app/benchmark.hpp"
+#include "app/prepared_run.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_simulation.hpp"
 #include "core/engine.hpp"
@@ -34,16 +34,17 @@ int run_command(const std::string& config_path, std::string out_dir,
     const io::Config config = io::load_config(config_path, overrides);
     const app::PreparedRun prepared = app::prepare_run(config);
     if (out_dir.empty())
-        out_dir = (std::filesystem::path("runs") / std::filesystem::path(config_path).stem()).string();
+        out_dir =
+            (std::filesystem::path("runs") / std::filesystem::path(config_path).stem()).string();
     if (config.output.snapshot_interval > 0)
         std::cerr << "chuteflow: warning: output.snapshot_interval: snapshots are not written "
                      "by this version\n";
-    std::cerr << fmt::format("chuteflow: {} grains (mass holdup {:.4g}), theta = {} deg, dt = {:.4g} "
-                             "(contact time {:.4g}), {} steps, {} threads -> {}\n",
-                             prepared.particles.size(), prepared.mass_holdup,
-                             prepared.config.flow.angle_deg, prepared.params.dt,
-                             prepared.contact_time, prepared.total_steps, prepared.params.threads,
-                             out_dir);
+    std::cerr << fmt::format(
+        "chuteflow: {} grains (mass holdup {:.4g}), theta = {} deg, dt = {:.4g} "
+        "(contact time {:.4g}), {} steps, {} threads -> {}\n",
+        prepared.particles.size(), prepared.mass_holdup, prepared.config.flow.angle_deg,
+        prepared.params.dt, prepared.contact_time, prepared.total_steps, prepared.params.threads,
+        out_dir);
     app::RunOptions options{out_dir, fresh, &std::cerr, static_cast<bool>(isatty(STDERR_FILENO)),
                             &g_stop_requested};
     std::signal(SIGINT, request_stop);
@@ -55,8 +56,9 @@ int run_command(const std::string& config_path, std::string out_dir,
                                  result.t_end);
         return 128 + g_signal.load();
     }
-    std::cerr << fmt::format("chuteflow: done at t = {}, {} steps in {:.1f} s, {:.3g} grain-steps/s\n",
-                             result.t_end, result.steps, result.elapsed_s, result.grain_steps_per_s);
+    std::cerr << fmt::format(
+        "chuteflow: done at t = {}, {} steps in {:.1f} s, {:.3g} grain-steps/s\n", result.t_end,
+        result.steps, result.elapsed_s, result.grain_steps_per_s);
     return 0;
 }
 
@@ -85,8 +87,9 @@ int main(int argc, char** argv) {
     bench->add_option("name", bench_options.name, "protocol (default), dense or scaling");
     bench->add_option("--threads", bench_options.threads, "Thread counts to measure (default 1 2)")
         ->delimiter(',');
-    bench->add_option("--time-scale", bench_options.time_scale,
-                      "Multiply every phase's duration (default 1)")
+    bench
+        ->add_option("--time-scale", bench_options.time_scale,
+                     "Multiply every phase's duration (default 1)")
         ->check(CLI::PositiveNumber);
 
     try {

@@ -8,8 +8,7 @@ namespace chuteflow::core {
 LinearSpringDashpot::LinearSpringDashpot(const ContactMaterial& material, double dt)
     : material_(material), dt_(dt), kn_(material.stiffness),
       kt_(material.stiffness * material.tangential_stiffness_ratio),
-      damping_factor_(2.0 * damping_ratio(material.restitution) * std::sqrt(material.stiffness)) {
-}
+      damping_factor_(2.0 * damping_ratio(material.restitution) * std::sqrt(material.stiffness)) {}
 
 double LinearSpringDashpot::damping_ratio(double e) {
     const double l = std::log(e);

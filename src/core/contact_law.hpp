@@ -53,8 +53,7 @@ public:
     static double contact_time(double stiffness, double restitution, double effective_mass);
     // Restitution and duration of a binary collision once the force is clamped at zero.
     static double clamped_restitution(double restitution);
-    static double clamped_contact_time(double stiffness, double restitution,
-                                       double effective_mass);
+    static double clamped_contact_time(double stiffness, double restitution, double effective_mass);
 
     double normal_damping(double effective_mass) const {
         return damping_factor_ * std::sqrt(effective_mass);

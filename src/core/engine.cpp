@@ -462,8 +462,8 @@ void Engine::wall_forces(int thread) {
                 continue;
             }
             const Vec3 nrm = kNormal[w];
-            const Vec3 vrel = Vec3{p.vx[i], p.vy[i], p.vz[i]} -
-                              r * cross(Vec3{p.wx[i], p.wy[i], p.wz[i]}, nrm);
+            const Vec3 vrel =
+                Vec3{p.vx[i], p.vy[i], p.vz[i]} - r * cross(Vec3{p.wx[i], p.wy[i], p.wz[i]}, nrm);
             Vec3 shear{shx[i], shy[i], shz[i]};
             const ContactLoad c = wall_law_.apply({nrm, r - distance[w], vrel, p.mass[i]}, shear);
             shx[i] = shear.x;
@@ -476,7 +476,9 @@ void Engine::wall_forces(int thread) {
             p_.tx[i] += r * c.torque_per_radius.x;
             p_.ty[i] += r * c.torque_per_radius.y;
             p_.tz[i] += r * c.torque_per_radius.z;
-            Vec3& on_boundary = w == 0 ? l.boundary.base : w == 1 ? l.boundary.left : l.boundary.right;
+            Vec3& on_boundary = w == 0   ? l.boundary.base
+                                : w == 1 ? l.boundary.left
+                                         : l.boundary.right;
             on_boundary += -c.force;
             max_overlap = std::max(max_overlap, (r - distance[w]) / (2.0 * r));
         }

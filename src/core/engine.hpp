@@ -51,9 +51,9 @@ struct EngineState {
     std::uint64_t step = 0, rebuilds = 0;
     Particles particles;
     WallShear wall_shear;
-    std::vector<std::uint32_t> row_start, partner;  // the neighbour list
+    std::vector<std::uint32_t> row_start, partner; // the neighbour list
     std::vector<double> shear_x, shear_y, shear_z; // its shear histories
-    std::vector<double> x0, y0, z0;                 // positions at the last rebuild
+    std::vector<double> x0, y0, z0;                // positions at the last rebuild
     Vec3 drift;
     BoundaryForces boundary;
     double max_overlap = 0;
@@ -121,7 +121,7 @@ private:
     std::vector<std::size_t> block_;   // thread t owns rows [block_[t], block_[t + 1])
     std::vector<double> work_;         // cumulative work estimate (balance_threads)
     std::vector<double> x0_, y0_, z0_; // positions at the last rebuild
-    Vec3 drift_{};                      // mean displacement since then (see kick_drift)
+    Vec3 drift_{};                     // mean displacement since then (see kick_drift)
     bool stale_ = false;
     BoundaryForces boundary_;
     double max_overlap_ = 0.0;

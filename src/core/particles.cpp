@@ -2,8 +2,8 @@
 
 namespace chuteflow::core {
 
-void Particles::add(double px, double py, double pz, double pvx, double pvy, double pvz,
-                    double pwx, double pwy, double pwz, double diameter) {
+void Particles::add(double px, double py, double pz, double pvx, double pvy, double pvz, double pwx,
+                    double pwy, double pwz, double diameter) {
     id.push_back(static_cast<std::uint32_t>(x.size()));
     x.push_back(px);
     y.push_back(py);
@@ -34,8 +34,8 @@ void apply_order(std::vector<T>& v, const std::vector<std::uint32_t>& order, std
 
 void Particles::permute(const std::vector<std::uint32_t>& order) {
     std::vector<double> tmp;
-    for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
-                    &radius, &mass, &inv_mass, &inv_inertia})
+    for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                    &mass, &inv_mass, &inv_inertia})
         apply_order(*a, order, tmp);
     std::vector<std::uint32_t> tmp_id;
     apply_order(id, order, tmp_id);

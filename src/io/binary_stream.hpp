@@ -32,7 +32,8 @@ private:
 
 class BinaryReader {
 public:
-    explicit BinaryReader(const std::string& bytes, std::size_t begin = 0, std::size_t end = std::string::npos)
+    explicit BinaryReader(const std::string& bytes, std::size_t begin = 0,
+                          std::size_t end = std::string::npos)
         : bytes_(bytes), at_(begin), end_(std::min(end, bytes.size())) {}
     template <typename T>
     T value() {

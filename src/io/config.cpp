@@ -84,13 +84,20 @@ std::vector<Binding> bindings(Config& c) {
 
 std::string type_name(const toml::node& n) {
     switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    default: return "a date or time";
+    case toml::node_type::string:
+        return "a string";
+    case toml::node_type::integer:
+        return "an integer";
+    case toml::node_type::floating_point:
+        return "a number";
+    case toml::node_type::boolean:
+        return "a boolean";
+    case toml::node_type::table:
+        return "a table";
+    case toml::node_type::array:
+        return "an array";
+    default:
+        return "a date or time";
     }
 }
 
@@ -145,8 +152,7 @@ void apply_override(toml::table& root, const std::string& assignment) {
     const auto eq = assignment.find('=');
     const auto dot = assignment.find('.');
     if (eq == std::string::npos || dot == std::string::npos || dot > eq)
-        throw ConfigError(
-            fmt::format("--set {}: expected section.key=value", assignment));
+        throw ConfigError(fmt::format("--set {}: expected section.key=value", assignment));
     auto trim = [](std::string s) {
         const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
         return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
@@ -162,7 +168,8 @@ void apply_override(toml::table& root, const std::string& assignment) {
     }
     if (!root.contains(section)) root.insert_or_assign(section, toml::table{});
     toml::table* tbl = root[section].as_table();
-    if (!tbl) throw ConfigError(fmt::format("--set {}: '{}' is not a section", assignment, section));
+    if (!tbl)
+        throw ConfigError(fmt::format("--set {}: '{}' is not a section", assignment, section));
     parsed["v"].node()->visit([&](auto&& v) { tbl->insert_or_assign(key, v); });
 }
 
@@ -189,9 +196,12 @@ std::string format_value(const Target& t) {
     return std::visit(
         [](auto* v) -> std::string {
             using T = std::remove_pointer_t<decltype(v)>;
-            if constexpr (std::is_same_v<T, double>) return fmt::format("{}", *v);
-            else if constexpr (std::is_same_v<T, bool>) return *v ? "true" : "false";
-            else if constexpr (std::is_same_v<T, std::int64_t>) return fmt::format("{}", *v);
+            if constexpr (std::is_same_v<T, double>)
+                return fmt::format("{}", *v);
+            else if constexpr (std::is_same_v<T, bool>)
+                return *v ? "true" : "false";
+            else if constexpr (std::is_same_v<T, std::int64_t>)
+                return fmt::format("{}", *v);
             else if constexpr (std::is_same_v<T, std::string>) {
                 toml::table t{{"v", *v}};
                 std::ostringstream s;

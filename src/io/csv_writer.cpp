@@ -36,6 +36,8 @@ void CsvWriter::row(std::span<const double> values) {
     if (!out_) throw std::runtime_error(path_ + ": write failed (disk full?)");
 }
 
-void CsvWriter::flush() { out_.flush(); }
+void CsvWriter::flush() {
+    out_.flush();
+}
 
 } // namespace chuteflow::io

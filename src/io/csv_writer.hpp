@@ -13,9 +13,12 @@ namespace chuteflow::io {
 class CsvWriter {
 public:
     // Starts a new file with the header, or (append) continues an existing one.
-    CsvWriter(const std::string& path, const std::vector<std::string>& columns, bool append = false);
+    CsvWriter(const std::string& path, const std::vector<std::string>& columns,
+              bool append = false);
     void row(std::span<const double> values);
-    void row(std::initializer_list<double> values) { row(std::span(values.begin(), values.size())); }
+    void row(std::initializer_list<double> values) {
+        row(std::span(values.begin(), values.size()));
+    }
     void flush();
     std::uint64_t bytes() const { return bytes_; } // the file's length once flushed
     const std::string& path() const { return path_; }

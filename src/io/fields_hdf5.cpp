@@ -16,8 +16,10 @@ void check(herr_t status, const std::string& path, const char* what) {
 void dataset(hid_t file, const std::string& path, const char* name, const std::vector<double>& data,
              int rank, const hsize_t* dims) {
     const hid_t space = H5Screate_simple(rank, dims, nullptr);
-    const hid_t set = H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    const herr_t status = set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+    const hid_t set =
+        H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const herr_t status =
+        set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
     if (set >= 0) H5Dclose(set);
     H5Sclose(space);
     check(status, path, name);
@@ -60,7 +62,8 @@ void write_fields_hdf5(const std::string& path, const analysis::FieldMaps& m) {
     }
     check(H5Fflush(file, H5F_SCOPE_GLOBAL), path, "the file");
     H5Fclose(file);
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot be written");
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+        throw std::runtime_error(path + ": cannot be written");
 }
 
 } // namespace chuteflow::io

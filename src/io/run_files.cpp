@@ -10,12 +10,16 @@ namespace chuteflow::io {
 
 namespace {
 // Numbers in their shortest exact form; NaN and infinities become JSON null.
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
+std::string json_number(double v) {
+    return std::isfinite(v) ? fmt::format("{}", v) : "null";
+}
 
 class JsonObject {
 public:
     void number(const std::string& key, double v) { items_.emplace_back(key, json_number(v)); }
-    void integer(const std::string& key, std::size_t v) { items_.emplace_back(key, std::to_string(v)); }
+    void integer(const std::string& key, std::size_t v) {
+        items_.emplace_back(key, std::to_string(v));
+    }
     void boolean(const std::string& key, bool v) { items_.emplace_back(key, v ? "true" : "false"); }
     void null(const std::string& key) { items_.emplace_back(key, "null"); }
     void estimate(const std::string& key, const analysis::Estimate& e) {

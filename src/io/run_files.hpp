@@ -1,8 +1,8 @@
 #pragma once
 // Formats of the run directory's files (DESIGN.md, "Run directory"): fields.csv,
 // profile.csv and summary.json. Writing goes through write_file_atomically.
-#include "analysis/summary.hpp"
 #include "analysis/fields.hpp"
+#include "analysis/summary.hpp"
 
 #include <string>
 

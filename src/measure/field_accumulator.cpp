@@ -55,7 +55,8 @@ void FieldAccumulator::add_sample(const core::Particles& p) {
         centre_.resize(nz);
     }
     const double mid = 0.5 * channel_.width;
-    const double lo = std::max(0.0, mid - kProfileHalfBand), hi = std::min(channel_.width, mid + kProfileHalfBand);
+    const double lo = std::max(0.0, mid - kProfileHalfBand),
+                 hi = std::min(channel_.width, mid + kProfileHalfBand);
     const bool periodic_y = channel_.periodic_y;
     // Each thread bins its share of the grains into its own sums; the sums are added in
     // thread order (reproducible for a given thread count).
@@ -75,9 +76,10 @@ void FieldAccumulator::add_sample(const core::Particles& p) {
             const double in_band = sphere_slab_fraction(p.y[i], r, lo, hi);
             for_each_slab_share(p.z[i], r, bin_z_, nz, false, [&](std::size_t iz, double fz) {
                 if (in_band > 0.0) c.add(iz, fz * in_band, vol, m, vx, vy, vz);
-                for_each_slab_share(p.y[i], r, bin_y_, ny_, periodic_y, [&](std::size_t iy, double fy) {
-                    g.add(iz * ny_ + iy, fz * fy, vol, m, vx, vy, vz);
-                });
+                for_each_slab_share(p.y[i], r, bin_y_, ny_, periodic_y,
+                                    [&](std::size_t iy, double fy) {
+                                        g.add(iz * ny_ + iy, fz * fy, vol, m, vx, vy, vz);
+                                    });
             });
         }
     }
@@ -102,7 +104,8 @@ void FieldAccumulator::restore(State s) {
     centre_ = std::move(s.centre);
 }
 
-BinAverages FieldAccumulator::average(const BinSums& s, const std::vector<double>& bin_volume) const {
+BinAverages FieldAccumulator::average(const BinSums& s,
+                                      const std::vector<double>& bin_volume) const {
     BinAverages a;
     const std::size_t bins = s.size();
     for (auto* v : {&a.nu, &a.vx, &a.vy, &a.vz, &a.T}) v->assign(bins, 0.0);
@@ -136,8 +139,9 @@ Profile FieldAccumulator::profile() const {
     const double mid = 0.5 * channel_.width;
     pr.band_lo = std::max(0.0, mid - kProfileHalfBand);
     pr.band_hi = std::min(channel_.width, mid + kProfileHalfBand);
-    pr.bins = average(centre_, std::vector<double>(centre_.size(),
-                                                   channel_.length * (pr.band_hi - pr.band_lo) * bin_z_));
+    pr.bins =
+        average(centre_, std::vector<double>(centre_.size(),
+                                             channel_.length * (pr.band_hi - pr.band_lo) * bin_z_));
     return pr;
 }
 

@@ -10,7 +10,8 @@ namespace chuteflow::measure {
 class FieldObserver : public core::Observer {
 public:
     FieldObserver(FieldAccumulator& fields, std::uint64_t sample_every, double start, double stop)
-        : fields_(fields), every_(sample_every == 0 ? 1 : sample_every), start_(start), stop_(stop) {}
+        : fields_(fields), every_(sample_every == 0 ? 1 : sample_every), start_(start),
+          stop_(stop) {}
     void set_window(double start, double stop) {
         start_ = start;
         stop_ = stop;
@@ -21,7 +22,8 @@ public:
         if (view.step % every_ != 0) return;
         // Half a step of slack: sample times are whole multiples of dt.
         const double slack = 0.5 * view.dt;
-        if (view.time + slack >= start_ && view.time - slack <= stop_) fields_.add_sample(view.particles);
+        if (view.time + slack >= start_ && view.time - slack <= stop_)
+            fields_.add_sample(view.particles);
     }
 
 private:

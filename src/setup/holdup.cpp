@@ -8,7 +8,8 @@ namespace chuteflow::setup {
 double mean_grain_volume(double d, double p) {
     // E[d^3] for d uniform in [a, b] is (b^4 - a^4) / (4 (b - a)).
     const double a = d * (1.0 - p), b = d * (1.0 + p);
-    const double mean_cube = (p == 0.0) ? d * d * d : (b * b * b * b - a * a * a * a) / (4.0 * (b - a));
+    const double mean_cube =
+        (p == 0.0) ? d * d * d : (b * b * b * b - a * a * a * a) / (4.0 * (b - a));
     return std::numbers::pi / 6.0 * mean_cube;
 }
 

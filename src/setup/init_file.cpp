@@ -56,7 +56,8 @@ void check_pair_overlaps(const core::Particles& grains, const core::Channel& cha
             double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
             const double dz = p.z[i] - p.z[j];
             channel.minimum_image(dx, dy);
-            const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+            const double overlap =
+                p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
             if (overlap > kInitOverlapBound * 2.0 * std::min(p.radius[i], p.radius[j]))
                 throw InitFileError(fmt::format(
                     "init.file {}: rows {} and {} overlap by {:.3g} D (more than {} of a diameter)",
@@ -90,9 +91,11 @@ core::Particles read_init_file(const std::string& path, const core::Channel& cha
         if (!column.count(required))
             throw InitFileError(
                 fmt::format("init.file {}: row 1: missing column '{}'", path, required));
-    const int spin_columns = static_cast<int>(column.count("wx") + column.count("wy") + column.count("wz"));
+    const int spin_columns =
+        static_cast<int>(column.count("wx") + column.count("wy") + column.count("wz"));
     if (spin_columns != 0 && spin_columns != 3)
-        throw InitFileError(fmt::format("init.file {}: row 1: give all of wx, wy, wz or none", path));
+        throw InitFileError(
+            fmt::format("init.file {}: row 1: give all of wx, wy, wz or none", path));
 
     core::Particles p;
     std::vector<std::size_t> line_of;
@@ -108,11 +111,12 @@ core::Particles read_init_file(const std::string& path, const core::Channel& cha
         for (const auto& [name, c] : column) {
             const auto number = parse_number(cells[c]);
             if (!number)
-                throw InitFileError(fmt::format("init.file {}: row {}: column {}: '{}' is not a number",
-                                                path, row, name, cells[c]));
+                throw InitFileError(
+                    fmt::format("init.file {}: row {}: column {}: '{}' is not a number", path, row,
+                                name, cells[c]));
             if (!std::isfinite(*number))
-                throw InitFileError(fmt::format("init.file {}: row {}: column {}: value is not finite",
-                                                path, row, name));
+                throw InitFileError(fmt::format(
+                    "init.file {}: row {}: column {}: value is not finite", path, row, name));
             v[name] = *number;
         }
         const double d = column.count("d") ? v["d"] : diameter;
@@ -131,8 +135,8 @@ core::Particles read_init_file(const std::string& path, const core::Channel& cha
             !channel.periodic_y && (r - y > bound || r - (channel.width - y) > bound);
         if (r - z > bound || deep_y)
             throw InitFileError(fmt::format(
-                "init.file {}: row {}: grain overlaps a wall by more than {} of its diameter",
-                path, row, kInitOverlapBound));
+                "init.file {}: row {}: grain overlaps a wall by more than {} of its diameter", path,
+                row, kInitOverlapBound));
         channel.wrap(x, y);
         p.add(x, y, z, v["vx"], v["vy"], v["vz"], spin_columns ? v["wx"] : 0.0,
               spin_columns ? v["wy"] : 0.0, spin_columns ? v["wz"] : 0.0, d);

@@ -51,7 +51,8 @@ core::Particles lattice_packing(const PackingSpec& spec) {
     auto place = [&](std::size_t layer, std::size_t site) {
         const double d = spec.diameter * (1.0 + spec.polydispersity * (2.0 * rng.uniform() - 1.0));
         const double sigma = std::sqrt(spec.temperature);
-        const double vx = sigma * rng.normal(), vy = sigma * rng.normal(), vz = sigma * rng.normal();
+        const double vx = sigma * rng.normal(), vy = sigma * rng.normal(),
+                     vz = sigma * rng.normal();
         p.add(xs[site % xs.size()], ys[site / xs.size()], z0 + layer * dz, vx, vy, vz, 0, 0, 0, d);
     };
     for (std::size_t layer = 0; layer < full_layers; ++layer)

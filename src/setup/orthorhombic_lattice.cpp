@@ -27,7 +27,8 @@ core::Particles orthorhombic_lattice(const OrthorhombicSpec& s) {
         const std::size_t site = order[k];
         const std::size_t ix = site % n[0], iy = (site / n[0]) % n[1], iz = site / (n[0] * n[1]);
         p.add(s.lo[0] + ix * s.spacing[0], s.lo[1] + iy * s.spacing[1], s.lo[2] + iz * s.spacing[2],
-              sigma * rng.normal(), sigma * rng.normal(), sigma * rng.normal(), 0, 0, 0, s.diameter);
+              sigma * rng.normal(), sigma * rng.normal(), sigma * rng.normal(), 0, 0, 0,
+              s.diameter);
     }
     remove_mean_velocity(p);
     return p;
