@@ -69,10 +69,13 @@ void expect_same_results(const fs::path& dir) {
         EXPECT_EQ(slurp(dir / f), slurp(reference() / f)) << f;
 }
 
-// Starts a run in the background and signals it after `delay_s`.
+// Starts a run in the background and signals it `delay_s` after its first time-series row
+// (so that slow builds, sanitizers, are interrupted mid-run too).
 Result interrupted(const fs::path& out, const char* signal, double delay_s) {
-    return shell("(" + run_cmd(out) + " & pid=$!; sleep " + std::to_string(delay_s) + "; kill -" +
-                 signal + " $pid; wait $pid)");
+    const std::string rows = (out / "timeseries.csv").string();
+    return shell("(" + run_cmd(out) + " & pid=$!; while [ \"$(wc -l < " + rows +
+                 " 2>/dev/null || echo 0)\" -lt 3 ]; do sleep 0.02; done; sleep " +
+                 std::to_string(delay_s) + "; kill -" + signal + " $pid; wait $pid)");
 }
 } // namespace
 

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <functional>
+#include <iostream>
 
 using namespace chuteflow;
 using namespace chuteflow::testing;
@@ -80,6 +81,8 @@ TEST(BinaryCollision, GrainGrainReboundsWithTheClampedRestitution) {
     const double expected = core::LinearSpringDashpot::clamped_restitution(0.972);
     EXPECT_NEAR(c.restitution, expected, restitution_tolerance(0.972, params.dt, 2e5, 0.5));
     const double tc = core::LinearSpringDashpot::clamped_contact_time(2e5, 0.972, 0.5);
+    std::cout << "grain-grain: e measured " << c.restitution << ", formula " << expected
+              << "; contact " << c.duration << ", formula " << tc << "\n";
     EXPECT_NEAR(c.duration, tc, 1.5 * params.dt);
 }
 
@@ -89,6 +92,8 @@ TEST(BinaryCollision, GrainWallReboundsWithTheWallRestitution) {
     const double expected = core::LinearSpringDashpot::clamped_restitution(0.8);
     EXPECT_NEAR(c.restitution, expected, restitution_tolerance(0.8, params.dt, 2e5, 1.0));
     const double tc = core::LinearSpringDashpot::clamped_contact_time(2e5, 0.8, 1.0);
+    std::cout << "grain-wall: e measured " << c.restitution << ", formula " << expected
+              << "; contact " << c.duration << ", formula " << tc << "\n";
     EXPECT_NEAR(c.duration, tc, 1.5 * params.dt);
 }
 
@@ -128,6 +133,8 @@ TEST(ObliqueImpact, SlidingImpactFollowsCoulombAndGainsTheMatchingSpin) {
     const double jt = vt - q.vx[0]; // tangential impulse per unit mass (against the slide)
     // The tangential spring needs ~1 % of the contact to reach the Coulomb limit.
     EXPECT_NEAR(jt / jn, 0.596, 0.02 * 0.596);
+    std::cout << "oblique sliding impact: J_t / J_n = " << jt / jn << " (mu_m = 0.596), spin "
+              << q.wy[0] << " = 5 J_t / (m d) " << 5.0 * jt << "\n";
     EXPECT_NEAR(q.wy[0], 5.0 * jt / 1.0, 1e-9 * q.wy[0]);
     EXPECT_GT(q.wy[0], 0.0); // rolls forward: top moves downstream
     EXPECT_EQ(q.vy[0], 0.0);

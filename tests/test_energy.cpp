@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 using namespace chuteflow;
 using namespace chuteflow::testing;
@@ -55,6 +56,7 @@ TEST(Energy, ElasticFrictionlessGasConservesTotalEnergy) {
         worst = std::max(worst, std::abs(total_energy(engine) - e0) / e0);
     }
     EXPECT_LT(worst, 2e-4);
+    std::cout << "elastic gas: worst relative energy error " << worst << " over 10 time units\n";
     EXPECT_GT(engine.rebuilds(), 50u); // the gas did move and collide
 }
 

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 
 using namespace chuteflow;
@@ -40,6 +41,7 @@ TEST(Incline, SphereRollsWithFiveSeventhsOfGSinTheta) {
     const Motion m = roll_down(theta, 0.596, T);
     const double a = 5.0 / 7.0 * std::sin(theta * std::numbers::pi / 180);
     EXPECT_NEAR(m.vx / T, a, 5e-3 * a);
+    std::cout << "rolling: a measured " << m.vx / T << ", 5/7 g sin theta = " << a << "\n";
     // Rolling without slip: v = omega r, up to the ringing of the undamped tangential
     // spring, started unstretched: slip amplitude F_t sqrt(3.5 / k_t) with F_t = 2/7 sin theta
     // (the 3.5 = 1 + m r^2 / I couples translation and spin).
@@ -54,6 +56,7 @@ TEST(Incline, SphereSlidesWhenFrictionCannotHoldTheRoll) {
     const double t = theta * std::numbers::pi / 180;
     const double a = std::sin(t) - mu * std::cos(t);
     EXPECT_NEAR(m.vx / T, a, 5e-3 * a);
+    std::cout << "sliding: a measured " << m.vx / T << ", g (sin - mu cos) = " << a << "\n";
     // The friction torque r mu m g cos theta spins it up at 5 mu g cos theta / d.
     const double alpha = 5.0 * mu * std::cos(t);
     EXPECT_NEAR(m.wy / T, alpha, 5e-3 * alpha);

@@ -22,7 +22,7 @@ public:
     template <typename T>
     void vector(const std::vector<T>& v) {
         value<std::uint64_t>(v.size());
-        out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+        if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
     }
     const std::string& bytes() const { return out_; }
 
@@ -49,7 +49,7 @@ public:
         const auto n = value<std::uint64_t>();
         if (n > (end_ - at_) / sizeof(T)) throw std::runtime_error("truncated data");
         std::vector<T> v(n);
-        std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
+        if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
         at_ += n * sizeof(T);
         return v;
     }
