@@ -71,6 +71,21 @@ TEST(Measurements, WallWeightRatioIsPositiveWhenGrainsPushDownOnTheWalls) {
     EXPECT_GT(down.mu_w.value, 0.0);
 }
 
+// Grains at rest on a horizontal base: the kinetic energy is steady (zero) once a window
+// of it exists; the run then averages one more window and stops long before its duration.
+TEST(Measurements, StopWhenSteadyEndsTheRunOneWindowAfterSteadiness) {
+    std::string grains;
+    for (int k = 0; k < 10; ++k) grains += std::to_string(1.0 + 2.0 * k) + ",5,0.499995,0,0,0\n";
+    const auto s = run_with_grains("steady", grains,
+                                   {"run.duration=100", "output.field_window=1",
+                                    "output.sample_interval=0.02", "run.stop_when_steady=true"});
+    EXPECT_TRUE(s.steady.steady);
+    // Tested every 10 samples once a window (50 samples) exists: steady at t = 1, so the
+    // fields average over [1, 2] and the run ends at t = 2.
+    EXPECT_NEAR(s.window_end, 2.0, 1e-9);
+    EXPECT_NEAR(s.window_start, 1.0, 1e-9);
+}
+
 TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {
     const fs::path dir = fs::temp_directory_path() / "chuteflow_meas_files";
     fs::remove_all(dir);

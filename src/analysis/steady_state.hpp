@@ -3,7 +3,8 @@
 //
 // Criterion: the window's samples are split in two halves; the flow is steady when the
 // means of the halves differ by less than three combined standard errors (block averaging)
-// or by less than 2 % of their mean. A flow still accelerating fails both; a steady flow
+// or by less than 2 % of their mean, or when both means are below kAtRest (grains at rest,
+// whose energy is round-off). A flow still accelerating fails all three; a steady flow
 // with large slow fluctuations (regime A's swinging core) passes the first.
 #include <span>
 
@@ -17,6 +18,7 @@ struct SteadyState {
 
 inline constexpr double kSteadyRelativeTolerance = 0.02;
 inline constexpr double kSteadySigmas = 3.0;
+inline constexpr double kAtRest = 1e-9; // mgD
 
 // Needs at least 32 samples; fewer are never steady.
 SteadyState kinetic_energy_steady(std::span<const double> kinetic_energy);
