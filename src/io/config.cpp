@@ -241,12 +241,13 @@ Config parse_config(const std::string& text, const std::string& source_name,
         const std::string section(section_key.str());
         const toml::table* table = section_node.as_table();
         if (!table) throw ConfigError(fmt::format("{}: expected a [{}] section", section, section));
-        for (const auto& [key, node] : *table) {
+        for (const auto& [key_node, node] : *table) {
+            const std::string key(key_node.str()); // (clang 14 cannot capture a binding)
             const auto it = std::find_if(binds.begin(), binds.end(), [&](const Binding& b) {
-                return section == b.section && key.str() == b.key;
+                return section == b.section && key == b.key;
             });
             if (it == binds.end())
-                throw ConfigError(fmt::format("{}.{}: unknown key", section, key.str()));
+                throw ConfigError(fmt::format("{}.{}: unknown key", section, key));
             assign(*it, node);
         }
     }
