@@ -185,8 +185,6 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     };
 
     RunResult result;
-    result.resumed = resume.has_value();
-    result.resumed_from = engine.time();
     if (options.log && !notice.empty()) *options.log << notice;
     if (options.log && resume)
         *options.log << fmt::format("chuteflow: continuing from the checkpoint at t = {}\n",

@@ -21,8 +21,6 @@ struct RunResult {
     std::uint64_t steps = 0; // taken in this call
     double elapsed_s = 0;
     double grain_steps_per_s = 0;
-    bool resumed = false;     // continued from a checkpoint
-    double resumed_from = 0;  // its time
     bool interrupted = false; // stopped on request, checkpoint written
     double t_end = 0;
 };

@@ -21,7 +21,6 @@ public:
     const std::vector<std::uint32_t>& order() const { return order_; }
     std::uint32_t cell_begin(std::size_t c) const { return start_[c]; }
     std::uint32_t cell_end(std::size_t c) const { return start_[c + 1]; }
-    std::size_t cell_count() const { return start_.size() - 1; }
     std::array<int, 3> dims() const { return {nx_, ny_, nz_}; }
     // Cells are ordered y-major: a contiguous range of grains is a slab across the channel
     // holding whole columns (base, core, gas), so that the threads' blocks have similar

@@ -15,12 +15,6 @@ std::string describe_grain(const Particles& p, std::size_t i) {
     return s.str();
 }
 
-template <typename T>
-void permute_vector(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
-    std::vector<T> out(v.size());
-    for (std::size_t i = 0; i < order.size(); ++i) out[i] = v[order[i]];
-    v.swap(out);
-}
 } // namespace
 
 Engine::Engine(const EngineParams& params, Particles initial)
@@ -81,12 +75,14 @@ void Engine::rebuild() {
     grid_.bin(p_, params_.channel, 2.0 * max_radius_ + params_.skin);
     const auto& order = grid_.order();
     p_.permute(order);
+    std::vector<double> scratch;
     for (int w = 0; w < WallShear::kWalls; ++w) {
-        permute_vector(wall_shear_.x[w], order);
-        permute_vector(wall_shear_.y[w], order);
-        permute_vector(wall_shear_.z[w], order);
+        apply_order(wall_shear_.x[w], order, scratch);
+        apply_order(wall_shear_.y[w], order, scratch);
+        apply_order(wall_shear_.z[w], order, scratch);
     }
-    permute_vector(wall_shear_.touching, order);
+    std::vector<std::uint8_t> scratch_bits;
+    apply_order(wall_shear_.touching, order, scratch_bits);
     list_.rebuild(p_, grid_, params_.channel, params_.skin, order, params_.threads);
     x0_ = p_.x;
     y0_ = p_.y;

@@ -32,7 +32,6 @@ public:
         shear_z_ = std::move(shear_z);
     }
 
-    std::size_t grains() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
     std::size_t pairs() const { return partner_.size(); }
     std::uint32_t row_begin(std::size_t i) const { return row_start_[i]; }
     std::uint32_t row_end(std::size_t i) const { return row_start_[i + 1]; }

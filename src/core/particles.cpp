@@ -23,15 +23,6 @@ void Particles::add(double px, double py, double pz, double pvx, double pvy, dou
     inv_inertia.push_back(10.0 / (m * diameter * diameter));
 }
 
-namespace {
-template <typename T>
-void apply_order(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
-    tmp.resize(v.size());
-    for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = v[order[i]];
-    v.swap(tmp);
-}
-} // namespace
-
 void Particles::permute(const std::vector<std::uint32_t>& order) {
     std::vector<double> tmp;
     for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,

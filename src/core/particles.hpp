@@ -7,6 +7,15 @@
 
 namespace chuteflow::core {
 
+// Reorders v by `order` (new index -> old index); `scratch` is reused storage.
+template <typename T>
+void apply_order(std::vector<T>& v, const std::vector<std::uint32_t>& order,
+                 std::vector<T>& scratch) {
+    scratch.resize(v.size());
+    for (std::size_t i = 0; i < order.size(); ++i) scratch[i] = v[order[i]];
+    v.swap(scratch);
+}
+
 struct Particles {
     // Kinematics.
     std::vector<double> x, y, z;    // centre position (D)

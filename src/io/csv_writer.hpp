@@ -3,7 +3,6 @@
 // reader gets back the doubles the run computed.
 #include <cstdint>
 #include <fstream>
-#include <initializer_list>
 #include <span>
 #include <string>
 #include <vector>
