@@ -14,6 +14,8 @@ target_link_libraries(chuteflow_core PUBLIC OpenMP::OpenMP_CXX)
 add_library(chuteflow_analysis
   analysis/atmosphere.cpp
   analysis/blocking.cpp
+  analysis/least_squares.cpp
+  analysis/regime.cpp
   analysis/saturation_fit.cpp
   analysis/statistics.cpp
   analysis/steady_state.cpp

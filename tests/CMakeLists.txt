@@ -16,6 +16,7 @@ add_executable(chuteflow_tests
   test_analysis.cpp
   test_measurements.cpp
   test_checkpoint.cpp
+  test_regime.cpp
 )
 target_link_libraries(chuteflow_tests PRIVATE chuteflow_app fmt::fmt GTest::gtest_main
   ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})

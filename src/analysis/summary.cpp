@@ -59,6 +59,8 @@ Summary summarize(const SummaryInputs& in) {
         s.has_profile = true;
         s.profile = analyse_profile(in.profile->first, in.profile->second);
     }
+    if (in.maps && in.maps->ny > 0 && in.maps->nz > 0)
+        s.regime = classify_regime({in.maps, in.width, s.vx_mean.value, win("com_y")});
     return s;
 }
 

@@ -3,6 +3,8 @@
 // series and the centre profile, with error bars.
 #include "analysis/atmosphere.hpp"
 #include "analysis/blocking.hpp"
+#include "analysis/fields.hpp"
+#include "analysis/regime.hpp"
 #include "analysis/saturation_fit.hpp"
 #include "analysis/steady_state.hpp"
 
@@ -25,6 +27,9 @@ struct SummaryInputs {
     const Columns* timeseries = nullptr;
     // The centre profile (z, nu), when it was written.
     std::optional<std::pair<std::vector<double>, std::vector<double>>> profile;
+    // The (y, z) maps, when they were written: the regime is classified from them.
+    const FieldMaps* maps = nullptr;
+    double width = 0;
 };
 
 struct Summary {
@@ -37,6 +42,7 @@ struct Summary {
     SteadyState steady;
     ProfileStructure profile;
     bool has_profile = false;
+    std::optional<Regime> regime;
 };
 
 // Throws std::invalid_argument if the time series lacks a needed column or holds no row.

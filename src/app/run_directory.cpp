@@ -19,9 +19,9 @@ void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
     io::write_file_atomically((fs::path(dir) / kProfileFile).string(), io::profile_csv(profile));
 }
 
-analysis::Summary write_summary(const std::string& dir, const PreparedRun& run,
-                                const analysis::Columns& timeseries,
-                                const std::optional<analysis::Profile>& profile) {
+analysis::Summary summarize_run(const PreparedRun& run, const analysis::Columns& timeseries,
+                                const std::optional<analysis::Profile>& profile,
+                                const analysis::FieldMaps* maps) {
     analysis::SummaryInputs in;
     in.grains = run.particles.size();
     in.mass_holdup = run.mass_holdup;
@@ -33,12 +33,16 @@ analysis::Summary write_summary(const std::string& dir, const PreparedRun& run,
         for (std::size_t k = 0; k < z.size(); ++k) z[k] = (k + 0.5) * profile->bin;
         in.profile = std::make_pair(z, profile->bins.nu);
     }
-    const analysis::Summary s = analysis::summarize(in);
-    io::write_file_atomically((fs::path(dir) / kSummaryFile).string(), io::summary_json(s));
-    return s;
+    in.maps = maps;
+    in.width = run.params.channel.width;
+    return analysis::summarize(in);
 }
 
-analysis::Summary analyze_run_directory(const std::string& dir) {
+void write_summary(const std::string& dir, const analysis::Summary& summary) {
+    io::write_file_atomically((fs::path(dir) / kSummaryFile).string(), io::summary_json(summary));
+}
+
+analysis::Summary summarize_run_directory(const std::string& dir) {
     const fs::path d(dir);
     if (!fs::exists(d / kConfigFile))
         throw std::runtime_error(dir + ": holds no run (no " + kConfigFile + ")");
@@ -53,7 +57,16 @@ analysis::Summary analyze_run_directory(const std::string& dir) {
         pr.bins.nu = p.at("nu");
         profile = pr;
     }
-    return write_summary(dir, run, ts, profile);
+    std::optional<analysis::FieldMaps> maps;
+    if (fs::exists(d / kFieldsFile))
+        maps = io::field_maps_from_columns(io::read_csv_columns((d / kFieldsFile).string()));
+    return summarize_run(run, ts, profile, maps ? &*maps : nullptr);
+}
+
+analysis::Summary analyze_run_directory(const std::string& dir) {
+    const analysis::Summary s = summarize_run_directory(dir);
+    write_summary(dir, s);
+    return s;
 }
 
 } // namespace chuteflow::app

@@ -22,14 +22,21 @@ inline constexpr const char* kPerformanceFile = "performance.json";
 void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
                   const analysis::Profile& profile);
 
-// Computes the summary from the time series (and the profile, if given) and writes
-// summary.json atomically; returns it.
-analysis::Summary write_summary(const std::string& dir, const PreparedRun& run,
-                                const analysis::Columns& timeseries,
-                                const std::optional<analysis::Profile>& profile);
+// The summary from the time series, the centre profile and the (y, z) maps (the last two
+// when they exist; the regime needs the maps).
+analysis::Summary summarize_run(const PreparedRun& run, const analysis::Columns& timeseries,
+                                const std::optional<analysis::Profile>& profile,
+                                const analysis::FieldMaps* maps);
 
-// `chuteflow analyze DIR`: reads config.toml, timeseries.csv and profile.csv (if present)
-// and rewrites summary.json. Throws io::ConfigError or std::runtime_error naming the file.
+// Writes summary.json atomically.
+void write_summary(const std::string& dir, const analysis::Summary& summary);
+
+// The summary of the run in `dir` from its files (config.toml, timeseries.csv, and
+// profile.csv and fields.csv if present), without writing anything. Throws io::ConfigError
+// or std::runtime_error naming the file.
+analysis::Summary summarize_run_directory(const std::string& dir);
+
+// `chuteflow analyze DIR` on a run: summarize_run_directory, then write_summary.
 analysis::Summary analyze_run_directory(const std::string& dir);
 
 } // namespace chuteflow::app

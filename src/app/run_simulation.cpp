@@ -246,8 +246,12 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     if (result.interrupted) return result;
     checkpoint(); // the final state: a later, longer run continues from here
     std::optional<analysis::Profile> profile;
-    if (fields.samples() > 0) profile = fields.profile();
-    write_summary(dir, run, sink.columns(), profile);
+    std::optional<analysis::FieldMaps> maps;
+    if (fields.samples() > 0) {
+        profile = fields.profile();
+        maps = fields.maps();
+    }
+    write_summary(dir, summarize_run(run, sink.columns(), profile, maps ? &*maps : nullptr));
     io::write_file_atomically((d / kPerformanceFile).string(),
                               performance_json(run, engine, result));
     return result;

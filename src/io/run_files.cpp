@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -22,6 +23,15 @@ public:
     }
     void boolean(const std::string& key, bool v) { items_.emplace_back(key, v ? "true" : "false"); }
     void null(const std::string& key) { items_.emplace_back(key, "null"); }
+    // Our strings are plain ASCII text; quotes and backslashes are escaped all the same.
+    void string(const std::string& key, const std::string& v) {
+        std::string quoted = "\"";
+        for (char c : v) {
+            if (c == '"' || c == '\\') quoted += '\\';
+            quoted += c;
+        }
+        items_.emplace_back(key, quoted + "\"");
+    }
     void estimate(const std::string& key, const analysis::Estimate& e) {
         number(key, e.value);
         number(key + "_err", e.error);
@@ -50,6 +60,21 @@ std::string fields_csv(const analysis::FieldMaps& m) {
             out += fmt::format("{},{},{}\n", (iy + 0.5) * m.bin_y, (iz + 0.5) * m.bin_z,
                                bins_row(m.bins, iz * m.ny + iy));
     return out;
+}
+
+analysis::FieldMaps field_maps_from_columns(const analysis::Columns& c) {
+    analysis::FieldMaps m;
+    const auto& y = c.at("y");
+    const auto& z = c.at("z");
+    if (y.empty()) return m;
+    // Rows run over y fastest: the first row with a new z ends the first line of bins.
+    while (m.ny < y.size() && z[m.ny] == z[0]) ++m.ny;
+    if (y.size() % m.ny != 0) throw std::runtime_error("fields.csv: not a full (y, z) grid");
+    m.nz = y.size() / m.ny;
+    m.bin_y = 2.0 * y[0];
+    m.bin_z = 2.0 * z[0];
+    m.bins = {c.at("nu"), c.at("vx"), c.at("vy"), c.at("vz"), c.at("T")};
+    return m;
 }
 
 std::string profile_csv(const analysis::Profile& p) {
@@ -82,7 +107,28 @@ std::string summary_json(const analysis::Summary& s) {
     j.estimate("vx_mean", s.vx_mean);
     j.boolean("steady", s.steady.steady);
     j.number("steady_relative_change", s.steady.relative_change);
-    j.null("regime"); // the regime classifier is not part of this version
+    if (s.regime) {
+        const analysis::RegimeFeatures& f = s.regime->features;
+        j.string("regime", std::string(1, s.regime->label));
+        j.boolean("regime_ambiguous", s.regime->ambiguous);
+        j.string("regime_note", s.regime->note);
+        j.number("regime_secondary_speed", f.secondary_speed);
+        j.integer("regime_rolls", static_cast<std::size_t>(f.rolls));
+        j.integer("regime_roll_rows", static_cast<std::size_t>(f.roll_rows));
+        j.boolean("regime_core_lifted", f.core_lifted);
+        j.boolean("regime_core_off_walls", f.core_off_walls);
+        j.number("regime_core_nu", f.core_nu);
+        j.number("regime_core_y", f.core_y);
+        j.number("regime_core_z", f.core_z);
+        j.number("regime_basal_nu", f.basal_nu);
+        j.boolean("regime_asymmetric", f.asymmetric);
+        j.number("regime_com_y_std", f.com_y_std);
+        j.number("regime_mirror_asymmetry", f.mirror_asymmetry);
+        j.integer("regime_basal_layers", static_cast<std::size_t>(f.basal_layers));
+        j.boolean("regime_layering_resolved", f.layering_resolved);
+    } else {
+        j.null("regime"); // no field maps (a run shorter than its first sample)
+    }
     j.number("window_start", s.window_start);
     j.number("window_end", s.window_end);
     j.integer("window_samples", s.window_samples);

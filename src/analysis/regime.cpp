@@ -1,0 +1,278 @@
+#include "analysis/regime.hpp"
+
+#include "analysis/atmosphere.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace chuteflow::analysis {
+
+namespace {
+
+struct Grid {
+    std::size_t ny, nz;
+    double by, bz;
+    double y(std::size_t iy) const { return (static_cast<double>(iy) + 0.5) * by; }
+    double z(std::size_t iz) const { return (static_cast<double>(iz) + 0.5) * bz; }
+};
+
+struct Roll {
+    std::size_t z_lo, z_hi, y_lo, y_hi;
+};
+
+// psi at the top of each bin: int_0^{z} nu v_y dz'.
+std::vector<double> stream_function(const FieldMaps& m) {
+    std::vector<double> psi(m.ny * m.nz);
+    for (std::size_t iy = 0; iy < m.ny; ++iy) {
+        double sum = 0.0;
+        for (std::size_t iz = 0; iz < m.nz; ++iz) {
+            const std::size_t k = iz * m.ny + iy;
+            sum += m.bins.nu[k] * m.bins.vy[k] * m.bin_z;
+            psi[k] = sum;
+        }
+    }
+    return psi;
+}
+
+// Connected same-sign regions of |psi| >= level.
+std::vector<Roll> find_rolls(const std::vector<double>& psi, const Grid& g, double level) {
+    std::vector<int> seen(psi.size(), 0);
+    std::vector<Roll> rolls;
+    std::vector<std::size_t> stack;
+    for (std::size_t start = 0; start < psi.size(); ++start) {
+        if (seen[start] || std::abs(psi[start]) < level) continue;
+        const bool positive = psi[start] > 0;
+        Roll r{g.nz, 0, g.ny, 0};
+        int bins = 0;
+        stack.assign(1, start);
+        seen[start] = 1;
+        while (!stack.empty()) {
+            const std::size_t k = stack.back();
+            stack.pop_back();
+            const std::size_t iy = k % g.ny, iz = k / g.ny;
+            ++bins;
+            r.z_lo = std::min(r.z_lo, iz);
+            r.z_hi = std::max(r.z_hi, iz);
+            r.y_lo = std::min(r.y_lo, iy);
+            r.y_hi = std::max(r.y_hi, iy);
+            const auto visit = [&](std::size_t n) {
+                if (!seen[n] && std::abs(psi[n]) >= level && (psi[n] > 0) == positive) {
+                    seen[n] = 1;
+                    stack.push_back(n);
+                }
+            };
+            if (iy > 0) visit(k - 1);
+            if (iy + 1 < g.ny) visit(k + 1);
+            if (iz > 0) visit(k - g.ny);
+            if (iz + 1 < g.nz) visit(k + g.ny);
+        }
+        if (bins >= kRollMinBins) rolls.push_back(r);
+    }
+    return rolls;
+}
+
+// Rows: rolls grouped by overlapping z extents (components of the overlap relation).
+int count_rows(std::vector<Roll> rolls) {
+    std::sort(rolls.begin(), rolls.end(),
+              [](const Roll& a, const Roll& b) { return a.z_lo < b.z_lo; });
+    int rows = 0;
+    std::size_t top = 0;
+    for (std::size_t i = 0; i < rolls.size(); ++i) {
+        if (i == 0 || rolls[i].z_lo > top) ++rows;
+        top = i == 0 ? rolls[i].z_hi : std::max(top, rolls[i].z_hi);
+    }
+    return rows;
+}
+
+void secondary_flow(const FieldMaps& m, const Grid& g, double mean_vx, RegimeFeatures& f) {
+    const std::vector<double> psi = stream_function(m);
+    double psi_max = 0.0;
+    for (double p : psi) psi_max = std::max(psi_max, std::abs(p));
+    // The local holdup of the densest column sets the height the circulation spans.
+    double holdup = 0.0;
+    for (std::size_t iy = 0; iy < m.ny; ++iy) {
+        double column = 0.0;
+        for (std::size_t iz = 0; iz < m.nz; ++iz) column += m.bins.nu[iz * m.ny + iy] * m.bin_z;
+        holdup = std::max(holdup, column);
+    }
+    f.secondary_speed = holdup > 0 ? 2.0 * psi_max / holdup : 0.0;
+    f.secondary_flow = f.secondary_speed >= kRollMinSpeed &&
+                       f.secondary_speed >= kRollMinFraction * std::abs(mean_vx);
+    if (!f.secondary_flow) return;
+    const std::vector<Roll> rolls = find_rolls(psi, g, kRollLevel * psi_max);
+    f.rolls = static_cast<int>(rolls.size());
+    f.roll_rows = count_rows(rolls);
+}
+
+double at(const FieldMaps& m, long iy, long iz) {
+    if (iy < 0 || iz < 0 || iy >= static_cast<long>(m.ny) || iz >= static_cast<long>(m.nz))
+        return 0.0;
+    return m.bins.nu[static_cast<std::size_t>(iz) * m.ny + static_cast<std::size_t>(iy)];
+}
+
+std::size_t bins_within(double length, double bin) {
+    return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(length / bin)));
+}
+
+// Centred running mean over `width` bins (fewer at the ends).
+std::vector<double> running_mean(const std::vector<double>& v, std::size_t width) {
+    const long half = static_cast<long>(width / 2), n = static_cast<long>(v.size());
+    std::vector<double> out(v.size());
+    for (long k = 0; k < n; ++k) {
+        double sum = 0.0;
+        int count = 0;
+        for (long j = std::max(0L, k - half); j <= std::min(n - 1, k + half); ++j) {
+            sum += v[static_cast<std::size_t>(j)];
+            ++count;
+        }
+        out[static_cast<std::size_t>(k)] = sum / count;
+    }
+    return out;
+}
+
+void dense_core(const FieldMaps& m, const Grid& g, RegimeFeatures& f) {
+    // The densest region, 3x3 smoothed so that one noisy bin does not decide: the bins
+    // within 10 % of the maximum, their centroid in y.
+    std::vector<double> smooth(m.ny * m.nz, 0.0);
+    double best = 0.0;
+    for (std::size_t iz = 0; iz < m.nz; ++iz)
+        for (std::size_t iy = 0; iy < m.ny; ++iy) {
+            double s = 0.0;
+            for (long dz = -1; dz <= 1; ++dz)
+                for (long dy = -1; dy <= 1; ++dy)
+                    s += at(m, static_cast<long>(iy) + dy, static_cast<long>(iz) + dz);
+            smooth[iz * m.ny + iy] = s;
+            best = std::max(best, s);
+        }
+    double sum_y = 0.0;
+    int count_y = 0;
+    for (std::size_t k = 0; k < smooth.size(); ++k)
+        if (smooth[k] >= 0.9 * best) {
+            sum_y += g.y(k % m.ny);
+            ++count_y;
+        }
+    f.core_y = count_y ? sum_y / count_y : 0.5 * g.y(m.ny - 1);
+    const auto by = static_cast<std::size_t>(
+        std::clamp(std::lround(f.core_y / m.bin_y - 0.5), 0L, static_cast<long>(m.ny) - 1));
+    // The column through the core, 2 D wide: is the core lifted over a dilute layer?
+    const long half = static_cast<long>(bins_within(1.0, m.bin_y));
+    std::vector<double> z(m.nz), nu(m.nz, 0.0);
+    for (std::size_t iz = 0; iz < m.nz; ++iz) {
+        z[iz] = g.z(iz);
+        int count = 0;
+        for (long dy = -half; dy <= half; ++dy) {
+            const long iy = static_cast<long>(by) + dy;
+            if (iy < 0 || iy >= static_cast<long>(m.ny)) continue;
+            nu[iz] += at(m, iy, static_cast<long>(iz));
+            ++count;
+        }
+        nu[iz] /= std::max(count, 1);
+    }
+    // Smoothed over 1 D: the core and the basal gas are features of the flow's scale, not of
+    // the layering at a flat base (whose troughs would otherwise pass for a dilute layer).
+    const ProfileStructure p = analyse_profile(z, running_mean(nu, bins_within(1.0, m.bin_z)));
+    f.core_nu = p.core_nu_max;
+    f.core_z = p.core_z;
+    f.basal_nu = p.basal_nu_min;
+    f.core_lifted = p.dense_core;
+    // Gas between the core and each wall, at the core's height.
+    const std::size_t wall_bins = bins_within(kWallGasWidth, m.bin_y);
+    const auto iz_core = static_cast<std::size_t>(std::lround(p.core_z / m.bin_z - 0.5));
+    double left = 0, right = 0;
+    int count = 0;
+    for (std::size_t k = 0; k < std::min(wall_bins, m.ny); ++k) {
+        left += at(m, static_cast<long>(k), static_cast<long>(iz_core));
+        right += at(m, static_cast<long>(m.ny - 1 - k), static_cast<long>(iz_core));
+        ++count;
+    }
+    f.wall_nu = std::max(left, right) / std::max(count, 1);
+    f.core_off_walls = f.wall_nu < 0.5 * f.core_nu;
+}
+
+void asymmetry(const FieldMaps& m, const RegimeInputs& in, RegimeFeatures& f) {
+    if (!in.com_y.empty()) {
+        double mean = 0.0;
+        for (double v : in.com_y) mean += v;
+        mean /= static_cast<double>(in.com_y.size());
+        double var = 0.0;
+        for (double v : in.com_y) var += (v - mean) * (v - mean);
+        f.com_y_offset = mean - 0.5 * in.width;
+        f.com_y_std = std::sqrt(var / static_cast<double>(in.com_y.size()));
+    }
+    double diff = 0.0, total = 0.0;
+    for (std::size_t iz = 0; iz < m.nz; ++iz)
+        for (std::size_t iy = 0; iy < m.ny; ++iy) {
+            const double a = at(m, static_cast<long>(iy), static_cast<long>(iz));
+            diff += std::abs(a - at(m, static_cast<long>(m.ny - 1 - iy), static_cast<long>(iz)));
+            total += 2.0 * a;
+        }
+    f.mirror_asymmetry = total > 0 ? diff / total : 0.0;
+    const double bound = kAsymmetryOffset * in.width;
+    f.asymmetric = std::abs(f.com_y_offset) >= bound || f.com_y_std >= bound ||
+                   f.mirror_asymmetry >= kMirrorAsymmetry;
+}
+
+void basal_layers(const FieldMaps& m, RegimeFeatures& f) {
+    f.layering_resolved = m.bin_z <= kMaxLayerBin;
+    if (!f.layering_resolved) return;
+    const std::size_t skip = std::min(bins_within(kWallGasWidth, m.bin_y), m.ny / 4);
+    std::vector<double> nu(m.nz, 0.0);
+    for (std::size_t iz = 0; iz < m.nz; ++iz) {
+        for (std::size_t iy = skip; iy < m.ny - skip; ++iy)
+            nu[iz] += at(m, static_cast<long>(iy), static_cast<long>(iz));
+        nu[iz] /= static_cast<double>(m.ny - 2 * skip);
+    }
+    // Walk up from the base: peak, trough, peak, ... counting peaks that stand out.
+    std::size_t k = 0;
+    int layers = 0;
+    bool first = true;
+    while (k + 1 < nu.size()) {
+        while (k + 1 < nu.size() && nu[k + 1] >= nu[k]) ++k; // climb to a peak
+        const double peak = nu[k];
+        while (k + 1 < nu.size() && nu[k + 1] <= nu[k]) ++k; // descend to a trough
+        const double trough = nu[k];
+        if (first && peak < kDenseCore) break;
+        first = false;
+        if (peak <= 0.0 || (peak - trough) < kLayerContrast * peak) break;
+        ++layers;
+    }
+    f.basal_layers = layers;
+}
+
+} // namespace
+
+Regime classify_regime(const RegimeInputs& in) {
+    if (!in.maps || in.maps->ny == 0 || in.maps->nz == 0)
+        throw std::invalid_argument("the regime needs the (y, z) field maps");
+    const FieldMaps& m = *in.maps;
+    const Grid g{m.ny, m.nz, m.bin_y, m.bin_z};
+    Regime r;
+    RegimeFeatures& f = r.features;
+    secondary_flow(m, g, in.mean_vx, f);
+    dense_core(m, g, f);
+    asymmetry(m, in, f);
+    basal_layers(m, f);
+
+    const bool ordered = f.basal_layers >= kOrderedLayers;
+    std::vector<std::string> conflicts;
+    if (f.core_lifted) {
+        r.label = f.asymmetric ? 'A' : 'C';
+        if (!f.core_off_walls) conflicts.push_back("the dense core touches a side wall");
+        if (ordered) conflicts.push_back("an ordered base under a dense core");
+    } else if (ordered) {
+        r.label = 'B';
+        if (f.rolls == 0) conflicts.push_back("an ordered base without rolls");
+    } else if (f.rolls > 0) {
+        r.label = f.roll_rows >= 2 ? 'S' : 'R';
+    } else {
+        r.label = 'U';
+    }
+    if (f.asymmetric && !f.core_lifted) conflicts.push_back("asymmetric without a dense core");
+    r.ambiguous = !conflicts.empty();
+    for (std::size_t i = 0; i < conflicts.size(); ++i) r.note += (i ? "; " : "") + conflicts[i];
+    return r;
+}
+
+} // namespace chuteflow::analysis

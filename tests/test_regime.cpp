@@ -1,0 +1,188 @@
+// The regime classifier on synthetic (y, z) maps that have, or lack, each feature.
+#include "analysis/regime.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <vector>
+
+using namespace chuteflow;
+
+namespace {
+
+constexpr double kW = 40.0, kTop = 16.0, kPi = std::numbers::pi;
+
+// A map of volume fraction nu(y, z) carrying the secondary flow of stream function
+// psi(y, z): nu v_y = d psi / dz, nu v_z = -d psi / dy (derivatives taken numerically).
+analysis::FieldMaps make_maps(const std::function<double(double, double)>& nu,
+                              const std::function<double(double, double)>& psi = nullptr,
+                              double bin = 0.25) {
+    analysis::FieldMaps m;
+    m.bin_y = m.bin_z = bin;
+    m.ny = static_cast<std::size_t>(kW / bin);
+    m.nz = static_cast<std::size_t>(kTop / bin);
+    auto& b = m.bins;
+    for (auto* v : {&b.nu, &b.vx, &b.vy, &b.vz, &b.T}) v->assign(m.ny * m.nz, 0.0);
+    const double h = 1e-4;
+    for (std::size_t iz = 0; iz < m.nz; ++iz)
+        for (std::size_t iy = 0; iy < m.ny; ++iy) {
+            const double y = (iy + 0.5) * bin, z = (iz + 0.5) * bin;
+            const std::size_t k = iz * m.ny + iy;
+            b.nu[k] = nu(y, z);
+            b.vx[k] = 10.0;
+            if (psi && b.nu[k] > 0) {
+                b.vy[k] = (psi(y, z + h) - psi(y, z - h)) / (2 * h) / b.nu[k];
+                b.vz[k] = -(psi(y + h, z) - psi(y - h, z)) / (2 * h) / b.nu[k];
+            }
+        }
+    return m;
+}
+
+double slab(double, double z) {
+    return z < 6.0 ? 0.55 : 0.0;
+}
+
+// Counter-rotating rolls filling the slab: `rows` rows, two rolls each.
+std::function<double(double, double)> rolls(int rows, double amplitude) {
+    return [=](double y, double z) {
+        return z < 6.0 ? amplitude * std::sin(2 * kPi * y / kW) * std::sin(rows * kPi * z / 6.0)
+                       : 0.0;
+    };
+}
+
+// A dense core (nu 0.6, 2 <= z <= 7) over a basal gas, with gas layers at both walls and an
+// exponential atmosphere; `shift` moves the core towards y = W.
+std::function<double(double, double)> core(double shift) {
+    return [=](double y, double z) {
+        const bool inside = y > 6.0 + shift && y < kW - 6.0 + shift;
+        if (z < 2.0) return 0.08;
+        if (z <= 7.0) return inside ? 0.6 : 0.05;
+        return (inside ? 0.6 : 0.05) * std::exp(-(z - 7.0) / 2.0);
+    };
+}
+
+// Layers at the base (nu oscillating with period 0.9 D, deep troughs) under a slab.
+double layered(double y, double z) {
+    if (z < 3.2) return 0.5 + 0.45 * std::cos(2 * kPi * (z - 0.45) / 0.9);
+    return slab(y, z);
+}
+
+analysis::Regime classify(const analysis::FieldMaps& m, std::vector<double> com_y = {}) {
+    static std::vector<double> kept;
+    kept = std::move(com_y);
+    return analysis::classify_regime({&m, kW, 10.0, kept});
+}
+
+} // namespace
+
+TEST(Regime, StillSlabIsUnidirectional) {
+    const auto m = make_maps(slab, rolls(1, 0.001)); // u_s = 0.0006: noise-level circulation
+    const auto r = classify(m);
+    EXPECT_EQ(r.label, 'U');
+    EXPECT_FALSE(r.features.secondary_flow);
+    EXPECT_FALSE(r.features.core_lifted);
+    EXPECT_EQ(r.features.basal_layers, 1); // one peak at most: no ordered stack
+    EXPECT_FALSE(r.ambiguous);
+}
+
+TEST(Regime, OneRowOfRollsIsR) {
+    // u_s = 2 * 0.8 / 3.3 = 0.48 sqrt(gD).
+    const auto m = make_maps(slab, rolls(1, 0.8));
+    const auto r = classify(m);
+    EXPECT_EQ(r.label, 'R');
+    EXPECT_NEAR(r.features.secondary_speed, 2 * 0.8 / 3.3, 0.05);
+    EXPECT_EQ(r.features.rolls, 2);
+    EXPECT_EQ(r.features.roll_rows, 1);
+}
+
+TEST(Regime, WeakRollsBelowTheFractionOfTheMeanFlowAreNotRolls) {
+    // u_s = 0.06: above the absolute floor but under 1 % of a mean flow of 10.
+    const auto m = make_maps(slab, rolls(1, 0.1));
+    EXPECT_GT(classify(m).features.secondary_speed, analysis::kRollMinSpeed);
+    EXPECT_EQ(classify(m).label, 'U');
+}
+
+TEST(Regime, StackedRowsOfRollsAreS) {
+    const auto m = make_maps(slab, rolls(2, 0.8));
+    const auto r = classify(m);
+    EXPECT_EQ(r.label, 'S');
+    EXPECT_EQ(r.features.rolls, 4);
+    EXPECT_EQ(r.features.roll_rows, 2);
+}
+
+TEST(Regime, LiftedCoreBetweenGasLayersIsC) {
+    const auto m = make_maps(core(0.0));
+    const auto r = classify(m, std::vector<double>(100, kW / 2));
+    EXPECT_EQ(r.label, 'C');
+    EXPECT_TRUE(r.features.core_lifted);
+    EXPECT_TRUE(r.features.core_off_walls);
+    EXPECT_NEAR(r.features.core_nu, 0.6, 1e-9);
+    EXPECT_NEAR(r.features.basal_nu, 0.08, 1e-9);
+    EXPECT_FALSE(r.features.asymmetric);
+    EXPECT_FALSE(r.ambiguous);
+}
+
+TEST(Regime, CoreRestingOnTheBaseIsNotC) {
+    // The same core reaching down to the base: no dilute layer under it.
+    const auto m = make_maps([](double y, double z) { return z < 2.0 ? 0.6 : core(0.0)(y, z); });
+    const auto r = classify(m);
+    EXPECT_FALSE(r.features.core_lifted);
+    EXPECT_NE(r.label, 'C');
+}
+
+TEST(Regime, ShiftedCoreIsA) {
+    const auto m = make_maps(core(4.0));
+    const auto r = classify(m, std::vector<double>(100, kW / 2 + 4.0));
+    EXPECT_EQ(r.label, 'A');
+    EXPECT_NEAR(r.features.com_y_offset, 4.0, 1e-9);
+    EXPECT_GT(r.features.mirror_asymmetry, analysis::kMirrorAsymmetry);
+}
+
+TEST(Regime, LaterallyOscillatingCoreIsA) {
+    // A symmetric average map, but com_y swings by +-3 D (std 2.1 D > 0.03 W = 1.2 D).
+    const auto m = make_maps(core(0.0));
+    std::vector<double> com_y;
+    for (int k = 0; k < 1000; ++k) com_y.push_back(kW / 2 + 3.0 * std::sin(0.05 * k));
+    const auto r = classify(m, com_y);
+    EXPECT_EQ(r.label, 'A');
+    EXPECT_NEAR(r.features.com_y_std, 3.0 / std::sqrt(2.0), 0.1);
+}
+
+TEST(Regime, OrderedBaseUnderRollsIsB) {
+    const auto m = make_maps(layered, [](double y, double z) {
+        return z > 3.2 && z < 6.0
+                   ? 0.5 * std::sin(2 * kPi * y / kW) * std::sin(kPi * (z - 3.2) / 2.8)
+                   : 0.0;
+    });
+    const auto r = classify(m);
+    EXPECT_EQ(r.label, 'B');
+    EXPECT_GE(r.features.basal_layers, 3);
+    EXPECT_GT(r.features.rolls, 0);
+    EXPECT_FALSE(r.ambiguous);
+}
+
+TEST(Regime, OrderedBaseWithoutRollsIsAmbiguousB) {
+    const auto r = classify(make_maps(layered));
+    EXPECT_EQ(r.label, 'B');
+    EXPECT_TRUE(r.ambiguous);
+    EXPECT_NE(r.note.find("without rolls"), std::string::npos);
+}
+
+TEST(Regime, CoarseBinsCannotResolveLayers) {
+    const auto r = classify(make_maps(layered, nullptr, 1.0));
+    EXPECT_FALSE(r.features.layering_resolved);
+    EXPECT_NE(r.label, 'B');
+}
+
+TEST(Regime, AsymmetryWithoutCoreIsFlaggedAmbiguous) {
+    const auto r = classify(make_maps(slab), std::vector<double>(100, kW / 2 + 3.0));
+    EXPECT_EQ(r.label, 'U');
+    EXPECT_TRUE(r.features.asymmetric);
+    EXPECT_TRUE(r.ambiguous);
+}
+
+TEST(Regime, NoMapsIsAnError) {
+    EXPECT_THROW(analysis::classify_regime({}), std::invalid_argument);
+}
