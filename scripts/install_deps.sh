@@ -2,7 +2,8 @@
 # Installs the Debian packages chuteflow builds with (skipped when all are present).
 set -euo pipefail
 packages=(g++ cmake make pkg-config libtomlplusplus-dev libcli11-dev libfmt-dev libgtest-dev
-          libbenchmark-dev libgsl-dev libhdf5-dev clang libclang-rt-14-dev)
+          libbenchmark-dev libgsl-dev libhdf5-dev clang libclang-rt-14-dev
+          libopenmpi-dev openmpi-bin python3-matplotlib python3-numpy)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -17,6 +17,7 @@ add_library(chuteflow_analysis
   analysis/least_squares.cpp
   analysis/regime.cpp
   analysis/saturation_fit.cpp
+  analysis/scaling.cpp
   analysis/statistics.cpp
   analysis/steady_state.cpp
   analysis/summary.cpp
@@ -45,7 +46,9 @@ add_library(chuteflow_io
   io/csv_reader.cpp
   io/csv_writer.cpp
   io/fields_hdf5.cpp
+  io/json_writer.cpp
   io/run_files.cpp
+  io/sweep_file.cpp
 )
 target_link_libraries(chuteflow_io PUBLIC chuteflow_core chuteflow_analysis
   PRIVATE fmt::fmt PkgConfig::TOMLPP)
@@ -62,5 +65,25 @@ add_library(chuteflow_app
 )
 target_link_libraries(chuteflow_app PUBLIC chuteflow_setup chuteflow_measure chuteflow_io PRIVATE fmt::fmt)
 
+add_library(chuteflow_sweep
+  sweep/local_pool.cpp
+  sweep/mpi_launch.cpp
+  sweep/phase_diagram.cpp
+  sweep/point_runner.cpp
+  sweep/slurm_scripts.cpp
+  sweep/sweep.cpp
+  sweep/sweep_plan.cpp
+  sweep/sweep_progress.cpp
+)
+target_link_libraries(chuteflow_sweep PUBLIC chuteflow_app PRIVATE fmt::fmt)
+# MPI is optional: without it a sweep runs on one machine (local workers or SLURM arrays).
+if(CHUTEFLOW_MPI AND MPI_CXX_FOUND)
+  target_sources(chuteflow_sweep PRIVATE sweep/mpi_session_mpi.cpp)
+  target_link_libraries(chuteflow_sweep PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(chuteflow_sweep PUBLIC CHUTEFLOW_HAVE_MPI=1)
+else()
+  target_sources(chuteflow_sweep PRIVATE sweep/mpi_session_none.cpp)
+endif()
+
 add_executable(chuteflow cli/main.cpp)
-target_link_libraries(chuteflow PRIVATE chuteflow_app CLI11::CLI11 fmt::fmt)
+target_link_libraries(chuteflow PRIVATE chuteflow_sweep CLI11::CLI11 fmt::fmt)

@@ -2,12 +2,14 @@
 #include "analysis/atmosphere.hpp"
 #include "analysis/blocking.hpp"
 #include "analysis/saturation_fit.hpp"
+#include "analysis/scaling.hpp"
 #include "analysis/steady_state.hpp"
 #include "setup/random.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 using namespace chuteflow;
@@ -102,4 +104,58 @@ TEST(Atmosphere, DenseBedOnTheBaseHasNoLiftedCore) {
     const auto s = analysis::analyse_profile(z, nu);
     EXPECT_FALSE(s.dense_core);
     EXPECT_TRUE(std::isnan(s.scale_height));
+}
+
+// A synthetic sweep that obeys V_L = H^alpha (A sin theta + B) with noise, and supported
+// points on C_M = a tan theta + b.
+TEST(Scaling, RecoversTheScalingLawAndTheCentreOfMassLine) {
+    setup::Random rng(11);
+    const double alpha = 0.3, A = 122.0, B = -37.0, a = 57.0, b = -8.0;
+    std::vector<analysis::ScalingPoint> points;
+    for (double theta : {32.0, 36.0, 40.0, 44.0, 48.0})
+        for (double h : {3.0, 5.0, 8.0, 12.0}) {
+            analysis::ScalingPoint p;
+            p.angle_deg = theta;
+            p.mass_holdup = h;
+            const double s = std::sin(theta * std::numbers::pi / 180);
+            p.v_limit = std::pow(h, alpha) * (A * s + B) + 0.5 * rng.normal();
+            p.tau = 100;
+            p.run_time = 2000;
+            p.fit_converged = true;
+            p.supported = theta >= 40;
+            p.com_z = a * std::tan(theta * std::numbers::pi / 180) + b + 0.2 * rng.normal();
+            points.push_back(p);
+        }
+    points.push_back(points.front());
+    points.back().run_time = 250; // shorter than 3 tau: left out
+    points.back().v_limit = 1e3;
+    const auto s = analysis::analyse_scaling(points, 68.0, 0.596);
+    EXPECT_EQ(s.velocity_points, 20u);
+    EXPECT_EQ(s.supported_points, 12u);
+    ASSERT_TRUE(s.velocity.converged);
+    EXPECT_NEAR(s.velocity.params[0], alpha, 3 * s.velocity.errors[0]);
+    EXPECT_NEAR(s.velocity.params[1], A, 3 * s.velocity.errors[1]);
+    EXPECT_NEAR(s.velocity.params[2], B, 3 * s.velocity.errors[2]);
+    EXPECT_LT(s.velocity.errors[0], 0.02);
+    ASSERT_TRUE(s.com_line.converged);
+    EXPECT_NEAR(s.com_line.params[0], a, 3 * s.com_line.errors[0]);
+    EXPECT_NEAR(s.com_line.params[1], b, 3 * s.com_line.errors[1]);
+    EXPECT_NEAR(s.expected_com_slope, 68.0 / (2 * 0.596), 1e-12);
+    // With alpha fixed at 1/4 the misfit of the true 0.3 shows in the residuals.
+    EXPECT_GT(s.velocity_quarter.residual_rms, 2 * s.velocity.residual_rms);
+}
+
+TEST(Scaling, OneHoldupCannotDetermineAlpha) {
+    std::vector<analysis::ScalingPoint> points;
+    for (double theta : {30.0, 35.0, 40.0, 45.0}) {
+        analysis::ScalingPoint p{theta, 5.0, std::pow(5.0, 0.25) * (122 * std::sin(theta * std::numbers::pi / 180) - 37), 50, 500, true, 0, false};
+        points.push_back(p);
+    }
+    const auto s = analysis::analyse_scaling(points, 68.0, 0.596);
+    EXPECT_FALSE(s.alpha_determined);
+    EXPECT_FALSE(s.velocity.converged);
+    ASSERT_TRUE(s.velocity_quarter.converged);
+    EXPECT_NEAR(s.velocity_quarter.params[0], 122, 1e-6);
+    EXPECT_NEAR(s.velocity_quarter.params[1], -37, 1e-6);
+    EXPECT_EQ(s.supported_points, 0u);
 }

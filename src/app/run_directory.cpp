@@ -7,10 +7,45 @@
 #include "io/run_files.hpp"
 
 #include <filesystem>
+#include <sstream>
 
 namespace chuteflow::app {
 
 namespace fs = std::filesystem;
+
+namespace {
+// The first line where two TOML texts differ, as "section.key" (or the line itself).
+std::string first_difference(const std::string& a, const std::string& b) {
+    std::istringstream sa(a), sb(b);
+    std::string la, lb, section;
+    while (true) {
+        const bool ga = static_cast<bool>(std::getline(sa, la));
+        const bool gb = static_cast<bool>(std::getline(sb, lb));
+        if (!ga && !gb) return {};
+        if (ga && !la.empty() && la.front() == '[') section = la.substr(1, la.find(']') - 1);
+        if (la != lb) {
+            const std::string line = ga ? la : lb;
+            const auto eq = line.find(" =");
+            return eq == std::string::npos ? line : section + "." + line.substr(0, eq);
+        }
+    }
+}
+} // namespace
+
+std::string continuation_difference(io::Config stored, const io::Config& requested) {
+    stored.run.duration = requested.run.duration;
+    stored.run.threads = requested.run.threads;
+    stored.output.checkpoint_interval = requested.output.checkpoint_interval;
+    return first_difference(io::to_toml(stored), io::to_toml(requested));
+}
+
+bool run_finished(const std::string& dir, const io::Config& requested) {
+    const fs::path d(dir);
+    if (!fs::exists(d / kPerformanceFile) || !fs::exists(d / kConfigFile)) return false;
+    const io::Config stored = io::load_config((d / kConfigFile).string());
+    return stored.run.duration == requested.run.duration &&
+           continuation_difference(stored, requested).empty();
+}
 
 void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
                   const analysis::Profile& profile) {

@@ -18,6 +18,15 @@ inline constexpr const char* kProfileFile = "profile.csv";
 inline constexpr const char* kSummaryFile = "summary.json";
 inline constexpr const char* kPerformanceFile = "performance.json";
 
+// The first key (as "section.key") in which `requested` differs from the configuration
+// `stored` in a run directory, ignoring what a continuation may change (run.duration,
+// run.threads, output.checkpoint_interval); empty when `requested` continues that run.
+std::string continuation_difference(io::Config stored, const io::Config& requested);
+
+// Whether `dir` holds a finished run of the resolved configuration `requested` (its
+// performance.json is written last; run.threads and output.checkpoint_interval aside).
+bool run_finished(const std::string& dir, const io::Config& requested);
+
 // Writes fields.csv, fields.h5 and profile.csv (atomically).
 void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
                   const analysis::Profile& profile);

@@ -17,7 +17,6 @@
 #include <filesystem>
 #include <optional>
 #include <span>
-#include <sstream>
 #include <vector>
 
 namespace chuteflow::app {
@@ -37,23 +36,6 @@ std::vector<double> row_values(const measure::TimeseriesRow& r) {
             walls.y, walls.z,           r.boundary.walls_normal()};
 }
 
-// The first line where two TOML texts differ, as "section.key" (or the line itself).
-std::string first_difference(const std::string& a, const std::string& b) {
-    std::istringstream sa(a), sb(b);
-    std::string la, lb, section;
-    while (true) {
-        const bool ga = static_cast<bool>(std::getline(sa, la));
-        const bool gb = static_cast<bool>(std::getline(sb, lb));
-        if (!ga && !gb) return {};
-        if (ga && !la.empty() && la.front() == '[') section = la.substr(1, la.find(']') - 1);
-        if (la != lb) {
-            const std::string line = ga ? la : lb;
-            const auto eq = line.find(" =");
-            return eq == std::string::npos ? line : section + "." + line.substr(0, eq);
-        }
-    }
-}
-
 // Opens the run directory: a fresh start, or the checkpoint to continue from.
 std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOptions& o,
                                             std::string& notice) {
@@ -64,12 +46,8 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
         kPerformanceFile,  kCheckpointFile, kPreviousCheckpointFile,
         kNewCheckpointFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {
-        io::Config existing = io::load_config((dir / kConfigFile).string());
-        // What may change between a run and its continuation.
-        existing.run.duration = run.config.run.duration;
-        existing.run.threads = run.config.run.threads;
-        existing.output.checkpoint_interval = run.config.output.checkpoint_interval;
-        const std::string diff = first_difference(io::to_toml(existing), io::to_toml(run.config));
+        const std::string diff = continuation_difference(
+            io::load_config((dir / kConfigFile).string()), run.config);
         if (!diff.empty())
             throw io::ConfigError(
                 fmt::format("--out {}: holds a run with another configuration ({} "
@@ -150,6 +128,8 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
         // Drop the rows written after the checkpoint: they will be written again.
         fs::resize_file(d / kTimeseriesFile, resume->timeseries_bytes);
     }
+    // performance.json marks a finished run (run_finished): not while this one runs.
+    fs::remove(d / kPerformanceFile);
     io::write_file_atomically((d / kConfigFile).string(),
                               io::to_toml(run.config, run.derived_comment));
 

@@ -6,6 +6,7 @@
 #include "core/engine.hpp"
 #include "io/config.hpp"
 #include "setup/init_file.hpp"
+#include "sweep/sweep.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -77,10 +78,26 @@ int main(int argc, char** argv) {
     run->add_option("--set", overrides, "Override a key: section.key=value (repeatable)");
     run->add_flag("--fresh", fresh, "Replace a run already in the output directory");
 
-    auto* analyze = cli.add_subcommand("analyze", "Recompute summary.json of a finished or "
-                                                  "interrupted run from its files");
+    auto* sweep = cli.add_subcommand("sweep", "Run a grid over (angle, mass holdup): local "
+                                              "workers, MPI ranks or a SLURM job array");
+    chuteflow::sweep::SweepOptions sweep_options;
+    std::size_t sweep_point = 0;
+    sweep->add_option("sweep", sweep_options.sweep_file, "Sweep file (TOML)")->required();
+    sweep->add_option("--out", sweep_options.out_dir,
+                      "Output folder (default: runs/<sweep file name>)");
+    sweep->add_option("--jobs", sweep_options.jobs,
+                      "Points run at once (default: cores / threads_per_point)")
+        ->check(CLI::PositiveNumber);
+    auto* point_option =
+        sweep->add_option("--point", sweep_point, "Run only this point (0-based; SLURM arrays)");
+    sweep->add_flag("--emit-slurm", sweep_options.emit_slurm,
+                    "Write a SLURM job array (sweep.slurm, aggregate.slurm, submit.sh) instead "
+                    "of running");
+
+    auto* analyze = cli.add_subcommand("analyze", "Recompute summary.json of a run, or "
+                                                  "phase_diagram.csv and scaling.json of a sweep");
     std::string analyze_dir;
-    analyze->add_option("dir", analyze_dir, "Run directory")->required();
+    analyze->add_option("dir", analyze_dir, "Run or sweep directory")->required();
 
     auto* bench = cli.add_subcommand("bench", "Throughput on a standard problem (grain-steps/s)");
     chuteflow::app::BenchOptions bench_options;
@@ -101,6 +118,22 @@ int main(int argc, char** argv) {
         if (*run) return run_command(config_path, out_dir, overrides, fresh);
         if (*bench) {
             chuteflow::app::run_benchmark(bench_options, std::cout);
+            return 0;
+        }
+        if (*sweep) {
+            if (*point_option) sweep_options.point = sweep_point;
+            sweep_options.executable = std::filesystem::read_symlink("/proc/self/exe").string();
+            sweep_options.log = &std::cerr;
+            sweep_options.log_is_terminal = static_cast<bool>(isatty(STDERR_FILENO));
+            sweep_options.stop_requested = &g_stop_requested;
+            std::signal(SIGINT, request_stop);
+            std::signal(SIGTERM, request_stop);
+            const auto r = chuteflow::sweep::run_sweep(sweep_options);
+            if (r.interrupted) return 128 + (g_signal.load() ? g_signal.load() : SIGTERM);
+            return r.failed > 0 ? 3 : 0;
+        }
+        if (*analyze && chuteflow::sweep::is_sweep_directory(analyze_dir)) {
+            chuteflow::sweep::analyze_sweep_directory(analyze_dir, &std::cerr);
             return 0;
         }
         if (*analyze) {

@@ -1,5 +1,7 @@
 #include "io/run_files.hpp"
 
+#include "io/json_writer.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -10,44 +12,6 @@
 namespace chuteflow::io {
 
 namespace {
-// Numbers in their shortest exact form; NaN and infinities become JSON null.
-std::string json_number(double v) {
-    return std::isfinite(v) ? fmt::format("{}", v) : "null";
-}
-
-class JsonObject {
-public:
-    void number(const std::string& key, double v) { items_.emplace_back(key, json_number(v)); }
-    void integer(const std::string& key, std::size_t v) {
-        items_.emplace_back(key, std::to_string(v));
-    }
-    void boolean(const std::string& key, bool v) { items_.emplace_back(key, v ? "true" : "false"); }
-    void null(const std::string& key) { items_.emplace_back(key, "null"); }
-    // Our strings are plain ASCII text; quotes and backslashes are escaped all the same.
-    void string(const std::string& key, const std::string& v) {
-        std::string quoted = "\"";
-        for (char c : v) {
-            if (c == '"' || c == '\\') quoted += '\\';
-            quoted += c;
-        }
-        items_.emplace_back(key, quoted + "\"");
-    }
-    void estimate(const std::string& key, const analysis::Estimate& e) {
-        number(key, e.value);
-        number(key + "_err", e.error);
-    }
-    std::string text() const {
-        std::string out = "{\n";
-        for (std::size_t k = 0; k < items_.size(); ++k)
-            out += fmt::format("  \"{}\": {}{}\n", items_[k].first, items_[k].second,
-                               k + 1 < items_.size() ? "," : "");
-        return out + "}\n";
-    }
-
-private:
-    std::vector<std::pair<std::string, std::string>> items_;
-};
-
 std::string bins_row(const analysis::BinAverages& b, std::size_t k) {
     return fmt::format("{},{},{},{},{}", b.nu[k], b.vx[k], b.vy[k], b.vz[k], b.T[k]);
 }

@@ -1,0 +1,32 @@
+#pragma once
+// The sweep file of `chuteflow sweep` (DESIGN.md, "Sweep file"):
+//   base = "run.toml"                          # relative to the sweep file
+//   angles_deg = [30, 33, 36]                  # or { start = 0, stop = 50, step = 2 }
+//   mass_holdups = [4, 8]                      # likewise
+// and, beyond DESIGN.md:
+//   threads_per_point = 1                      # 0 (default): chosen by the sweep
+//   overrides = ["run.duration=300", ...]      # --set assignments applied to every point
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace chuteflow::io {
+
+struct SweepSpec {
+    std::string source;     // the sweep file's path as given
+    std::string base;       // absolute path of the base run configuration
+    std::vector<double> angles_deg, mass_holdups;
+    std::int64_t threads_per_point = 0;
+    std::vector<std::string> overrides;
+};
+
+// Throws ConfigError naming the file and key.
+SweepSpec load_sweep(const std::string& path);
+SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
+                      const std::string& base_dir);
+
+// The resolved sweep as TOML (explicit lists, absolute base): what a sweep directory keeps
+// as sweep.toml, so that `analyze DIR` can plan it again.
+std::string sweep_to_toml(const SweepSpec& spec);
+
+} // namespace chuteflow::io

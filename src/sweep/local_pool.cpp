@@ -1,0 +1,110 @@
+#include "sweep/local_pool.hpp"
+
+#include "app/run_directory.hpp"
+#include "sweep/sweep_progress.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace chuteflow::sweep {
+
+namespace {
+
+pid_t spawn_point(const PoolOptions& o, const SweepPlan& plan, std::size_t index) {
+    const std::string dir = plan.point_dir(o.out_dir, plan.points[index]);
+    std::filesystem::create_directories(dir);
+    const std::string log = (std::filesystem::path(dir) / kPointLog).string();
+    std::vector<std::string> args = {o.executable, "sweep", o.sweep_file, "--out", o.out_dir,
+                                     "--point",    std::to_string(index)};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    pid_t pid = 0;
+    const int rc = posix_spawn(&pid, o.executable.c_str(), &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0)
+        throw std::runtime_error(fmt::format("cannot start {}: {}", o.executable, strerror(rc)));
+    return pid;
+}
+
+// The last line of the point's log that names an error.
+std::string last_error(const std::string& dir) {
+    std::ifstream in(std::filesystem::path(dir) / kPointLog);
+    std::string line, error = "no error message in run.log";
+    while (std::getline(in, line))
+        if (line.find("error") != std::string::npos) error = line;
+    return error;
+}
+
+} // namespace
+
+PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>& indices,
+                          const PoolOptions& o) {
+    PoolResult result;
+    std::vector<double> work;
+    for (std::size_t i : indices)
+        work.push_back(point_work(plan, plan.points[i]));
+    SweepProgress progress(o.log, o.log_is_terminal, indices.size(), work);
+    std::map<pid_t, std::size_t> running; // pid -> position in `indices`
+    std::size_t next = 0;
+    bool stopping = false;
+    while (next < indices.size() || !running.empty()) {
+        if (!stopping && o.stop_requested && o.stop_requested->load()) {
+            stopping = result.stopped = true;
+            for (const auto& [pid, k] : running) kill(pid, SIGTERM);
+        }
+        while (!stopping && next < indices.size() && static_cast<int>(running.size()) < o.jobs) {
+            running[spawn_point(o, plan, indices[next])] = next;
+            ++next;
+        }
+        int status = 0;
+        const pid_t pid = waitpid(-1, &status, WNOHANG);
+        if (pid <= 0) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            progress.tick(running.size());
+            continue;
+        }
+        const auto it = running.find(pid);
+        if (it == running.end()) continue;
+        const std::size_t k = it->second;
+        running.erase(it);
+        const SweepPoint& point = plan.points[indices[k]];
+        const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        if (code == 0) {
+            ++result.finished;
+            progress.done(k, point.name, "done", running.size());
+        } else if (code > 128 && stopping) {
+            ++result.interrupted;
+            progress.done(k, point.name, "interrupted (checkpoint written)", running.size());
+        } else {
+            ++result.failed;
+            const std::string why = last_error(plan.point_dir(o.out_dir, point));
+            result.failures.push_back(point.name + ": " + why);
+            progress.done(k, point.name, "FAILED: " + why, running.size());
+        }
+    }
+    progress.finish();
+    return result;
+}
+
+} // namespace chuteflow::sweep

@@ -1,0 +1,72 @@
+#include "sweep/slurm_scripts.hpp"
+
+#include "io/atomic_file.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+namespace chuteflow::sweep {
+
+namespace fs = std::filesystem;
+
+namespace {
+// Single-quoted for the shell.
+std::string quoted(const std::string& s) {
+    std::string out = "'";
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+} // namespace
+
+void write_slurm_scripts(const SweepPlan& plan, const std::string& out_dir,
+                         const std::string& executable) {
+    const std::string out = fs::absolute(out_dir).lexically_normal().string();
+    const std::string exe = fs::absolute(executable).lexically_normal().string();
+    const std::string name = fs::path(out).filename().string();
+    const std::int64_t threads = plan.spec.threads_per_point;
+    const std::string array = fmt::format(
+        "#!/bin/bash\n"
+        "# chuteflow sweep {name}: one array task per point ({n} points), written by\n"
+        "# `chuteflow sweep --emit-slurm`. Add your site's #SBATCH lines (partition, account,\n"
+        "# --time). A task cut by its time limit gets SIGTERM 120 s before, writes a\n"
+        "# checkpoint and resumes when submitted again; finished points return at once.\n"
+        "#SBATCH --job-name=chuteflow-{name}\n"
+        "#SBATCH --array=0-{last}\n"
+        "#SBATCH --ntasks=1\n"
+        "#SBATCH --cpus-per-task={threads}\n"
+        "#SBATCH --signal=TERM@120\n"
+        "#SBATCH --output={log}/slurm-%A_%a.log\n"
+        "export OMP_NUM_THREADS={threads}\n"
+        "exec {exe} sweep {sweep} --out {out} --point \"$SLURM_ARRAY_TASK_ID\"\n",
+        fmt::arg("name", name), fmt::arg("n", plan.points.size()),
+        fmt::arg("last", plan.points.size() - 1), fmt::arg("threads", threads),
+        fmt::arg("log", out), fmt::arg("exe", quoted(exe)),
+        fmt::arg("sweep", quoted((fs::path(out) / kSweepFile).string())),
+        fmt::arg("out", quoted(out)));
+    const std::string aggregate =
+        fmt::format("#!/bin/bash\n"
+                    "# chuteflow sweep {name}: phase_diagram.csv and scaling.json once the array "
+                    "has run.\n"
+                    "#SBATCH --job-name=chuteflow-{name}-tables\n"
+                    "#SBATCH --ntasks=1\n"
+                    "#SBATCH --cpus-per-task=1\n"
+                    "#SBATCH --output={log}/slurm-aggregate-%j.log\n"
+                    "exec {exe} analyze {out}\n",
+                    fmt::arg("name", name), fmt::arg("log", out), fmt::arg("exe", quoted(exe)),
+                    fmt::arg("out", quoted(out)));
+    const std::string submit = "#!/bin/bash\n"
+                               "# Submits the point array, then the tables after it.\n"
+                               "set -euo pipefail\n"
+                               "cd \"$(dirname \"$0\")\"\n"
+                               "jid=$(sbatch --parsable sweep.slurm)\n"
+                               "sbatch --dependency=afterany:\"${jid%%;*}\" aggregate.slurm\n"
+                               "echo \"submitted array $jid\"\n";
+    io::write_file_atomically((fs::path(out) / "sweep.slurm").string(), array);
+    io::write_file_atomically((fs::path(out) / "aggregate.slurm").string(), aggregate);
+    io::write_file_atomically((fs::path(out) / "submit.sh").string(), submit);
+    fs::permissions(fs::path(out) / "submit.sh", fs::perms::owner_exec | fs::perms::group_exec,
+                    fs::perm_options::add);
+}
+
+} // namespace chuteflow::sweep

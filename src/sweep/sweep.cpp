@@ -1,0 +1,172 @@
+#include "sweep/sweep.hpp"
+
+#include "app/run_directory.hpp"
+#include "io/atomic_file.hpp"
+#include "io/sweep_file.hpp"
+#include "sweep/local_pool.hpp"
+#include "sweep/mpi_session.hpp"
+#include "sweep/phase_diagram.hpp"
+#include "sweep/point_runner.hpp"
+#include "sweep/slurm_scripts.hpp"
+#include "sweep/sweep_progress.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+namespace chuteflow::sweep {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int cores() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
+
+// Threads per point where the sweep file leaves it to us (0): a SLURM task's CPUs, else
+// one (MPI ranks and array tasks are usually laid out one per core).
+std::int64_t default_threads() {
+    if (const char* c = std::getenv("SLURM_CPUS_PER_TASK")) return std::max(1, std::atoi(c));
+    return 1;
+}
+
+void write_resolved_sweep(const SweepPlan& plan, const std::string& out_dir) {
+    fs::create_directories(out_dir);
+    io::write_file_atomically((fs::path(out_dir) / kSweepFile).string(),
+                              io::sweep_to_toml(plan.spec));
+}
+
+void report_tables(const SweepTables& t, const std::string& out_dir, std::ostream* log) {
+    if (!log) return;
+    std::size_t finished = 0;
+    for (const auto& r : t.rows) finished += r.status == "finished";
+    *log << fmt::format("chuteflow sweep: {}/{} points finished; wrote {}/{} and {}/{}\n",
+                        finished, t.rows.size(), out_dir, kPhaseDiagramFile, out_dir,
+                        kScalingFile);
+}
+
+SweepResult run_one_point(const SweepPlan& plan, const SweepOptions& o) {
+    if (*o.point >= plan.points.size())
+        throw io::ConfigError(fmt::format("--point {}: the sweep has {} points (0 to {})",
+                                          *o.point, plan.points.size(), plan.points.size() - 1));
+    const SweepPoint& p = plan.points[*o.point];
+    const PointResult r = run_point(plan, p, o.out_dir, o.stop_requested);
+    SweepResult out;
+    out.interrupted = r.outcome == PointOutcome::interrupted;
+    out.failed = r.outcome == PointOutcome::failed;
+    if (o.log)
+        *o.log << fmt::format("chuteflow sweep: point {} ({}): {}\n", *o.point, p.name,
+                              r.outcome == PointOutcome::failed        ? "error: " + r.message
+                              : r.outcome == PointOutcome::interrupted ? "interrupted"
+                              : r.outcome == PointOutcome::already_finished
+                                  ? "already finished"
+                                  : "finished");
+    return out;
+}
+
+SweepResult run_mpi(const io::SweepSpec& spec, const SweepOptions& o) {
+    MpiSession mpi;
+    const SweepPlan plan =
+        plan_sweep(spec, spec.threads_per_point > 0 ? spec.threads_per_point : default_threads());
+    if (mpi.rank() == 0) write_resolved_sweep(plan, o.out_dir);
+    mpi.barrier();
+    // Round-robin over the grid: neighbouring points (similar cost) go to different ranks.
+    std::vector<double> work;
+    std::vector<std::size_t> mine;
+    for (std::size_t i = static_cast<std::size_t>(mpi.rank()); i < plan.points.size();
+         i += static_cast<std::size_t>(mpi.size())) {
+        mine.push_back(i);
+        work.push_back(point_work(plan, plan.points[i]));
+    }
+    SweepProgress progress(mpi.rank() == 0 ? o.log : nullptr, false, mine.size(), work);
+    int failed = 0, interrupted = 0;
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+        if (o.stop_requested && o.stop_requested->load()) break;
+        const SweepPoint& p = plan.points[mine[k]];
+        const PointResult r = run_point(plan, p, o.out_dir, o.stop_requested);
+        failed += r.outcome == PointOutcome::failed;
+        interrupted += r.outcome == PointOutcome::interrupted;
+        if (r.outcome == PointOutcome::failed && o.log)
+            *o.log << fmt::format("chuteflow sweep: rank {}: {} FAILED: {}\n", mpi.rank(), p.name,
+                                  r.message);
+        progress.done(k, p.name, fmt::format("done on rank {}", mpi.rank()), 0);
+    }
+    SweepResult out;
+    out.failed = static_cast<std::size_t>(mpi.sum(failed));
+    out.interrupted = mpi.sum(interrupted) > 0;
+    mpi.barrier();
+    if (mpi.rank() == 0) report_tables(write_sweep_tables(plan, o.out_dir), o.out_dir, o.log);
+    return out;
+}
+
+SweepResult run_local(const io::SweepSpec& spec, const SweepOptions& o) {
+    std::int64_t threads = spec.threads_per_point;
+    int jobs = o.jobs;
+    if (jobs <= 0) jobs = std::max(1, cores() / static_cast<int>(std::max<std::int64_t>(1, threads)));
+    if (threads <= 0) threads = std::max(1, cores() / jobs);
+    const SweepPlan plan = plan_sweep(spec, threads);
+    write_resolved_sweep(plan, o.out_dir);
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < plan.points.size(); ++i)
+        if (!point_finished(plan, plan.points[i], o.out_dir))
+            todo.push_back(i);
+    if (o.log)
+        *o.log << fmt::format("chuteflow sweep: {} points ({} already finished), {} workers x {} "
+                              "threads -> {}\n",
+                              plan.points.size(), plan.points.size() - todo.size(), jobs, threads,
+                              o.out_dir);
+    PoolOptions pool{o.executable,
+                     (fs::path(o.out_dir) / kSweepFile).string(),
+                     o.out_dir,
+                     jobs,
+                     o.log,
+                     o.log_is_terminal,
+                     o.stop_requested};
+    const PoolResult r = run_local_pool(plan, todo, pool);
+    report_tables(write_sweep_tables(plan, o.out_dir), o.out_dir, o.log);
+    if (o.log)
+        for (const auto& f : r.failures) *o.log << "chuteflow sweep: failed: " << f << '\n';
+    return {r.stopped, r.failed};
+}
+
+} // namespace
+
+SweepResult run_sweep(SweepOptions o) {
+    const io::SweepSpec spec = io::load_sweep(o.sweep_file);
+    if (o.out_dir.empty())
+        o.out_dir = (fs::path("runs") / fs::path(o.sweep_file).stem()).string();
+    if (o.point) {
+        const std::int64_t threads =
+            spec.threads_per_point > 0 ? spec.threads_per_point : default_threads();
+        return run_one_point(plan_sweep(spec, threads), o);
+    }
+    if (o.emit_slurm) {
+        const SweepPlan plan = plan_sweep(
+            spec, spec.threads_per_point > 0 ? spec.threads_per_point : default_threads());
+        write_resolved_sweep(plan, o.out_dir);
+        write_slurm_scripts(plan, o.out_dir, o.executable);
+        if (o.log)
+            *o.log << fmt::format("chuteflow sweep: wrote {0}/sweep.slurm ({1} array tasks), "
+                                  "{0}/aggregate.slurm and {0}/submit.sh; submit with: bash "
+                                  "{0}/submit.sh\n",
+                                  o.out_dir, plan.points.size());
+        return {};
+    }
+    if (launched_by_mpi()) return run_mpi(spec, o);
+    return run_local(spec, o);
+}
+
+bool is_sweep_directory(const std::string& dir) { return fs::exists(fs::path(dir) / kSweepFile); }
+
+std::size_t analyze_sweep_directory(const std::string& dir, std::ostream* log) {
+    const io::SweepSpec spec = io::load_sweep((fs::path(dir) / kSweepFile).string());
+    const SweepTables t = write_sweep_tables(plan_sweep(spec, spec.threads_per_point), dir);
+    report_tables(t, dir, log);
+    std::size_t with_results = 0;
+    for (const auto& r : t.rows) with_results += r.summary.has_value();
+    return with_results;
+}
+
+} // namespace chuteflow::sweep
