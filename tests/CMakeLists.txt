@@ -17,8 +17,9 @@ add_executable(chuteflow_tests
   test_measurements.cpp
   test_checkpoint.cpp
   test_regime.cpp
+  test_sweep.cpp
 )
-target_link_libraries(chuteflow_tests PRIVATE chuteflow_app fmt::fmt GTest::gtest_main
+target_link_libraries(chuteflow_tests PRIVATE chuteflow_sweep fmt::fmt GTest::gtest_main
   ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(chuteflow_tests PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(chuteflow_tests PRIVATE

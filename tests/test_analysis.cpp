@@ -148,7 +148,15 @@ TEST(Scaling, RecoversTheScalingLawAndTheCentreOfMassLine) {
 TEST(Scaling, OneHoldupCannotDetermineAlpha) {
     std::vector<analysis::ScalingPoint> points;
     for (double theta : {30.0, 35.0, 40.0, 45.0}) {
-        analysis::ScalingPoint p{theta, 5.0, std::pow(5.0, 0.25) * (122 * std::sin(theta * std::numbers::pi / 180) - 37), 50, 500, true, 0, false};
+        analysis::ScalingPoint p{
+            theta,
+            5.0,
+            std::pow(5.0, 0.25) * (122 * std::sin(theta * std::numbers::pi / 180) - 37),
+            50,
+            500,
+            true,
+            0,
+            false};
         points.push_back(p);
     }
     const auto s = analysis::analyse_scaling(points, 68.0, 0.596);

@@ -46,8 +46,8 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
         kPerformanceFile,  kCheckpointFile, kPreviousCheckpointFile,
         kNewCheckpointFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {
-        const std::string diff = continuation_difference(
-            io::load_config((dir / kConfigFile).string()), run.config);
+        const std::string diff =
+            continuation_difference(io::load_config((dir / kConfigFile).string()), run.config);
         if (!diff.empty())
             throw io::ConfigError(
                 fmt::format("--out {}: holds a run with another configuration ({} "

@@ -85,8 +85,9 @@ int main(int argc, char** argv) {
     sweep->add_option("sweep", sweep_options.sweep_file, "Sweep file (TOML)")->required();
     sweep->add_option("--out", sweep_options.out_dir,
                       "Output folder (default: runs/<sweep file name>)");
-    sweep->add_option("--jobs", sweep_options.jobs,
-                      "Points run at once (default: cores / threads_per_point)")
+    sweep
+        ->add_option("--jobs", sweep_options.jobs,
+                     "Points run at once (default: cores / threads_per_point)")
         ->check(CLI::PositiveNumber);
     auto* point_option =
         sweep->add_option("--point", sweep_point, "Run only this point (0-based; SLURM arrays)");

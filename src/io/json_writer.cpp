@@ -20,7 +20,9 @@ void JsonObject::integer(const std::string& key, std::size_t v) {
 void JsonObject::boolean(const std::string& key, bool v) {
     items_.emplace_back(key, v ? "true" : "false");
 }
-void JsonObject::null(const std::string& key) { items_.emplace_back(key, "null"); }
+void JsonObject::null(const std::string& key) {
+    items_.emplace_back(key, "null");
+}
 
 void JsonObject::string(const std::string& key, const std::string& v) {
     std::string quoted = "\"";
@@ -61,6 +63,8 @@ std::string JsonObject::text_at(int indent) const {
     return out + std::string(static_cast<std::size_t>(indent), ' ') + "}";
 }
 
-std::string JsonObject::text() const { return text_at(0) + "\n"; }
+std::string JsonObject::text() const {
+    return text_at(0) + "\n";
+}
 
 } // namespace chuteflow::io

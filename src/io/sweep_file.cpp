@@ -86,7 +86,8 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
         refuse(source_name, "base", fmt::format("{} does not exist", s.base));
     s.angles_deg = values(root.get("angles_deg"), source_name, "angles_deg");
     for (double a : s.angles_deg)
-        if (!(a >= 0 && a < 90)) refuse(source_name, "angles_deg", fmt::format("{} is not in [0, 90)", a));
+        if (!(a >= 0 && a < 90))
+            refuse(source_name, "angles_deg", fmt::format("{} is not in [0, 90)", a));
     s.mass_holdups = values(root.get("mass_holdups"), source_name, "mass_holdups");
     for (double h : s.mass_holdups)
         if (!(h > 0)) refuse(source_name, "mass_holdups", fmt::format("{} is not positive", h));

@@ -13,8 +13,8 @@
 namespace chuteflow::io {
 
 struct SweepSpec {
-    std::string source;     // the sweep file's path as given
-    std::string base;       // absolute path of the base run configuration
+    std::string source; // the sweep file's path as given
+    std::string base;   // absolute path of the base run configuration
     std::vector<double> angles_deg, mass_holdups;
     std::int64_t threads_per_point = 0;
     std::vector<std::string> overrides;

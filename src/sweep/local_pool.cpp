@@ -29,8 +29,8 @@ pid_t spawn_point(const PoolOptions& o, const SweepPlan& plan, std::size_t index
     const std::string dir = plan.point_dir(o.out_dir, plan.points[index]);
     std::filesystem::create_directories(dir);
     const std::string log = (std::filesystem::path(dir) / kPointLog).string();
-    std::vector<std::string> args = {o.executable, "sweep", o.sweep_file, "--out", o.out_dir,
-                                     "--point",    std::to_string(index)};
+    std::vector<std::string> args = {o.executable, "sweep",   o.sweep_file,         "--out",
+                                     o.out_dir,    "--point", std::to_string(index)};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -62,8 +62,7 @@ PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>&
                           const PoolOptions& o) {
     PoolResult result;
     std::vector<double> work;
-    for (std::size_t i : indices)
-        work.push_back(point_work(plan, plan.points[i]));
+    for (std::size_t i : indices) work.push_back(point_work(plan, plan.points[i]));
     SweepProgress progress(o.log, o.log_is_terminal, indices.size(), work);
     std::map<pid_t, std::size_t> running; // pid -> position in `indices`
     std::size_t next = 0;

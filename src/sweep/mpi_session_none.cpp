@@ -17,6 +17,8 @@ MpiSession::MpiSession() {
 }
 MpiSession::~MpiSession() = default;
 void MpiSession::barrier() const {}
-int MpiSession::sum(int value) const { return value; }
+int MpiSession::sum(int value) const {
+    return value;
+}
 
 } // namespace chuteflow::sweep

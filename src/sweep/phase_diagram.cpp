@@ -15,7 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
+std::string num(double v) {
+    return std::isfinite(v) ? fmt::format("{}", v) : "";
+}
 
 bool supported(const analysis::Summary& s) {
     return s.regime && (s.regime->label == 'C' || s.regime->label == 'A');
@@ -81,10 +83,9 @@ std::string phase_diagram_csv(const SweepTables& t) {
                 num(s.fit.v_limit), num(s.fit.tau), num(s.mu_b.value), num(s.mu_w.value),
                 num(s.com_z.value), num(s.median_z.value), num(s.wall_weight_ratio.value),
                 s.regime ? std::string(1, s.regime->label) : "", s.steady.steady ? 1 : 0,
-                num(s.fit.v_limit_err), num(s.fit.tau_err), num(s.mu_b.error),
-                num(s.mu_w.error), num(s.com_z.error), num(s.median_z.error),
-                num(s.wall_weight_ratio.error), s.regime && s.regime->ambiguous ? 1 : 0,
-                num(s.window_end));
+                num(s.fit.v_limit_err), num(s.fit.tau_err), num(s.mu_b.error), num(s.mu_w.error),
+                num(s.com_z.error), num(s.median_z.error), num(s.wall_weight_ratio.error),
+                s.regime && s.regime->ambiguous ? 1 : 0, num(s.window_end));
         } else {
             out += std::string(19, ',');
         }

@@ -23,7 +23,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int cores() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
+int cores() {
+    return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 // Threads per point where the sweep file leaves it to us (0): a SLURM task's CPUs, else
 // one (MPI ranks and array tasks are usually laid out one per core).
@@ -42,15 +44,14 @@ void report_tables(const SweepTables& t, const std::string& out_dir, std::ostrea
     if (!log) return;
     std::size_t finished = 0;
     for (const auto& r : t.rows) finished += r.status == "finished";
-    *log << fmt::format("chuteflow sweep: {}/{} points finished; wrote {}/{} and {}/{}\n",
-                        finished, t.rows.size(), out_dir, kPhaseDiagramFile, out_dir,
-                        kScalingFile);
+    *log << fmt::format("chuteflow sweep: {}/{} points finished; wrote {}/{} and {}/{}\n", finished,
+                        t.rows.size(), out_dir, kPhaseDiagramFile, out_dir, kScalingFile);
 }
 
 SweepResult run_one_point(const SweepPlan& plan, const SweepOptions& o) {
     if (*o.point >= plan.points.size())
-        throw io::ConfigError(fmt::format("--point {}: the sweep has {} points (0 to {})",
-                                          *o.point, plan.points.size(), plan.points.size() - 1));
+        throw io::ConfigError(fmt::format("--point {}: the sweep has {} points (0 to {})", *o.point,
+                                          plan.points.size(), plan.points.size() - 1));
     const SweepPoint& p = plan.points[*o.point];
     const PointResult r = run_point(plan, p, o.out_dir, o.stop_requested);
     SweepResult out;
@@ -58,11 +59,10 @@ SweepResult run_one_point(const SweepPlan& plan, const SweepOptions& o) {
     out.failed = r.outcome == PointOutcome::failed;
     if (o.log)
         *o.log << fmt::format("chuteflow sweep: point {} ({}): {}\n", *o.point, p.name,
-                              r.outcome == PointOutcome::failed        ? "error: " + r.message
-                              : r.outcome == PointOutcome::interrupted ? "interrupted"
-                              : r.outcome == PointOutcome::already_finished
-                                  ? "already finished"
-                                  : "finished");
+                              r.outcome == PointOutcome::failed             ? "error: " + r.message
+                              : r.outcome == PointOutcome::interrupted      ? "interrupted"
+                              : r.outcome == PointOutcome::already_finished ? "already finished"
+                                                                            : "finished");
     return out;
 }
 
@@ -104,25 +104,22 @@ SweepResult run_mpi(const io::SweepSpec& spec, const SweepOptions& o) {
 SweepResult run_local(const io::SweepSpec& spec, const SweepOptions& o) {
     std::int64_t threads = spec.threads_per_point;
     int jobs = o.jobs;
-    if (jobs <= 0) jobs = std::max(1, cores() / static_cast<int>(std::max<std::int64_t>(1, threads)));
+    if (jobs <= 0)
+        jobs = std::max(1, cores() / static_cast<int>(std::max<std::int64_t>(1, threads)));
     if (threads <= 0) threads = std::max(1, cores() / jobs);
     const SweepPlan plan = plan_sweep(spec, threads);
     write_resolved_sweep(plan, o.out_dir);
     std::vector<std::size_t> todo;
     for (std::size_t i = 0; i < plan.points.size(); ++i)
-        if (!point_finished(plan, plan.points[i], o.out_dir))
-            todo.push_back(i);
+        if (!point_finished(plan, plan.points[i], o.out_dir)) todo.push_back(i);
     if (o.log)
         *o.log << fmt::format("chuteflow sweep: {} points ({} already finished), {} workers x {} "
                               "threads -> {}\n",
                               plan.points.size(), plan.points.size() - todo.size(), jobs, threads,
                               o.out_dir);
-    PoolOptions pool{o.executable,
-                     (fs::path(o.out_dir) / kSweepFile).string(),
-                     o.out_dir,
-                     jobs,
-                     o.log,
-                     o.log_is_terminal,
+    PoolOptions pool{o.executable,    (fs::path(o.out_dir) / kSweepFile).string(),
+                     o.out_dir,       jobs,
+                     o.log,           o.log_is_terminal,
                      o.stop_requested};
     const PoolResult r = run_local_pool(plan, todo, pool);
     report_tables(write_sweep_tables(plan, o.out_dir), o.out_dir, o.log);
@@ -135,16 +132,15 @@ SweepResult run_local(const io::SweepSpec& spec, const SweepOptions& o) {
 
 SweepResult run_sweep(SweepOptions o) {
     const io::SweepSpec spec = io::load_sweep(o.sweep_file);
-    if (o.out_dir.empty())
-        o.out_dir = (fs::path("runs") / fs::path(o.sweep_file).stem()).string();
+    if (o.out_dir.empty()) o.out_dir = (fs::path("runs") / fs::path(o.sweep_file).stem()).string();
     if (o.point) {
         const std::int64_t threads =
             spec.threads_per_point > 0 ? spec.threads_per_point : default_threads();
         return run_one_point(plan_sweep(spec, threads), o);
     }
     if (o.emit_slurm) {
-        const SweepPlan plan = plan_sweep(
-            spec, spec.threads_per_point > 0 ? spec.threads_per_point : default_threads());
+        const SweepPlan plan = plan_sweep(spec, spec.threads_per_point > 0 ? spec.threads_per_point
+                                                                           : default_threads());
         write_resolved_sweep(plan, o.out_dir);
         write_slurm_scripts(plan, o.out_dir, o.executable);
         if (o.log)
@@ -158,7 +154,9 @@ SweepResult run_sweep(SweepOptions o) {
     return run_local(spec, o);
 }
 
-bool is_sweep_directory(const std::string& dir) { return fs::exists(fs::path(dir) / kSweepFile); }
+bool is_sweep_directory(const std::string& dir) {
+    return fs::exists(fs::path(dir) / kSweepFile);
+}
 
 std::size_t analyze_sweep_directory(const std::string& dir, std::ostream* log) {
     const io::SweepSpec spec = io::load_sweep((fs::path(dir) / kSweepFile).string());

@@ -11,11 +11,11 @@ namespace chuteflow::sweep {
 
 struct SweepOptions {
     std::string sweep_file;
-    std::string out_dir;                // default: runs/<sweep file name>
-    int jobs = 0;                       // 0: cores / threads_per_point
-    std::optional<std::size_t> point;   // run this point only (no tables)
+    std::string out_dir;              // default: runs/<sweep file name>
+    int jobs = 0;                     // 0: cores / threads_per_point
+    std::optional<std::size_t> point; // run this point only (no tables)
     bool emit_slurm = false;
-    std::string executable;             // this program, for the worker processes
+    std::string executable; // this program, for the worker processes
     std::ostream* log = nullptr;
     bool log_is_terminal = false;
     const std::atomic<bool>* stop_requested = nullptr;

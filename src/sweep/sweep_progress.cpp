@@ -42,8 +42,7 @@ void SweepProgress::tick(std::size_t running) {
     last_report_ = std::chrono::steady_clock::now();
     if (terminal_) {
         const int width = 30;
-        const int filled =
-            total_work_ > 0 ? static_cast<int>(width * done_work_ / total_work_) : 0;
+        const int filled = total_work_ > 0 ? static_cast<int>(width * done_work_ / total_work_) : 0;
         *out_ << fmt::format("\r[{}{}] {}   ", std::string(filled, '#'),
                              std::string(width - filled, '-'), status(running))
               << std::flush;
@@ -57,8 +56,8 @@ void SweepProgress::done(std::size_t k, const std::string& name, const std::stri
     ++ended_;
     done_work_ += work_[k];
     if (!out_) return;
-    *out_ << fmt::format("{}chuteflow sweep: {} {} ({})\n", terminal_ ? "\r\x1b[K" : "", name,
-                         what, status(running))
+    *out_ << fmt::format("{}chuteflow sweep: {} {} ({})\n", terminal_ ? "\r\x1b[K" : "", name, what,
+                         status(running))
           << std::flush;
     last_report_ = std::chrono::steady_clock::now();
 }

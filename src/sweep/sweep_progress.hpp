@@ -15,8 +15,7 @@ public:
     SweepProgress(std::ostream* out, bool terminal, std::size_t total, std::vector<double> work);
     void tick(std::size_t running);
     // Point k (of the work vector) ended; `what` says how.
-    void done(std::size_t k, const std::string& name, const std::string& what,
-              std::size_t running);
+    void done(std::size_t k, const std::string& name, const std::string& what, std::size_t running);
     void finish();
 
 private:

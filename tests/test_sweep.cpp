@@ -1,0 +1,230 @@
+// Sweeps: the sweep file, the grid's run directories, resumption, MPI and SLURM.
+#include "io/config.hpp"
+#include "io/sweep_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace fs = std::filesystem;
+using namespace chuteflow;
+
+namespace {
+
+struct Result {
+    int status;
+    std::string output;
+};
+
+Result sh(const std::string& cmd) {
+    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+    std::string out;
+    std::array<char, 512> buf{};
+    while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+    const int status = pclose(pipe);
+    return {WEXITSTATUS(status), out};
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// A fresh folder with a small base run (6 x 8 channel, 3 sqrt(D/g)) and a 2 x 2 sweep.
+fs::path make_sweep(const std::string& name, double duration = 3.0) {
+    const fs::path dir = fs::temp_directory_path() / ("chuteflow_sweep_" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "base.toml")
+        << "[geometry]\nlength = 6\nwidth = 8\n[run]\nduration = " << duration
+        << "\n[output]\nfield_window = 2\nfield_bin = 0.5\n"
+           "checkpoint_interval = 1\n";
+    std::ofstream(dir / "sweep.toml") << "base = \"base.toml\"\nangles_deg = [25, 40]\n"
+                                         "mass_holdups = { start = 2, stop = 4, step = 2 }\n";
+    return dir;
+}
+
+std::string sweep_cmd(const fs::path& dir, const std::string& out, const std::string& extra = "") {
+    return std::string(CHUTEFLOW_BINARY) + " sweep " + (dir / "sweep.toml").string() + " --out " +
+           (dir / out).string() + " " + extra;
+}
+
+int count(const std::string& text, const std::string& what) {
+    int n = 0;
+    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+    return n;
+}
+
+} // namespace
+
+TEST(SweepFile, RangesIncludeTheirEndsExactly) {
+    const fs::path dir = make_sweep("ranges");
+    const auto s = io::parse_sweep("base = \"base.toml\"\nangles_deg = { start = 0, stop = 50, "
+                                   "step = 2 }\nmass_holdups = { start = 0.1, stop = 0.7, step "
+                                   "= 0.1 }\n",
+                                   "s.toml", dir.string());
+    ASSERT_EQ(s.angles_deg.size(), 26u);
+    EXPECT_EQ(s.angles_deg.back(), 50.0);
+    ASSERT_EQ(s.mass_holdups.size(), 7u);
+    EXPECT_NEAR(s.mass_holdups.back(), 0.7, 1e-12);
+    EXPECT_EQ(s.base, (dir / "base.toml").string());
+}
+
+TEST(SweepFile, RefusalsNameTheKey) {
+    const fs::path dir = make_sweep("refusals");
+    const auto error = [&](const std::string& text) {
+        try {
+            io::parse_sweep(text, "s.toml", dir.string());
+        } catch (const io::ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    const std::string ok_lists = "angles_deg = [30]\nmass_holdups = [4]\n";
+    EXPECT_EQ(error(ok_lists), "s.toml: base: missing (a run configuration file)");
+    EXPECT_EQ(error("base = \"nope.toml\"\n" + ok_lists),
+              "s.toml: base: " + (dir / "nope.toml").string() + " does not exist");
+    EXPECT_EQ(error("base = \"base.toml\"\nangles = [30]\n" + ok_lists),
+              "s.toml: angles: unknown key (base, angles_deg, mass_holdups, threads_per_point, "
+              "overrides)");
+    EXPECT_EQ(error("base = \"base.toml\"\nangles_deg = [95]\nmass_holdups = [4]\n"),
+              "s.toml: angles_deg: 95 is not in [0, 90)");
+    EXPECT_EQ(error("base = \"base.toml\"\nangles_deg = { start = 0, stop = 10, step = 0 }\n"
+                    "mass_holdups = [4]\n"),
+              "s.toml: angles_deg.step: must be positive");
+    EXPECT_EQ(error("base = \"base.toml\"\nangles_deg = []\nmass_holdups = [4]\n"),
+              "s.toml: angles_deg: is empty");
+    EXPECT_EQ(error("base = \"base.toml\"\nangles_deg = [30, 30]\nmass_holdups = [4]\n"),
+              "s.toml: angles_deg: 30 appears twice");
+    EXPECT_EQ(error("base = \"base.toml\"\nangles_deg = [30]\nmass_holdups = [\"4\"]\n"),
+              "s.toml: mass_holdups: must be a number");
+}
+
+TEST(Sweep, BaseWithAFixedGrainCountIsRefusedBeforeAnythingRuns) {
+    const fs::path dir = make_sweep("particles");
+    std::ofstream(dir / "base.toml", std::ios::app) << "[flow]\nparticles = 100\n";
+    const Result r = sh(sweep_cmd(dir, "out"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("flow.particles: a sweep sets flow.mass_holdup"), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(Sweep, RunsTheGridThenRerunsWithoutRecomputing) {
+    const fs::path dir = make_sweep("grid");
+    const Result first = sh(sweep_cmd(dir, "out", "--jobs 2"));
+    ASSERT_EQ(first.status, 0) << first.output;
+    const std::string table = slurp(dir / "out" / "phase_diagram.csv");
+    EXPECT_EQ(table.substr(0, table.find(',', table.find("steady"))),
+              "angle_deg,mass_holdup,N,V_L,tau,mu_b,mu_w,com_z,median_z,wall_weight_ratio,"
+              "regime,steady");
+    EXPECT_EQ(count(table, ",finished,"), 4) << table;
+    for (const char* name : {"theta25_H2", "theta25_H4", "theta40_H2", "theta40_H4"}) {
+        EXPECT_TRUE(fs::exists(dir / "out" / name / "summary.json")) << name;
+        EXPECT_NE(table.find(name), std::string::npos);
+    }
+    // Every row carries a regime label.
+    std::istringstream rows(table);
+    std::string row;
+    std::getline(rows, row);
+    while (std::getline(rows, row)) {
+        std::vector<std::string> cells;
+        std::stringstream cs(row);
+        for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+        ASSERT_GE(cells.size(), 12u);
+        EXPECT_EQ(cells[10].size(), 1u) << row;
+        EXPECT_NE(std::string("URSCAB").find(cells[10]), std::string::npos) << row;
+    }
+    // N from the holdup: 2 * 6 * 6 * 8 / pi = 183.3.
+    EXPECT_NE(table.find("25,2,183,"), std::string::npos);
+
+    const auto stamp = fs::last_write_time(dir / "out" / "theta40_H4" / "timeseries.csv");
+    const Result again = sh(sweep_cmd(dir, "out", "--jobs 2"));
+    ASSERT_EQ(again.status, 0) << again.output;
+    EXPECT_NE(again.output.find("4 points (4 already finished)"), std::string::npos)
+        << again.output;
+    EXPECT_EQ(fs::last_write_time(dir / "out" / "theta40_H4" / "timeseries.csv"), stamp);
+    EXPECT_EQ(slurp(dir / "out" / "phase_diagram.csv"), table);
+    // analyze DIR on the sweep writes the same table again.
+    fs::remove(dir / "out" / "phase_diagram.csv");
+    const Result analyzed =
+        sh(std::string(CHUTEFLOW_BINARY) + " analyze " + (dir / "out").string());
+    ASSERT_EQ(analyzed.status, 0) << analyzed.output;
+    EXPECT_EQ(slurp(dir / "out" / "phase_diagram.csv"), table);
+    EXPECT_TRUE(fs::exists(dir / "out" / "scaling.json"));
+}
+
+TEST(Sweep, InterruptedSweepResumesItsPoints) {
+    const fs::path dir = make_sweep("interrupt", 6.0);
+    const std::string pid_file = (dir / "pid").string();
+    // Started in the background, sent SIGTERM once the first points wrote a checkpoint.
+    const Result started = sh("(" + sweep_cmd(dir, "out", "--jobs 2") + " > " +
+                              (dir / "log").string() + " 2>&1 & echo $! > " + pid_file + ")");
+    ASSERT_EQ(started.status, 0);
+    for (int k = 0; k < 3000 && !fs::exists(dir / "out" / "theta25_H4" / "checkpoint.bin"); ++k)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const Result killed = sh("kill -TERM $(cat " + pid_file + ")");
+    ASSERT_EQ(killed.status, 0);
+    for (int k = 0; k < 100 && sh("kill -0 $(cat " + pid_file + ")").status == 0; ++k)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::string log = slurp(dir / "log");
+    EXPECT_NE(log.find("interrupted (checkpoint written)"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(dir / "out" / "theta40_H4" / "performance.json"));
+    const Result resumed = sh(sweep_cmd(dir, "out", "--jobs 2"));
+    ASSERT_EQ(resumed.status, 0) << resumed.output;
+    const std::string table = slurp(dir / "out" / "phase_diagram.csv");
+    EXPECT_EQ(count(table, ",finished,"), 4) << table;
+    EXPECT_NE(slurp(dir / "out" / "theta25_H2" / "run.log").find("continuing from the checkpoint"),
+              std::string::npos);
+}
+
+TEST(Sweep, MpiRanksGiveTheSameTableAsLocalWorkers) {
+#ifndef CHUTEFLOW_HAVE_MPI
+    GTEST_SKIP() << "built without MPI";
+#else
+    if (sh("command -v mpirun").status != 0) GTEST_SKIP() << "no mpirun";
+    const fs::path dir = make_sweep("mpi");
+    ASSERT_EQ(sh(sweep_cmd(dir, "local", "--jobs 2")).status, 0);
+    // OpenMPI refuses root without these; its own allocations are not ours to leak-check.
+    const Result r = sh("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                        "ASAN_OPTIONS=detect_leaks=0 mpirun -np 2 --oversubscribe " +
+                        sweep_cmd(dir, "mpi"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(slurp(dir / "mpi" / "phase_diagram.csv"), slurp(dir / "local" / "phase_diagram.csv"));
+    EXPECT_EQ(slurp(dir / "mpi" / "theta40_H4" / "timeseries.csv"),
+              slurp(dir / "local" / "theta40_H4" / "timeseries.csv"));
+#endif
+}
+
+TEST(Sweep, EmitSlurmWritesAnArrayAndItsTasksRunOnePointEach) {
+    const fs::path dir = make_sweep("slurm");
+    const Result r = sh(sweep_cmd(dir, "out", "--emit-slurm"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string array = slurp(dir / "out" / "sweep.slurm");
+    EXPECT_NE(array.find("#SBATCH --array=0-3\n"), std::string::npos) << array;
+    EXPECT_NE(array.find("--point \"$SLURM_ARRAY_TASK_ID\""), std::string::npos);
+    EXPECT_NE(slurp(dir / "out" / "aggregate.slurm").find(" analyze "), std::string::npos);
+    EXPECT_NE(slurp(dir / "out" / "submit.sh").find("--dependency=afterany"), std::string::npos);
+    EXPECT_FALSE(fs::exists(dir / "out" / "theta25_H2")); // nothing run
+    // What an array task does: one point.
+    const std::string task = std::string(CHUTEFLOW_BINARY) + " sweep " +
+                             (dir / "out" / "sweep.toml").string() + " --out " +
+                             (dir / "out").string() + " --point ";
+    ASSERT_EQ(sh(task + "3").status, 0);
+    EXPECT_TRUE(fs::exists(dir / "out" / "theta40_H4" / "performance.json"));
+    EXPECT_FALSE(fs::exists(dir / "out" / "theta25_H2"));
+    const Result out_of_range = sh(task + "4");
+    EXPECT_EQ(out_of_range.status, 2);
+    EXPECT_NE(out_of_range.output.find("--point 4: the sweep has 4 points (0 to 3)"),
+              std::string::npos);
+}
