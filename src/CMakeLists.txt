@@ -49,6 +49,7 @@ add_library(chuteflow_io
   io/json_writer.cpp
   io/run_files.cpp
   io/sweep_file.cpp
+  io/vtp_writer.cpp
 )
 target_link_libraries(chuteflow_io PUBLIC chuteflow_core chuteflow_analysis
   PRIVATE fmt::fmt PkgConfig::TOMLPP)
@@ -62,6 +63,7 @@ add_library(chuteflow_app
   app/progress.cpp
   app/run_directory.cpp
   app/run_simulation.cpp
+  app/snapshot_series.cpp
 )
 target_link_libraries(chuteflow_app PUBLIC chuteflow_setup chuteflow_measure chuteflow_io PRIVATE fmt::fmt)
 

@@ -84,6 +84,15 @@ PreparedRun prepare_run(const io::Config& config) {
     if (r.total_steps == 0) throw io::ConfigError("run.duration: shorter than one time step");
     r.sample_every = std::max<std::uint64_t>(
         1, static_cast<std::uint64_t>(std::llround(c.output.sample_interval / p.dt)));
+    if (c.output.snapshot_interval > 0) {
+        // Snapshots are taken between samples, where the loop stops anyway.
+        const double samples = c.output.snapshot_interval / c.output.sample_interval;
+        if (samples < 0.5 || std::abs(samples - std::round(samples)) > 1e-6 * samples)
+            throw io::ConfigError(fmt::format(
+                "output.snapshot_interval: {} must be a multiple of output.sample_interval ({})",
+                c.output.snapshot_interval, c.output.sample_interval));
+        r.snapshot_every = r.sample_every * static_cast<std::uint64_t>(std::llround(samples));
+    }
     return r;
 }
 

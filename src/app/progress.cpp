@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 namespace chuteflow::app {
 
 namespace {
@@ -13,8 +17,9 @@ std::string duration_text(double s) {
 } // namespace
 
 ProgressReporter::ProgressReporter(std::ostream& out, bool terminal, std::uint64_t total_steps,
-                                   std::size_t grains, double interval_s)
-    : out_(out), terminal_(terminal), total_(total_steps), grains_(grains), interval_s_(interval_s),
+                                   std::size_t grains)
+    : out_(out), terminal_(terminal), total_(total_steps), grains_(grains),
+      interval_s_(terminal ? kTerminalInterval : kPlainInterval),
       start_(std::chrono::steady_clock::now()), last_(start_) {}
 
 double ProgressReporter::elapsed_s() const {
@@ -36,13 +41,18 @@ void ProgressReporter::report(const core::StepView& view) {
     const double rate = elapsed > 0 ? done * static_cast<double>(grains_) / elapsed : 0.0;
     const double left = static_cast<double>(total_ - view.step);
     const double eta = done > 0 ? left * elapsed / done : 0.0;
+    const double fraction =
+        total_ > 0 ? static_cast<double>(view.step) / static_cast<double>(total_) : 1.0;
     const std::string line =
         fmt::format("t = {:.2f} / {:.2f} ({:5.1f}%)  {:.3g} grain-steps/s  ETA {}", view.time,
-                    static_cast<double>(total_) * view.dt,
-                    100.0 * static_cast<double>(view.step) / static_cast<double>(total_), rate,
+                    static_cast<double>(total_) * view.dt, 100.0 * fraction, rate,
                     duration_text(eta));
-    if (terminal_)
-        out_ << '\r' << line << "\x1b[K" << std::flush;
+    if (terminal_) {
+        constexpr int kWidth = 24;
+        const int filled = std::clamp(static_cast<int>(fraction * kWidth), 0, kWidth);
+        out_ << "\r[" << std::string(filled, '#') << std::string(kWidth - filled, '-') << "] "
+             << line << "\x1b[K" << std::flush;
+    }
     else
         out_ << line << '\n' << std::flush;
 }

@@ -1,7 +1,7 @@
 #pragma once
-// A progress line on a stream (stderr): simulated time, throughput and ETA, at most about
-// once a second. On a terminal the line is rewritten in place; elsewhere (CI, SLURM logs)
-// each report is a plain line.
+// Progress on a stream (stderr): simulated time, throughput and ETA. On a terminal, a bar
+// rewritten in place about once a second; elsewhere (CI, SLURM logs, a sweep point's
+// run.log) a plain line every kPlainInterval seconds.
 #include "core/observer.hpp"
 
 #include <chrono>
@@ -13,7 +13,8 @@ namespace chuteflow::app {
 class ProgressReporter : public core::Observer {
 public:
     ProgressReporter(std::ostream& out, bool terminal, std::uint64_t total_steps,
-                     std::size_t grains, double interval_s = 1.0);
+                     std::size_t grains);
+    static constexpr double kTerminalInterval = 1.0, kPlainInterval = 30.0;
     void on_step(const core::StepView& view) override;
     // Ends the in-place line (a terminal) once the run is over.
     void finish(const core::StepView& view);

@@ -4,6 +4,7 @@
 #include "app/checkpoint.hpp"
 #include "app/progress.hpp"
 #include "app/run_directory.hpp"
+#include "app/snapshot_series.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 #include "io/csv_writer.hpp"
@@ -59,6 +60,7 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
     }
     fs::create_directories(dir);
     for (const char* f : files) fs::remove(dir / f);
+    fs::remove_all(dir / kSnapshotDir);
     return std::nullopt;
 }
 
@@ -133,6 +135,12 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     io::write_file_atomically((d / kConfigFile).string(),
                               io::to_toml(run.config, run.derived_comment));
 
+    std::optional<SnapshotSeries> snapshots;
+    if (run.snapshot_every) {
+        snapshots.emplace(dir, engine.step(), run.params.dt);
+        if (!resume) snapshots->write(engine);
+    }
+
     TimeseriesSink sink((d / kTimeseriesFile).string(), resume.has_value());
     measure::TimeseriesObserver timeseries(run.sample_every,
                                            [&](const measure::TimeseriesRow& r) { sink(r); });
@@ -203,6 +211,7 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
             field_observer.set_window(engine.time(), engine.time() + c.output.field_window);
             end_step = std::min(run.total_steps, step + steps_of(c.output.field_window));
         }
+        if (snapshots && step % run.snapshot_every == 0) snapshots->write(engine);
         if (options.stop_requested && options.stop_requested->load()) {
             checkpoint();
             result.interrupted = true;

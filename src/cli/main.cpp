@@ -37,9 +37,6 @@ int run_command(const std::string& config_path, std::string out_dir,
     if (out_dir.empty())
         out_dir =
             (std::filesystem::path("runs") / std::filesystem::path(config_path).stem()).string();
-    if (config.output.snapshot_interval > 0)
-        std::cerr << "chuteflow: warning: output.snapshot_interval: snapshots are not written "
-                     "by this version\n";
     std::cerr << fmt::format(
         "chuteflow: {} grains (mass holdup {:.4g}), theta = {} deg, dt = {:.4g} "
         "(contact time {:.4g}), {} steps, {} threads -> {}\n",

@@ -482,4 +482,22 @@ void Engine::wall_forces(int thread) {
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
 
+std::vector<std::uint32_t> Engine::contact_counts() const {
+    std::vector<std::uint32_t> count(p_.size(), 0);
+    // Every touching pair is in the list: it holds all pairs within the skin.
+    for (std::size_t i = 0; i < p_.size(); ++i)
+        for (std::uint32_t k = list_.row_begin(i); k < list_.row_end(i); ++k) {
+            const std::uint32_t j = list_.partner(k);
+            double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
+            const double dz = p_.z[j] - p_.z[i];
+            params_.channel.minimum_image(dx, dy);
+            const double reach = p_.radius[i] + p_.radius[j];
+            if (dx * dx + dy * dy + dz * dz < reach * reach) {
+                ++count[i];
+                ++count[j];
+            }
+        }
+    return count;
+}
+
 } // namespace chuteflow::core

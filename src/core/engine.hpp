@@ -86,6 +86,9 @@ public:
     StepView view() const;
     std::uint64_t rebuilds() const { return rebuilds_; }
     std::size_t neighbor_pairs() const { return list_.pairs(); }
+    // Grain-grain contacts (overlapping pairs) of each grain at the current positions: the
+    // coordination number of snapshots. Walls are not counted.
+    std::vector<std::uint32_t> contact_counts() const;
     // Largest overlap / smaller diameter seen at the last force evaluation.
     double max_overlap_fraction() const { return max_overlap_; }
 

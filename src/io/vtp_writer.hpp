@@ -1,0 +1,27 @@
+#pragma once
+// Particle snapshots for ParaView: VTK XML PolyData (.vtp), one point (and one vertex
+// cell) per grain with radius, velocity, angular_velocity, id and coordination, the arrays
+// inline in base64 ("binary" format, UInt64 size headers, little-endian); and the .pvd
+// collection that lists a run's snapshots with their times.
+#include "core/particles.hpp"
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace chuteflow::io {
+
+// Grains in id order, so that point k is grain k in every snapshot.
+std::string vtp_snapshot(const core::Particles& particles,
+                         std::span<const std::uint32_t> coordination, double time);
+
+struct SnapshotEntry {
+    double time;
+    std::string file; // relative to the .pvd
+};
+std::string pvd_collection(const std::vector<SnapshotEntry>& entries);
+
+std::string base64(std::span<const unsigned char> bytes);
+
+} // namespace chuteflow::io

@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""Reads a run's snapshots back with an XML reader (the tests' independent check of the
+VTK files): snapshots/snapshots.pvd, then every .vtp it lists. Prints one JSON object:
+per snapshot its time, point count, whether ids are 0..N-1 in order, the mean velocity,
+the mean radius, the coordination numbers' mean and whether they equal an O(N^2) count of
+overlapping pairs (minimum image along x, channel length given)."""
+import base64
+import json
+import struct
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+TYPES = {"Float64": ("d", 8), "Int64": ("q", 8), "Int32": ("i", 4)}
+
+
+def read_array(element):
+    code, size = TYPES[element.get("type")]
+    raw = base64.b64decode(element.text.strip())
+    (nbytes,) = struct.unpack("<Q", raw[:8])
+    assert nbytes == len(raw) - 8, "header size does not match the data"
+    values = np.frombuffer(raw[8:], dtype="<" + code)
+    comps = int(element.get("NumberOfComponents", "1"))
+    return values.reshape(-1, comps) if comps > 1 else values
+
+
+def main(run_dir, length):
+    snap_dir = Path(run_dir) / "snapshots"
+    collection = ET.parse(snap_dir / "snapshots.pvd").getroot()
+    assert collection.get("type") == "Collection"
+    out = []
+    for ds in collection.iter("DataSet"):
+        root = ET.parse(snap_dir / ds.get("file")).getroot()
+        assert root.get("type") == "PolyData" and root.get("header_type") == "UInt64"
+        piece = root.find("PolyData/Piece")
+        n = int(piece.get("NumberOfPoints"))
+        arrays = {a.get("Name"): read_array(a) for a in piece.find("PointData")}
+        pos = read_array(piece.find("Points/DataArray"))
+        verts = {a.get("Name"): read_array(a) for a in piece.find("Verts")}
+        assert pos.shape == (n, 3) and len(verts["offsets"]) == n
+        d = pos[:, None, :] - pos[None, :, :]
+        d[:, :, 0] -= length * np.round(d[:, :, 0] / length)
+        reach = arrays["radius"][:, None] + arrays["radius"][None, :]
+        touching = (np.einsum("ijk,ijk->ij", d, d) < reach**2) & ~np.eye(n, dtype=bool)
+        out.append({
+            "time": float(ds.get("timestep")),
+            "field_time": float(root.find("PolyData/FieldData/DataArray").text),
+            "points": n,
+            "ids_in_order": bool(np.array_equal(arrays["id"], np.arange(n))),
+            "mean_velocity": arrays["velocity"].mean(axis=0).tolist(),
+            "mean_radius": float(arrays["radius"].mean()),
+            "spin_shape": list(arrays["angular_velocity"].shape),
+            "mean_coordination": float(arrays["coordination"].mean()),
+            "coordination_matches": bool(np.array_equal(arrays["coordination"],
+                                                         touching.sum(axis=1))),
+        })
+    print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], float(sys.argv[2]))

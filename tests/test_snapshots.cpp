@@ -1,0 +1,102 @@
+// Snapshots read back by an independent XML reader (tests/read_snapshots.py).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string sh(const std::string& cmd, int* status = nullptr) {
+    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+    const int rc = pclose(pipe);
+    if (status) *status = WEXITSTATUS(rc);
+    return out;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+int count(const std::string& text, const std::string& what) {
+    int n = 0;
+    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+    return n;
+}
+
+const std::string kRun = std::string(CHUTEFLOW_BINARY) + " run " + CHUTEFLOW_SOURCE_DIR +
+                         "/examples/default.toml --fresh --set geometry.width=10 --set "
+                         "geometry.length=6 --set flow.angle_deg=20 --set "
+                         "output.snapshot_interval=1 --set output.field_window=1 ";
+
+} // namespace
+
+TEST(Snapshots, ReadBackWithTheirGrainsVelocitiesAndContacts) {
+    const fs::path dir = fs::temp_directory_path() / "chuteflow_snapshots";
+    fs::remove_all(dir);
+    int status = 0;
+    const std::string log = sh(kRun + "--set run.duration=3 --out " + dir.string(), &status);
+    ASSERT_EQ(status, 0) << log;
+    const std::string json =
+        sh("/usr/bin/python3 " + std::string(CHUTEFLOW_SOURCE_DIR) + "/tests/read_snapshots.py " +
+               dir.string() + " 6",
+           &status);
+    ASSERT_EQ(status, 0) << json;
+    // t = 0, 1, 2, 3; 5 * 6 * 6 * 10 / pi = 573 grains in id order, each with its contacts
+    // equal to an O(N^2) count of overlapping pairs.
+    EXPECT_EQ(count(json, "\"points\": 573"), 4) << json;
+    EXPECT_EQ(count(json, "\"ids_in_order\": true"), 4);
+    EXPECT_EQ(count(json, "\"coordination_matches\": true"), 4);
+    EXPECT_EQ(count(json, "\"mean_radius\": 0.5"), 4);
+    EXPECT_EQ(count(json, "\"spin_shape\": [573, 3]"), 4);
+    EXPECT_NE(json.find("\"time\": 3.0, \"field_time\": 3.0"), std::string::npos);
+    // The lattice starts without contacts (its spacings exceed D); grains collapse into
+    // contact.
+    EXPECT_NE(json.find("\"mean_coordination\": 0.0,"), std::string::npos);
+    std::smatch m;
+    std::string last = json.substr(json.rfind("\"time\""));
+    ASSERT_TRUE(std::regex_search(last, m, std::regex("\"mean_coordination\": ([0-9.e+-]+)")));
+    EXPECT_GT(std::stod(m[1].str()), 0.3);
+    // The mean streamwise velocity equals the time series' vx_mean at t = 3.
+    ASSERT_TRUE(std::regex_search(last, m, std::regex("\"mean_velocity\": \\[([0-9.e+-]+)")));
+    const std::string ts = slurp(dir / "timeseries.csv");
+    const std::string last_row = ts.substr(ts.rfind('\n', ts.size() - 2) + 1);
+    const double vx_mean = std::stod(last_row.substr(last_row.find(',') + 1));
+    EXPECT_NEAR(std::stod(m[1].str()), vx_mean, 1e-12 * std::abs(vx_mean) + 1e-15);
+}
+
+TEST(Snapshots, AContinuedRunWritesTheSameSnapshots) {
+    const fs::path whole = fs::temp_directory_path() / "chuteflow_snapshots_whole";
+    const fs::path parts = fs::temp_directory_path() / "chuteflow_snapshots_parts";
+    fs::remove_all(whole);
+    fs::remove_all(parts);
+    int status = 0;
+    sh(kRun + "--set run.duration=3 --out " + whole.string(), &status);
+    ASSERT_EQ(status, 0);
+    // 2 then extended to 3 (the run continues from its final checkpoint).
+    sh(kRun + "--set run.duration=2 --out " + parts.string(), &status);
+    ASSERT_EQ(status, 0);
+    const std::string again = std::string(CHUTEFLOW_BINARY) + " run " + CHUTEFLOW_SOURCE_DIR +
+                              "/examples/default.toml --set geometry.width=10 --set "
+                              "geometry.length=6 --set flow.angle_deg=20 --set "
+                              "output.snapshot_interval=1 --set output.field_window=1 "
+                              "--set run.duration=3 --out " +
+                              parts.string();
+    sh(again, &status);
+    ASSERT_EQ(status, 0);
+    for (const char* f : {"snap_000000000000.vtp", "snap_000000020140.vtp",
+                          "snap_000000030210.vtp", "snapshots.pvd"})
+        EXPECT_EQ(slurp(whole / "snapshots" / f), slurp(parts / "snapshots" / f)) << f;
+}
