@@ -64,8 +64,12 @@ add_library(chuteflow_app
   app/run_directory.cpp
   app/run_simulation.cpp
   app/snapshot_series.cpp
+  app/report.cpp
 )
 target_link_libraries(chuteflow_app PUBLIC chuteflow_setup chuteflow_measure chuteflow_io PRIVATE fmt::fmt)
+# The plotting scripts of `chuteflow report` (CHUTEFLOW_PYTHON_DIR overrides at run time).
+set_source_files_properties(app/report.cpp PROPERTIES COMPILE_DEFINITIONS
+  CHUTEFLOW_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
 
 add_library(chuteflow_sweep
   sweep/local_pool.cpp

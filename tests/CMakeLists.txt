@@ -19,6 +19,7 @@ add_executable(chuteflow_tests
   test_regime.cpp
   test_sweep.cpp
   test_snapshots.cpp
+  test_report.cpp
 )
 target_link_libraries(chuteflow_tests PRIVATE chuteflow_sweep fmt::fmt GTest::gtest_main
   ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})

@@ -49,10 +49,9 @@ TEST(Snapshots, ReadBackWithTheirGrainsVelocitiesAndContacts) {
     int status = 0;
     const std::string log = sh(kRun + "--set run.duration=3 --out " + dir.string(), &status);
     ASSERT_EQ(status, 0) << log;
-    const std::string json =
-        sh("/usr/bin/python3 " + std::string(CHUTEFLOW_SOURCE_DIR) + "/tests/read_snapshots.py " +
-               dir.string() + " 6",
-           &status);
+    const std::string json = sh("/usr/bin/python3 " + std::string(CHUTEFLOW_SOURCE_DIR) +
+                                    "/tests/read_snapshots.py " + dir.string() + " 6",
+                                &status);
     ASSERT_EQ(status, 0) << json;
     // t = 0, 1, 2, 3; 5 * 6 * 6 * 10 / pi = 573 grains in id order, each with its contacts
     // equal to an O(N^2) count of overlapping pairs.
@@ -96,7 +95,7 @@ TEST(Snapshots, AContinuedRunWritesTheSameSnapshots) {
                               parts.string();
     sh(again, &status);
     ASSERT_EQ(status, 0);
-    for (const char* f : {"snap_000000000000.vtp", "snap_000000020140.vtp",
-                          "snap_000000030210.vtp", "snapshots.pvd"})
+    for (const char* f : {"snap_000000000000.vtp", "snap_000000020140.vtp", "snap_000000030210.vtp",
+                          "snapshots.pvd"})
         EXPECT_EQ(slurp(whole / "snapshots" / f), slurp(parts / "snapshots" / f)) << f;
 }

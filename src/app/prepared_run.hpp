@@ -17,9 +17,9 @@ struct PreparedRun {
     double mass_holdup = 0;  // of the grains actually placed
     double contact_time = 0; // shortest binary contact
     std::uint64_t total_steps = 0;
-    std::uint64_t sample_every = 0; // steps between timeseries rows
+    std::uint64_t sample_every = 0;   // steps between timeseries rows
     std::uint64_t snapshot_every = 0; // steps between snapshots (0: none)
-    std::string derived_comment;    // the flow quantity that was not given
+    std::string derived_comment;      // the flow quantity that was not given
 };
 
 // Throws io::ConfigError or setup::InitFileError with one line naming the culprit.

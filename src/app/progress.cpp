@@ -43,17 +43,15 @@ void ProgressReporter::report(const core::StepView& view) {
     const double eta = done > 0 ? left * elapsed / done : 0.0;
     const double fraction =
         total_ > 0 ? static_cast<double>(view.step) / static_cast<double>(total_) : 1.0;
-    const std::string line =
-        fmt::format("t = {:.2f} / {:.2f} ({:5.1f}%)  {:.3g} grain-steps/s  ETA {}", view.time,
-                    static_cast<double>(total_) * view.dt, 100.0 * fraction, rate,
-                    duration_text(eta));
+    const std::string line = fmt::format(
+        "t = {:.2f} / {:.2f} ({:5.1f}%)  {:.3g} grain-steps/s  ETA {}", view.time,
+        static_cast<double>(total_) * view.dt, 100.0 * fraction, rate, duration_text(eta));
     if (terminal_) {
         constexpr int kWidth = 24;
         const int filled = std::clamp(static_cast<int>(fraction * kWidth), 0, kWidth);
         out_ << "\r[" << std::string(filled, '#') << std::string(kWidth - filled, '-') << "] "
              << line << "\x1b[K" << std::flush;
-    }
-    else
+    } else
         out_ << line << '\n' << std::flush;
 }
 

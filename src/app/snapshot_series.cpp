@@ -13,7 +13,9 @@ namespace chuteflow::app {
 namespace fs = std::filesystem;
 
 namespace {
-std::string file_name(std::uint64_t step) { return fmt::format("snap_{:012d}.vtp", step); }
+std::string file_name(std::uint64_t step) {
+    return fmt::format("snap_{:012d}.vtp", step);
+}
 } // namespace
 
 SnapshotSeries::SnapshotSeries(const std::string& run_dir, std::uint64_t current_step, double dt)
@@ -36,17 +38,16 @@ SnapshotSeries::SnapshotSeries(const std::string& run_dir, std::uint64_t current
 
 void SnapshotSeries::write(const core::Engine& engine) {
     const std::uint64_t step = engine.step();
-    io::write_file_atomically((fs::path(dir_) / file_name(step)).string(),
-                              io::vtp_snapshot(engine.particles(), engine.contact_counts(),
-                                               engine.time()));
+    io::write_file_atomically(
+        (fs::path(dir_) / file_name(step)).string(),
+        io::vtp_snapshot(engine.particles(), engine.contact_counts(), engine.time()));
     if (steps_.empty() || steps_.back() < step) steps_.push_back(step);
     write_collection();
 }
 
 void SnapshotSeries::write_collection() const {
     std::vector<io::SnapshotEntry> entries;
-    for (std::uint64_t s : steps_)
-        entries.push_back({static_cast<double>(s) * dt_, file_name(s)});
+    for (std::uint64_t s : steps_) entries.push_back({static_cast<double>(s) * dt_, file_name(s)});
     io::write_file_atomically((fs::path(dir_) / kSnapshotSeriesFile).string(),
                               io::pvd_collection(entries));
 }

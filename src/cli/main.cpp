@@ -1,6 +1,7 @@
 // The chuteflow command: argument parsing and dispatch only.
 #include "app/benchmark.hpp"
 #include "app/prepared_run.hpp"
+#include "app/report.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_simulation.hpp"
 #include "core/engine.hpp"
@@ -97,6 +98,11 @@ int main(int argc, char** argv) {
     std::string analyze_dir;
     analyze->add_option("dir", analyze_dir, "Run or sweep directory")->required();
 
+    auto* report = cli.add_subcommand("report", "Figures and report.html of a run or a sweep "
+                                                "(into DIR/report)");
+    std::string report_dir;
+    report->add_option("dir", report_dir, "Run or sweep directory")->required();
+
     auto* bench = cli.add_subcommand("bench", "Throughput on a standard problem (grain-steps/s)");
     chuteflow::app::BenchOptions bench_options;
     bench->add_option("name", bench_options.name, "protocol (default), dense or scaling");
@@ -129,6 +135,13 @@ int main(int argc, char** argv) {
             const auto r = chuteflow::sweep::run_sweep(sweep_options);
             if (r.interrupted) return 128 + (g_signal.load() ? g_signal.load() : SIGTERM);
             return r.failed > 0 ? 3 : 0;
+        }
+        if (*report) {
+            // A sweep's tables first, so that the figures show its points as they are now.
+            if (chuteflow::sweep::is_sweep_directory(report_dir))
+                chuteflow::sweep::analyze_sweep_directory(report_dir, nullptr);
+            for (const auto& f : chuteflow::app::make_report(report_dir)) std::cout << f << '\n';
+            return 0;
         }
         if (*analyze && chuteflow::sweep::is_sweep_directory(analyze_dir)) {
             chuteflow::sweep::analyze_sweep_directory(analyze_dir, &std::cerr);

@@ -67,19 +67,19 @@ std::string vtp_snapshot(const core::Particles& p, std::span<const std::uint32_t
     }
     std::iota(connectivity.begin(), connectivity.end(), 0);
     std::iota(offsets.begin(), offsets.end(), 1);
-    std::string out = fmt::format(
-        "<?xml version=\"1.0\"?>\n"
-        "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-        "header_type=\"UInt64\">\n"
-        "  <PolyData>\n"
-        "    <FieldData>\n"
-        "      <DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" "
-        "format=\"ascii\">{}</DataArray>\n"
-        "    </FieldData>\n"
-        "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" "
-        "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
-        "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n",
-        time, n, n);
+    std::string out =
+        fmt::format("<?xml version=\"1.0\"?>\n"
+                    "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+                    "header_type=\"UInt64\">\n"
+                    "  <PolyData>\n"
+                    "    <FieldData>\n"
+                    "      <DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" "
+                    "format=\"ascii\">{}</DataArray>\n"
+                    "    </FieldData>\n"
+                    "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" "
+                    "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+                    "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n",
+                    time, n, n);
     out += data_array("type=\"Float64\" Name=\"radius\"", radius);
     out += data_array("type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\"", velocity);
     out += data_array("type=\"Float64\" Name=\"angular_velocity\" NumberOfComponents=\"3\"", spin);

@@ -1,0 +1,295 @@
+#!/usr/bin/env python3
+"""Figures of a chuteflow run or sweep, and one self-contained report.html.
+
+    python3 chuteflow_report.py DIR [--out DIR/report]
+
+Called by `chuteflow report DIR`. A run directory (summary.json, timeseries.csv,
+profile.csv, fields.csv) gives the paper's Fig. 2, 3 and 5 style figures: V(t) with its
+fitted saturation, the kinetic energy, vertical profiles of nu, v_x and T with the centre
+of mass and the median marked, (y, z) maps of nu and T, and the secondary flow (v_y, v_z).
+A sweep directory (phase_diagram.csv, scaling.json) gives the phase diagram with regime
+labels (Fig. 5), mu_b and mu_w against theta (Fig. 4a), C_M against tan(theta) with its fit
+(Fig. 4b), the wall weight ratio (Fig. 6) and the scaling collapse V_L / H^(1/4) against
+sin(theta) (Fig. 7b). Exit status 2 with one line on stderr when data is missing.
+"""
+import argparse
+import base64
+import csv
+import html
+import json
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+REGIME_COLOURS = {"U": "tab:gray", "R": "tab:blue", "S": "tab:purple", "C": "tab:red",
+                  "A": "tab:orange", "B": "tab:green"}
+
+
+class MissingData(Exception):
+    pass
+
+
+def need(path):
+    if not path.exists():
+        raise MissingData(f"{path} is missing")
+    return path
+
+
+def read_columns(path):
+    """A numeric CSV as a dict of numpy arrays (empty cells become NaN)."""
+    with open(need(path), newline="") as f:
+        rows = list(csv.reader(f))
+    if len(rows) < 2:
+        raise MissingData(f"{path} holds no data row")
+    header, body = rows[0], [r for r in rows[1:] if len(r) == len(rows[0])]
+    cols = {}
+    for k, name in enumerate(header):
+        values = [r[k] for r in body]
+        try:
+            cols[name] = np.array([float(v) if v != "" else math.nan for v in values])
+        except ValueError:
+            cols[name] = np.array(values, dtype=object)
+    return cols
+
+
+def save(fig, out, name, figures):
+    path = out / name
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    figures.append(path)
+
+
+def grid(fields):
+    ys, zs = np.unique(fields["y"]), np.unique(fields["z"])
+    shape = (len(zs), len(ys))
+    return ys, zs, {k: np.asarray(v, dtype=float).reshape(shape) for k, v in fields.items()}
+
+
+# ---------------------------------------------------------------- one run
+
+def run_figures(d, out):
+    summary = json.loads(need(d / "summary.json").read_text())
+    ts = read_columns(d / "timeseries.csv")
+    profile = read_columns(d / "profile.csv")
+    fields = read_columns(d / "fields.csv")
+    figures = []
+
+    t, v = ts["t"], ts["vx_mean"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(t, v, lw=1, label="V(t) = <v_x>")
+    if summary.get("fit_converged") and summary.get("V_L") is not None:
+        vl, v0, tau = summary["V_L"], summary["V_0"], summary["tau"]
+        ax.plot(t, vl - (vl - v0) * np.exp(-t / tau), "k--", lw=1,
+                label=f"fit: V_L = {vl:.3g} ± {summary['V_L_err']:.2g}, τ = {tau:.3g}")
+    ax.set_xlabel("t  [√(D/g)]")
+    ax.set_ylabel("V  [√(gD)]")
+    ax.set_title(f"θ = {summary['angle_deg']}°, H̃ = {summary['mass_holdup']:.3g}, "
+                 f"N = {summary['N']}")
+    ax.legend()
+    save(fig, out, "velocity.png", figures)
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(t, ts["kinetic_energy"], lw=1)
+    ax.set_xlabel("t  [√(D/g)]")
+    ax.set_ylabel("kinetic energy  [mgD]")
+    save(fig, out, "kinetic_energy.png", figures)
+
+    z = profile["z"]
+    fig, axes = plt.subplots(1, 3, figsize=(11, 4.5), sharey=True)
+    for ax, key, label in zip(axes, ["nu", "vx", "T"], ["ν", "v_x  [√(gD)]", "T  [gD]"]):
+        ax.plot(profile[key], z, lw=1.2)
+        for name, style in [("com_z", "r--"), ("median_z", "g:")]:
+            if summary.get(name) is not None:
+                ax.axhline(summary[name], color=style[0], ls=style[1:], lw=1,
+                           label=f"{name} = {summary[name]:.3g}")
+        ax.set_xlabel(label)
+    axes[0].set_ylabel("z  [D]")
+    axes[0].legend(fontsize=8)
+    fig.suptitle("centre profiles (|y − W/2| ≤ 5)")
+    save(fig, out, "profiles.png", figures)
+
+    ys, zs, g = grid(fields)
+    top = zs[np.any(g["nu"] > 1e-3, axis=1)].max(initial=zs[-1]) + 1
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for ax, key, label in zip(axes, ["nu", "T"], ["ν", "T  [gD]"]):
+        mesh = ax.pcolormesh(ys, zs, g[key], shading="nearest", cmap="viridis")
+        fig.colorbar(mesh, ax=ax, label=label)
+        ax.set_ylim(0, top)
+        ax.set_ylabel("z  [D]")
+    axes[1].set_xlabel("y  [D]")
+    save(fig, out, "maps.png", figures)
+
+    fig, ax = plt.subplots(figsize=(9, 4))
+    mesh = ax.pcolormesh(ys, zs, g["nu"], shading="nearest", cmap="Greys")
+    fig.colorbar(mesh, ax=ax, label="ν")
+    vy = np.where(g["nu"] > 1e-3, g["vy"], np.nan)
+    vz = np.where(g["nu"] > 1e-3, g["vz"], np.nan)
+    speed = np.hypot(np.nan_to_num(vy), np.nan_to_num(vz))
+    if np.nanmax(speed) > 0:
+        ax.streamplot(ys, zs, np.nan_to_num(vy), np.nan_to_num(vz), density=1.2,
+                      color=speed, cmap="autumn", linewidth=1)
+    ax.set_ylim(0, top)
+    ax.set_xlabel("y  [D]")
+    ax.set_ylabel("z  [D]")
+    ax.set_title(f"secondary flow (v_y, v_z); regime {summary.get('regime')}")
+    save(fig, out, "secondary_flow.png", figures)
+
+    keys = ["N", "mass_holdup", "angle_deg", "V_L", "V_L_err", "tau", "mu_b", "mu_w", "com_z",
+            "median_z", "wall_weight_ratio", "steady", "regime", "regime_ambiguous", "H_C"]
+    table = [(k, summary.get(k)) for k in keys if k in summary]
+    return figures, table, f"chuteflow run {d.name}"
+
+
+# ---------------------------------------------------------------- a sweep
+
+def by_holdup(pd):
+    for h in np.unique(pd["mass_holdup"]):
+        sel = pd["mass_holdup"] == h
+        order = np.argsort(pd["angle_deg"][sel])
+        yield h, {k: np.asarray(v)[sel][order] for k, v in pd.items()}
+
+
+def sweep_figures(d, out):
+    pd = read_columns(d / "phase_diagram.csv")
+    scaling = json.loads(need(d / "scaling.json").read_text())
+    figures = []
+    theta, holdup = pd["angle_deg"].astype(float), pd["mass_holdup"].astype(float)
+    regimes = [str(r) for r in pd["regime"]]
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for x, y, r, amb in zip(theta, holdup, regimes, pd["regime_ambiguous"]):
+        label = r if r in REGIME_COLOURS else "·"
+        ax.text(x, y, label + ("?" if amb == 1 else ""), ha="center", va="center",
+                fontsize=12, weight="bold", color=REGIME_COLOURS.get(r, "black"))
+    ax.set_xlim(theta.min() - 3, theta.max() + 3)
+    ax.set_ylim(0, holdup.max() * 1.1 + 0.5)
+    ax.set_xlabel("θ  [deg]")
+    ax.set_ylabel("H̃")
+    ax.set_title("phase diagram (? = ambiguous)")
+    save(fig, out, "phase_diagram.png", figures)
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+    for h, p in by_holdup(pd):
+        a1.errorbar(p["angle_deg"], p["mu_b"], p["mu_b_err"], marker="o", ms=4, label=f"H̃={h:g}")
+        a2.errorbar(p["angle_deg"], p["mu_w"], p["mu_w_err"], marker="s", ms=4, label=f"H̃={h:g}")
+    for ax, name in [(a1, "μ_b"), (a2, "μ_w")]:
+        ax.axhline(0.596, color="k", ls=":", lw=1, label="μ_m")
+        ax.set_xlabel("θ  [deg]")
+        ax.set_ylabel(name)
+    a1.legend(fontsize=8)
+    save(fig, out, "frictions.png", figures)
+
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    supported = np.array([r in ("C", "A") for r in regimes])
+    for h, p in by_holdup(pd):
+        tan = np.tan(np.radians(p["angle_deg"].astype(float)))
+        line, = ax.plot(tan, p["com_z"], "-", lw=0.8, label=f"H̃={h:g}")
+        sup = np.array([r in ("C", "A") for r in p["regime"]])
+        ax.plot(tan[sup], p["com_z"][sup], "o", color=line.get_color())
+        ax.plot(tan[~sup], p["com_z"][~sup], "o", mfc="none", color=line.get_color())
+    fit = scaling["centre_of_mass"]
+    if fit["converged"]:
+        x = np.linspace(0, np.tan(np.radians(theta.max())), 50)
+        ax.plot(x, fit["a"] * x + fit["b"], "k--", lw=1,
+                label=f"a = {fit['a']:.3g} ± {fit['a_err']:.2g} "
+                      f"(W/2μ_m = {scaling['W_over_2mu_m']:.3g})")
+    ax.set_xlabel("tan θ")
+    ax.set_ylabel("C_M  [D]")
+    ax.set_title(f"centre of mass (filled: supported C/A, {supported.sum()} points)")
+    ax.legend(fontsize=8)
+    save(fig, out, "centre_of_mass.png", figures)
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for h, p in by_holdup(pd):
+        ax.errorbar(p["angle_deg"], p["wall_weight_ratio"], p["wall_weight_ratio_err"],
+                    marker="o", ms=4, label=f"H̃={h:g}")
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xlabel("θ  [deg]")
+    ax.set_ylabel("wall weight ratio")
+    ax.legend(fontsize=8)
+    save(fig, out, "wall_weight_ratio.png", figures)
+
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for h, p in by_holdup(pd):
+        s = np.sin(np.radians(p["angle_deg"].astype(float)))
+        ax.plot(s, p["V_L"] / h**0.25, "o", label=f"H̃={h:g}")
+    quarter = scaling["velocity_alpha_quarter"]
+    if quarter["converged"]:
+        x = np.linspace(0, np.sin(np.radians(theta.max())), 50)
+        ax.plot(x, quarter["A"] * x + quarter["B"], "k--", lw=1,
+                label=f"A = {quarter['A']:.3g}, B = {quarter['B']:.3g}")
+    free = scaling["velocity"]
+    if free["converged"]:
+        ax.set_title(f"α free: {free['alpha']:.3f} ± {free['alpha_err']:.2g}")
+    ax.set_xlabel("sin θ")
+    ax.set_ylabel("V_L / H̃^¼")
+    ax.legend(fontsize=8)
+    save(fig, out, "scaling.png", figures)
+
+    columns = ["angle_deg", "mass_holdup", "N", "V_L", "tau", "mu_b", "mu_w", "com_z",
+               "median_z", "wall_weight_ratio", "regime", "steady", "status"]
+    rows = list(zip(*[pd[c] for c in columns]))
+    return figures, (columns, rows), f"chuteflow sweep {d.name}"
+
+
+# ---------------------------------------------------------------- html
+
+def fmt(v):
+    if isinstance(v, (float, np.floating)):
+        return "" if math.isnan(v) else f"{v:.4g}"
+    return html.escape(str(v))
+
+
+def write_html(out, title, figures, table):
+    parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}"
+             "</title><style>body{font-family:sans-serif;margin:2em}table{border-collapse:"
+             "collapse}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
+             "img{max-width:100%;margin:1em 0}</style></head><body>",
+             f"<h1>{html.escape(title)}</h1>", "<table>"]
+    if isinstance(table, tuple):
+        columns, rows = table
+        parts.append("<tr>" + "".join(f"<th>{c}</th>" for c in columns) + "</tr>")
+        parts += ["<tr>" + "".join(f"<td>{fmt(v)}</td>" for v in r) + "</tr>" for r in rows]
+    else:
+        parts += [f"<tr><th>{k}</th><td>{fmt(v)}</td></tr>" for k, v in table]
+    parts.append("</table>")
+    for f in figures:
+        data = base64.b64encode(f.read_bytes()).decode()
+        parts.append(f"<h2>{f.stem}</h2><img alt='{f.stem}' src='data:image/png;base64,{data}'>")
+    parts.append("</body></html>\n")
+    (out / "report.html").write_text("\n".join(parts))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dir", type=Path)
+    ap.add_argument("--out", type=Path)
+    args = ap.parse_args()
+    d = args.dir
+    out = args.out or d / "report"
+    try:
+        if (d / "sweep.toml").exists():
+            make = sweep_figures
+        elif (d / "summary.json").exists():
+            make = run_figures
+        else:
+            raise MissingData(f"{d} holds neither a run (summary.json) nor a sweep (sweep.toml)")
+        out.mkdir(parents=True, exist_ok=True)
+        figures, table, title = make(d, out)
+    except MissingData as e:
+        print(f"chuteflow report: error: {e}", file=sys.stderr)
+        return 2
+    write_html(out, title, figures, table)
+    for f in figures + [out / "report.html"]:
+        print(f)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

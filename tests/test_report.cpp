@@ -1,0 +1,114 @@
+// `chuteflow report`: every figure a valid PNG, one self-contained report.html.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string sh(const std::string& cmd, int* status) {
+    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+    *status = WEXITSTATUS(pclose(pipe));
+    return out;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// A PNG: the signature, then an IHDR chunk with a non-zero size, and an IEND at the end.
+void expect_png(const fs::path& p) {
+    const std::string b = slurp(p);
+    ASSERT_GT(b.size(), 1000u) << p;
+    EXPECT_EQ(b.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << p;
+    EXPECT_EQ(b.substr(12, 4), "IHDR") << p;
+    const auto be32 = [&](std::size_t at) {
+        std::uint32_t v = 0;
+        for (int k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(b[at + k]);
+        return v;
+    };
+    EXPECT_GT(be32(16), 100u) << p; // width
+    EXPECT_GT(be32(20), 100u) << p; // height
+    EXPECT_EQ(b.substr(b.size() - 8, 4), "IEND") << p;
+}
+
+int count(const std::string& text, const std::string& what) {
+    int n = 0;
+    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+    return n;
+}
+
+const std::string kBin = CHUTEFLOW_BINARY;
+
+} // namespace
+
+TEST(Report, RunFiguresAreImagesInOneHtml) {
+    const fs::path dir = fs::temp_directory_path() / "chuteflow_report_run";
+    fs::remove_all(dir);
+    int status = 0;
+    sh(kBin + " run " + CHUTEFLOW_SOURCE_DIR +
+           "/examples/default.toml --set geometry.width=10 --set geometry.length=6 --set "
+           "run.duration=2 --set output.field_window=1 --out " +
+           dir.string(),
+       &status);
+    ASSERT_EQ(status, 0);
+    const std::string out = sh(kBin + " report " + dir.string(), &status);
+    ASSERT_EQ(status, 0) << out;
+    for (const char* f :
+         {"velocity.png", "kinetic_energy.png", "profiles.png", "maps.png", "secondary_flow.png"})
+        expect_png(dir / "report" / f);
+    const std::string html = slurp(dir / "report" / "report.html");
+    EXPECT_EQ(count(html, "src='data:image/png;base64,"), 5);
+    EXPECT_NE(html.find("<th>V_L</th>"), std::string::npos);
+}
+
+TEST(Report, SweepFiguresAreImagesInOneHtml) {
+    const fs::path dir = fs::temp_directory_path() / "chuteflow_report_sweep";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "base.toml") << "[geometry]\nlength = 6\nwidth = 8\n[run]\nduration = 2\n"
+                                        "[output]\nfield_window = 1\nfield_bin = 0.5\n";
+    std::ofstream(dir / "sweep.toml")
+        << "base = \"base.toml\"\nangles_deg = [25, 40]\nmass_holdups = [2, 4]\n";
+    int status = 0;
+    const std::string swept =
+        sh(kBin + " sweep " + (dir / "sweep.toml").string() + " --out " + (dir / "out").string(),
+           &status);
+    ASSERT_EQ(status, 0) << swept;
+    const std::string out = sh(kBin + " report " + (dir / "out").string(), &status);
+    ASSERT_EQ(status, 0) << out;
+    for (const char* f : {"phase_diagram.png", "frictions.png", "centre_of_mass.png",
+                          "wall_weight_ratio.png", "scaling.png"})
+        expect_png(dir / "out" / "report" / f);
+    const std::string html = slurp(dir / "out" / "report" / "report.html");
+    EXPECT_EQ(count(html, "src='data:image/png;base64,"), 5);
+    EXPECT_EQ(count(html, "<td>finished</td>"), 4);
+}
+
+TEST(Report, MissingDataIsOneClearError) {
+    const fs::path dir = fs::temp_directory_path() / "chuteflow_report_empty";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    int status = 0;
+    const std::string out = sh(kBin + " report " + dir.string(), &status);
+    EXPECT_EQ(status, 2);
+    EXPECT_EQ(out, "chuteflow: error: " + dir.string() +
+                       " holds neither a run (summary.json) nor a sweep (sweep.toml)\n");
+    std::ofstream(dir / "summary.json") << "{}\n";
+    const std::string partial = sh(kBin + " report " + dir.string(), &status);
+    EXPECT_EQ(status, 2);
+    EXPECT_EQ(partial, "chuteflow: error: " + (dir / "timeseries.csv").string() + " is missing\n");
+}
