@@ -63,10 +63,17 @@ std::function<double(double, double)> core(double shift) {
     };
 }
 
-// Layers at the base (nu oscillating with period 0.9 D, deep troughs) under a slab.
+// Layers at the base (nu oscillating with period 0.9 D, contrast 0.3 / 0.8 as measured in
+// an ordered bed of the reduced sweep) under a slab.
 double layered(double y, double z) {
-    if (z < 3.2) return 0.5 + 0.45 * std::cos(2 * kPi * (z - 0.45) / 0.9);
+    if (z < 4.1) return 0.65 + 0.15 * std::cos(2 * kPi * (z - 0.45) / 0.9);
     return slab(y, z);
+}
+
+// The layering a flat base imposes on a disordered dense flow: dying out within 2 layers.
+double wall_layering(double, double z) {
+    if (z >= 6.0) return 0.0;
+    return 0.5 + 0.25 * std::exp(-z / 0.6) * std::cos(2 * kPi * (z - 0.45) / 0.9);
 }
 
 analysis::Regime classify(const analysis::FieldMaps& m, std::vector<double> com_y = {}) {
@@ -158,7 +165,7 @@ TEST(Regime, OrderedBaseUnderRollsIsB) {
     });
     const auto r = classify(m);
     EXPECT_EQ(r.label, 'B');
-    EXPECT_GE(r.features.basal_layers, 3);
+    EXPECT_GE(r.features.basal_layers, 4);
     EXPECT_GT(r.features.rolls, 0);
     EXPECT_FALSE(r.ambiguous);
 }
@@ -168,6 +175,24 @@ TEST(Regime, OrderedBaseWithoutRollsIsAmbiguousB) {
     EXPECT_EQ(r.label, 'B');
     EXPECT_TRUE(r.ambiguous);
     EXPECT_NE(r.note.find("without rolls"), std::string::npos);
+}
+
+TEST(Regime, LayeringThatDiesOutIsNotAnOrderedBase) {
+    const auto r = classify(make_maps(wall_layering));
+    EXPECT_TRUE(r.features.layering_resolved);
+    EXPECT_LT(r.features.basal_layers, analysis::kOrderedLayers);
+    EXPECT_GE(r.features.basal_layers, 1);
+    EXPECT_EQ(r.label, 'U');
+}
+
+TEST(Regime, LatticeScaleColumnsAreNotAnAsymmetry) {
+    // An ordered packing's columns (period 1 D in y), not mirror-symmetric bin by bin.
+    const auto m = make_maps([](double y, double z) {
+        return z < 6.0 ? 0.6 + 0.2 * std::sin(2 * kPi * (y - 0.3)) : 0.0;
+    });
+    const auto r = classify(m, std::vector<double>(100, kW / 2));
+    EXPECT_LT(r.features.mirror_asymmetry, 0.02);
+    EXPECT_FALSE(r.features.asymmetric);
 }
 
 TEST(Regime, CoarseBinsCannotResolveLayers) {

@@ -201,13 +201,18 @@ void asymmetry(const FieldMaps& m, const RegimeInputs& in, RegimeFeatures& f) {
         f.com_y_offset = mean - 0.5 * in.width;
         f.com_y_std = std::sqrt(var / static_cast<double>(in.com_y.size()));
     }
-    double diff = 0.0, total = 0.0;
+    // The lateral mass distribution (column holdups), smoothed over kAsymmetryScale: the
+    // core's position, not the lattice-scale columns of an ordered packing.
+    std::vector<double> column(m.ny, 0.0);
     for (std::size_t iz = 0; iz < m.nz; ++iz)
-        for (std::size_t iy = 0; iy < m.ny; ++iy) {
-            const double a = at(m, static_cast<long>(iy), static_cast<long>(iz));
-            diff += std::abs(a - at(m, static_cast<long>(m.ny - 1 - iy), static_cast<long>(iz)));
-            total += 2.0 * a;
-        }
+        for (std::size_t iy = 0; iy < m.ny; ++iy)
+            column[iy] += at(m, static_cast<long>(iy), static_cast<long>(iz)) * m.bin_z;
+    column = running_mean(column, bins_within(kAsymmetryScale, m.bin_y) | 1);
+    double diff = 0.0, total = 0.0;
+    for (std::size_t iy = 0; iy < m.ny; ++iy) {
+        diff += std::abs(column[iy] - column[m.ny - 1 - iy]);
+        total += 2.0 * column[iy];
+    }
     f.mirror_asymmetry = total > 0 ? diff / total : 0.0;
     const double bound = kAsymmetryOffset * in.width;
     f.asymmetric = std::abs(f.com_y_offset) >= bound || f.com_y_std >= bound ||

@@ -18,11 +18,14 @@
 //   separated from each side wall by gas (nu within kWallGasWidth of the wall, at the
 //   core's height, below half the core's).
 // - Asymmetry: |<com_y> - W/2| >= kAsymmetryOffset W, or std(com_y) >= kAsymmetryOffset W
-//   (a lateral oscillation), or the map's mirror asymmetry
-//   sum |nu(y,z) - nu(W-y,z)| / (2 sum nu) >= kMirrorAsymmetry.
+//   (a lateral oscillation), or the mirror asymmetry of the column holdups
+//   m(y) = int nu dz, smoothed over kAsymmetryScale (lattice-scale columns of an ordered
+//   packing are not an asymmetry): sum |m(y) - m(W-y)| / (2 sum m) >= kMirrorAsymmetry.
 // - Basal order: the width-averaged nu(z) (kWallGasWidth from the walls excluded) shows
 //   at least kOrderedLayers successive peaks from the base, each deeper than its next
-//   trough by kLayerContrast of the peak, the first peak dense (>= kDenseCore). Needs
+//   trough by kLayerContrast of the peak, the first peak dense (>= kDenseCore). (A flat
+//   base layers any dense flow, but in a disordered one the oscillation dies out within
+//   two or three layers; an ordered zone keeps it.) Needs
 //   field_bin <= kMaxLayerBin (a layer is ~0.8-1 D thick); coarser maps cannot show it.
 // Label: C or A when there is a dense core, else B when the base is ordered, else S, R
 // or U from the rolls. `ambiguous` is set where criteria conflict: asymmetry without a
@@ -42,8 +45,9 @@ inline constexpr int kRollMinBins = 4;
 inline constexpr double kWallGasWidth = 2.0; // D
 inline constexpr double kAsymmetryOffset = 0.03;
 inline constexpr double kMirrorAsymmetry = 0.1;
-inline constexpr int kOrderedLayers = 3;
-inline constexpr double kLayerContrast = 0.4;
+inline constexpr double kAsymmetryScale = 2.0; // D
+inline constexpr int kOrderedLayers = 4;
+inline constexpr double kLayerContrast = 0.25;
 inline constexpr double kMaxLayerBin = 0.35; // D
 
 struct RegimeInputs {

@@ -43,6 +43,7 @@ Engine::Engine(const EngineParams& params, Particles initial)
     }
     wall_shear_.touching.assign(n, 0);
     loads_.resize(params_.threads);
+    drift_parts_.resize(params_.threads);
     rebuild();
     compute_forces(0.0);
 }
@@ -143,9 +144,7 @@ void Engine::size_thread_buffers() {
 void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) {
     for (std::uint64_t s = 0; s < steps; ++s) {
         const BoundaryForces before = boundary_;
-        kick_drift();
-        if (stale_) rebuild();
-        compute_forces(0.5 * params_.dt);
+        step_once();
         ++step_;
         if (!observers.empty()) {
             StepView v = view();
@@ -157,13 +156,36 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
     }
 }
 
-// First half kick and drift, and the list's validity test. Two grains cannot have come
-// closer by more than |d_i - c| + |d_j - c| for their displacements d since the last build
-// and any common vector c; with c the mean displacement (one step old), a flow that moves
-// as a whole does not wear the skin out. A NaN also marks the list stale (and is reported
-// at the rebuild).
-void Engine::kick_drift() {
-    const std::size_t n = p_.size();
+// One step in one parallel region when the list stays valid (the common case): each
+// thread kicks and drifts its own block, one thread combines the displacement sums in
+// thread order (bitwise reproducible), and the threads go on to the forces. A stale list
+// leaves the region for the rebuild, then the forces run in a region of their own.
+void Engine::step_once() {
+    const double kick = 0.5 * params_.dt;
+#pragma omp parallel num_threads(params_.threads)
+    {
+        const int t = omp_get_thread_num();
+        kick_drift(t);
+#pragma omp barrier
+#pragma omp single
+        combine_drift();
+        // (the single's closing barrier: every thread sees stale_)
+        if (!stale_) force_pass(t, kick);
+    }
+    if (stale_) {
+        rebuild();
+        compute_forces(kick);
+    } else {
+        gather_forces();
+    }
+}
+
+// First half kick and drift of the thread's block, and its share of the list's validity
+// test. Two grains cannot have come closer by more than |d_i - c| + |d_j - c| for their
+// displacements d since the last build and any common vector c; with c the mean
+// displacement (one step old), a flow that moves as a whole does not wear the skin out. A
+// NaN also marks the list stale (and is reported at the rebuild).
+void Engine::kick_drift(int thread) {
     const double dt = params_.dt, half = 0.5 * dt;
     const double limit2 = 0.25 * params_.skin * params_.skin;
     const Vec3 c = drift_;
@@ -189,9 +211,9 @@ void Engine::kick_drift() {
     const double* __restrict z0 = z0_.data();
     int stale = 0;
     double sx = 0.0, sy = 0.0, sz = 0.0;
-#pragma omp parallel for simd num_threads(params_.threads) schedule(static) \
-    reduction(| : stale) reduction(+ : sx, sy, sz)
-    for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t first = block_[thread], last = block_[thread + 1];
+#pragma omp simd reduction(| : stale) reduction(+ : sx, sy, sz)
+    for (std::size_t i = first; i < last; ++i) {
         const double hm = half * im[i], hi = half * ii[i];
         vx[i] += hm * fx[i];
         vy[i] += hm * fy[i];
@@ -209,8 +231,17 @@ void Engine::kick_drift() {
         const double ex = dx - c.x, ey = dy - c.y, ez = dz - c.z;
         stale |= !(ex * ex + ey * ey + ez * ez <= limit2);
     }
-    const double inv_n = 1.0 / static_cast<double>(n);
-    drift_ = {sx * inv_n, sy * inv_n, sz * inv_n};
+    drift_parts_[thread] = {{sx, sy, sz}, stale != 0};
+}
+
+void Engine::combine_drift() {
+    Vec3 sum{};
+    bool stale = false;
+    for (const DriftPart& d : drift_parts_) {
+        sum += d.sum;
+        stale = stale || d.stale;
+    }
+    drift_ = (1.0 / static_cast<double>(p_.size())) * sum;
     stale_ = stale || !(norm2(drift_) <= kMaxCommonDrift * kMaxCommonDrift);
 }
 
@@ -255,6 +286,7 @@ Engine::Engine(const EngineParams& params, EngineState s)
     list_.restore(std::move(s.row_start), std::move(s.partner), std::move(s.shear_x),
                   std::move(s.shear_y), std::move(s.shear_z));
     loads_.resize(params_.threads);
+    drift_parts_.resize(params_.threads);
     // The row split is kept when the thread count is the same (bitwise-identical
     // continuation); otherwise it is recomputed.
     if (s.block.size() == static_cast<std::size_t>(params_.threads) + 1 && s.block.back() == n) {
@@ -270,11 +302,16 @@ StepView Engine::view() const {
 }
 
 void Engine::compute_forces(double kick) {
-    const int threads = params_.threads;
+#pragma omp parallel num_threads(params_.threads)
+    force_pass(omp_get_thread_num(), kick);
+    gather_forces();
+}
+
+// The loads of one thread's rows, then (after a barrier of the enclosing parallel region)
+// the reduction into its block and the second half kick.
+void Engine::force_pass(int t, double kick) {
     const Vec3 g = params_.gravity;
-#pragma omp parallel num_threads(threads)
     {
-        const int t = omp_get_thread_num();
         ThreadLoads& l = loads_[t];
         // A thread writes the loads of its own block directly, starting from gravity, and
         // those it puts on grains past its block into its interface buffer.
@@ -322,6 +359,9 @@ void Engine::compute_forces(double kick) {
             p_.wz[i] += hi * tz;
         }
     }
+}
+
+void Engine::gather_forces() {
     boundary_ = {};
     max_overlap_ = 0.0;
     for (const ThreadLoads& l : loads_) {

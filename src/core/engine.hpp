@@ -96,10 +96,14 @@ private:
     void rebuild();
     void balance_threads();
     void size_thread_buffers();
-    void kick_drift();
+    void step_once();
+    void kick_drift(int thread);
+    void combine_drift();
     // Loads at the current positions; then v += kick * F / m (the second half kick; 0 for
     // none), fused with the threads' reduction while the loads are in cache.
     void compute_forces(double kick);
+    void force_pass(int thread, double kick); // inside a parallel region of `threads`
+    void gather_forces();                     // boundary loads, overlap bound
     void pair_forces(int thread);
     void wall_forces(int thread);
     void check_positions() const;
@@ -121,6 +125,12 @@ private:
     NeighborList list_;
     WallShear wall_shear_;
     std::vector<ThreadLoads> loads_;
+    // Each thread's displacement sum and list test (kick_drift), combined in thread order.
+    struct alignas(64) DriftPart {
+        Vec3 sum;
+        bool stale = false;
+    };
+    std::vector<DriftPart> drift_parts_;
     std::vector<std::size_t> block_;   // thread t owns rows [block_[t], block_[t + 1])
     std::vector<double> work_;         // cumulative work estimate (balance_threads)
     std::vector<double> x0_, y0_, z0_; // positions at the last rebuild

@@ -39,8 +39,17 @@ pid_t spawn_point(const PoolOptions& o, const SweepPlan& plan, std::size_t index
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
                                      O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    // Each worker in its own process group: a Ctrl-C on the terminal reaches the sweep only,
+    // which then stops every worker once (a second signal would kill one at once, without
+    // its checkpoint).
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attributes, 0);
     pid_t pid = 0;
-    const int rc = posix_spawn(&pid, o.executable.c_str(), &actions, nullptr, argv.data(), environ);
+    const int rc =
+        posix_spawn(&pid, o.executable.c_str(), &actions, &attributes, argv.data(), environ);
+    posix_spawnattr_destroy(&attributes);
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0)
         throw std::runtime_error(fmt::format("cannot start {}: {}", o.executable, strerror(rc)));

@@ -40,7 +40,8 @@ io::JsonObject fit_json(const std::string& model, const analysis::LeastSquaresFi
 
 } // namespace
 
-SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir) {
+SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir,
+                          bool rewrite_summaries) {
     SweepTables t;
     std::vector<analysis::ScalingPoint> scaling;
     for (const SweepPoint& p : plan.points) {
@@ -52,6 +53,7 @@ SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir) {
         } else {
             try {
                 row.summary = app::summarize_run_directory(dir);
+                if (rewrite_summaries) app::write_summary(dir, *row.summary);
                 row.status = point_finished(plan, p, out_dir) ? "finished" : "unfinished";
             } catch (const std::exception& e) {
                 row.status = std::string("unreadable: ") + e.what();
@@ -116,8 +118,9 @@ std::string scaling_json(const SweepTables& t) {
     return j.text();
 }
 
-SweepTables write_sweep_tables(const SweepPlan& plan, const std::string& out_dir) {
-    SweepTables t = collect_sweep(plan, out_dir);
+SweepTables write_sweep_tables(const SweepPlan& plan, const std::string& out_dir,
+                               bool rewrite_summaries) {
+    SweepTables t = collect_sweep(plan, out_dir, rewrite_summaries);
     io::write_file_atomically((fs::path(out_dir) / kPhaseDiagramFile).string(),
                               phase_diagram_csv(t));
     io::write_file_atomically((fs::path(out_dir) / kScalingFile).string(), scaling_json(t));

@@ -24,11 +24,15 @@ struct SweepTables {
     analysis::ScalingAnalysis scaling;
 };
 
-SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir);
+// `rewrite_summaries`: also rewrite each point's summary.json from its files (as `analyze`
+// does for a run), so that the points and the table agree after an analysis change.
+SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir,
+                          bool rewrite_summaries = false);
 std::string phase_diagram_csv(const SweepTables& tables);
 std::string scaling_json(const SweepTables& tables);
 
 // collect_sweep, then writes both files atomically into out_dir.
-SweepTables write_sweep_tables(const SweepPlan& plan, const std::string& out_dir);
+SweepTables write_sweep_tables(const SweepPlan& plan, const std::string& out_dir,
+                               bool rewrite_summaries = false);
 
 } // namespace chuteflow::sweep

@@ -160,7 +160,7 @@ bool is_sweep_directory(const std::string& dir) {
 
 std::size_t analyze_sweep_directory(const std::string& dir, std::ostream* log) {
     const io::SweepSpec spec = io::load_sweep((fs::path(dir) / kSweepFile).string());
-    const SweepTables t = write_sweep_tables(plan_sweep(spec, spec.threads_per_point), dir);
+    const SweepTables t = write_sweep_tables(plan_sweep(spec, spec.threads_per_point), dir, true);
     report_tables(t, dir, log);
     std::size_t with_results = 0;
     for (const auto& r : t.rows) with_results += r.summary.has_value();

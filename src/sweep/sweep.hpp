@@ -32,7 +32,8 @@ SweepResult run_sweep(SweepOptions options);
 // Whether dir is a sweep's output folder (it holds sweep.toml).
 bool is_sweep_directory(const std::string& dir);
 
-// `chuteflow analyze DIR` on a sweep: rewrites phase_diagram.csv and scaling.json; returns
+// `chuteflow analyze DIR` on a sweep: rewrites each point's summary.json, then
+// phase_diagram.csv and scaling.json; returns
 // the number of points with results.
 std::size_t analyze_sweep_directory(const std::string& dir, std::ostream* log);
 
