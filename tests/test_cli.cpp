@@ -1,4 +1,6 @@
 // The command line: exit codes and one-line errors.
+#include "process.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -8,19 +10,10 @@
 #include <string>
 
 namespace {
-struct Result {
-    int status;
-    std::string output;
-};
+using chuteflow::testing::Result;
 
 Result run(const std::string& args) {
-    const std::string cmd = std::string(CHUTEFLOW_BINARY) + " " + args + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 512> buf{};
-    while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-    const int status = pclose(pipe);
-    return {WEXITSTATUS(status), out};
+    return chuteflow::testing::shell(std::string(CHUTEFLOW_BINARY) + " " + args);
 }
 
 std::string write_config(const std::string& text) {

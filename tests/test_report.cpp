@@ -1,4 +1,6 @@
 // `chuteflow report`: every figure a valid PNG, one self-contained report.html.
+#include "process.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -13,21 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string sh(const std::string& cmd, int* status) {
-    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-    *status = WEXITSTATUS(pclose(pipe));
-    return out;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using chuteflow::testing::count;
+using chuteflow::testing::shell;
+using chuteflow::testing::slurp;
 
 // A PNG: the signature, then an IHDR chunk with a non-zero size, and an IEND at the end.
 void expect_png(const fs::path& p) {
@@ -45,12 +35,6 @@ void expect_png(const fs::path& p) {
     EXPECT_EQ(b.substr(b.size() - 8, 4), "IEND") << p;
 }
 
-int count(const std::string& text, const std::string& what) {
-    int n = 0;
-    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-    return n;
-}
-
 const std::string kBin = CHUTEFLOW_BINARY;
 
 } // namespace
@@ -59,13 +43,13 @@ TEST(Report, RunFiguresAreImagesInOneHtml) {
     const fs::path dir = fs::temp_directory_path() / "chuteflow_report_run";
     fs::remove_all(dir);
     int status = 0;
-    sh(kBin + " run " + CHUTEFLOW_SOURCE_DIR +
-           "/examples/default.toml --set geometry.width=10 --set geometry.length=6 --set "
-           "run.duration=2 --set output.field_window=1 --out " +
-           dir.string(),
-       &status);
+    shell(kBin + " run " + CHUTEFLOW_SOURCE_DIR +
+              "/examples/default.toml --set geometry.width=10 --set geometry.length=6 --set "
+              "run.duration=2 --set output.field_window=1 --out " +
+              dir.string(),
+          &status);
     ASSERT_EQ(status, 0);
-    const std::string out = sh(kBin + " report " + dir.string(), &status);
+    const std::string out = shell(kBin + " report " + dir.string(), &status);
     ASSERT_EQ(status, 0) << out;
     for (const char* f :
          {"velocity.png", "kinetic_energy.png", "profiles.png", "maps.png", "secondary_flow.png"})
@@ -85,10 +69,10 @@ TEST(Report, SweepFiguresAreImagesInOneHtml) {
         << "base = \"base.toml\"\nangles_deg = [25, 40]\nmass_holdups = [2, 4]\n";
     int status = 0;
     const std::string swept =
-        sh(kBin + " sweep " + (dir / "sweep.toml").string() + " --out " + (dir / "out").string(),
-           &status);
+        shell(kBin + " sweep " + (dir / "sweep.toml").string() + " --out " + (dir / "out").string(),
+              &status);
     ASSERT_EQ(status, 0) << swept;
-    const std::string out = sh(kBin + " report " + (dir / "out").string(), &status);
+    const std::string out = shell(kBin + " report " + (dir / "out").string(), &status);
     ASSERT_EQ(status, 0) << out;
     for (const char* f : {"phase_diagram.png", "frictions.png", "centre_of_mass.png",
                           "wall_weight_ratio.png", "scaling.png"})
@@ -103,12 +87,12 @@ TEST(Report, MissingDataIsOneClearError) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     int status = 0;
-    const std::string out = sh(kBin + " report " + dir.string(), &status);
+    const std::string out = shell(kBin + " report " + dir.string(), &status);
     EXPECT_EQ(status, 2);
     EXPECT_EQ(out, "chuteflow: error: " + dir.string() +
                        " holds neither a run (summary.json) nor a sweep (sweep.toml)\n");
     std::ofstream(dir / "summary.json") << "{}\n";
-    const std::string partial = sh(kBin + " report " + dir.string(), &status);
+    const std::string partial = shell(kBin + " report " + dir.string(), &status);
     EXPECT_EQ(status, 2);
     EXPECT_EQ(partial, "chuteflow: error: " + (dir / "timeseries.csv").string() + " is missing\n");
 }

@@ -1,4 +1,6 @@
 // Snapshots read back by an independent XML reader (tests/read_snapshots.py).
+#include "process.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -13,28 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string sh(const std::string& cmd, int* status = nullptr) {
-    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-    const int rc = pclose(pipe);
-    if (status) *status = WEXITSTATUS(rc);
-    return out;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-int count(const std::string& text, const std::string& what) {
-    int n = 0;
-    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-    return n;
-}
+using chuteflow::testing::count;
+using chuteflow::testing::shell;
+using chuteflow::testing::slurp;
 
 const std::string kRun = std::string(CHUTEFLOW_BINARY) + " run " + CHUTEFLOW_SOURCE_DIR +
                          "/examples/default.toml --fresh --set geometry.width=10 --set "
@@ -47,11 +30,11 @@ TEST(Snapshots, ReadBackWithTheirGrainsVelocitiesAndContacts) {
     const fs::path dir = fs::temp_directory_path() / "chuteflow_snapshots";
     fs::remove_all(dir);
     int status = 0;
-    const std::string log = sh(kRun + "--set run.duration=3 --out " + dir.string(), &status);
+    const std::string log = shell(kRun + "--set run.duration=3 --out " + dir.string(), &status);
     ASSERT_EQ(status, 0) << log;
-    const std::string json = sh("/usr/bin/python3 " + std::string(CHUTEFLOW_SOURCE_DIR) +
-                                    "/tests/read_snapshots.py " + dir.string() + " 6",
-                                &status);
+    const std::string json = shell("/usr/bin/python3 " + std::string(CHUTEFLOW_SOURCE_DIR) +
+                                       "/tests/read_snapshots.py " + dir.string() + " 6",
+                                   &status);
     ASSERT_EQ(status, 0) << json;
     // t = 0, 1, 2, 3; 5 * 6 * 6 * 10 / pi = 573 grains in id order, each with its contacts
     // equal to an O(N^2) count of overlapping pairs.
@@ -82,10 +65,10 @@ TEST(Snapshots, AContinuedRunWritesTheSameSnapshots) {
     fs::remove_all(whole);
     fs::remove_all(parts);
     int status = 0;
-    sh(kRun + "--set run.duration=3 --out " + whole.string(), &status);
+    shell(kRun + "--set run.duration=3 --out " + whole.string(), &status);
     ASSERT_EQ(status, 0);
     // 2 then extended to 3 (the run continues from its final checkpoint).
-    sh(kRun + "--set run.duration=2 --out " + parts.string(), &status);
+    shell(kRun + "--set run.duration=2 --out " + parts.string(), &status);
     ASSERT_EQ(status, 0);
     const std::string again = std::string(CHUTEFLOW_BINARY) + " run " + CHUTEFLOW_SOURCE_DIR +
                               "/examples/default.toml --set geometry.width=10 --set "
@@ -93,7 +76,7 @@ TEST(Snapshots, AContinuedRunWritesTheSameSnapshots) {
                               "output.snapshot_interval=1 --set output.field_window=1 "
                               "--set run.duration=3 --out " +
                               parts.string();
-    sh(again, &status);
+    shell(again, &status);
     ASSERT_EQ(status, 0);
     for (const char* f : {"snap_000000000000.vtp", "snap_000000020140.vtp", "snap_000000030210.vtp",
                           "snapshots.pvd"})

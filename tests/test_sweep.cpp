@@ -1,6 +1,7 @@
 // Sweeps: the sweep file, the grid's run directories, resumption, MPI and SLURM.
 #include "io/config.hpp"
 #include "io/sweep_file.hpp"
+#include "process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,25 +20,12 @@ using namespace chuteflow;
 
 namespace {
 
-struct Result {
-    int status;
-    std::string output;
-};
+using chuteflow::testing::count;
+using chuteflow::testing::Result;
+using chuteflow::testing::slurp;
 
 Result sh(const std::string& cmd) {
-    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-    std::string out;
-    std::array<char, 512> buf{};
-    while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-    const int status = pclose(pipe);
-    return {WEXITSTATUS(status), out};
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
+    return chuteflow::testing::shell(cmd);
 }
 
 // A fresh folder with a small base run (6 x 8 channel, 3 sqrt(D/g)) and a 2 x 2 sweep.
@@ -57,12 +45,6 @@ fs::path make_sweep(const std::string& name, double duration = 3.0) {
 std::string sweep_cmd(const fs::path& dir, const std::string& out, const std::string& extra = "") {
     return std::string(CHUTEFLOW_BINARY) + " sweep " + (dir / "sweep.toml").string() + " --out " +
            (dir / out).string() + " " + extra;
-}
-
-int count(const std::string& text, const std::string& what) {
-    int n = 0;
-    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-    return n;
 }
 
 } // namespace

@@ -1,5 +1,7 @@
 #include "app/report.hpp"
 
+#include "io/shell_quote.hpp"
+
 #include <fmt/format.h>
 
 #include <array>
@@ -15,12 +17,6 @@ namespace chuteflow::app {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string quoted(const std::string& s) {
-    std::string out = "'";
-    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
 
 // Debian's python3 (where python3-matplotlib lives) before whatever is first on PATH.
 std::string python() {
@@ -48,7 +44,7 @@ int capture(const std::string& cmd, std::string& out) {
 std::vector<std::string> make_report(const std::string& dir) {
     if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": no such directory");
     std::string out;
-    if (capture(quoted(python()) + " -c 'import matplotlib, numpy'", out) != 0)
+    if (capture(io::shell_quoted(python()) + " -c 'import matplotlib, numpy'", out) != 0)
         throw std::runtime_error(fmt::format(
             "report needs Python 3 with matplotlib and numpy ({}: install python3-matplotlib "
             "python3-numpy, or set CHUTEFLOW_PYTHON)",
@@ -56,7 +52,9 @@ std::vector<std::string> make_report(const std::string& dir) {
     if (!fs::exists(script()))
         throw std::runtime_error(script() + " is missing (set CHUTEFLOW_PYTHON_DIR)");
     out.clear();
-    const int rc = capture(quoted(python()) + " " + quoted(script()) + " " + quoted(dir), out);
+    const int rc = capture(io::shell_quoted(python()) + " " + io::shell_quoted(script()) + " " +
+                               io::shell_quoted(dir),
+                           out);
     std::vector<std::string> lines;
     std::istringstream in(out);
     for (std::string line; std::getline(in, line);)

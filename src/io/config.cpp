@@ -1,5 +1,7 @@
 #include "io/config.hpp"
 
+#include "io/toml_document.hpp"
+
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -218,13 +220,7 @@ std::string format_value(const Target& t) {
 
 Config parse_config(const std::string& text, const std::string& source_name,
                     const std::string& base_dir, const std::vector<std::string>& overrides) {
-    toml::table root;
-    try {
-        root = toml::parse(text, source_name);
-    } catch (const toml::parse_error& e) {
-        throw ConfigError(fmt::format("{}:{}:{}: {}", source_name, e.source().begin.line,
-                                      e.source().begin.column, e.description()));
-    }
+    toml::table root = parse_toml(text, source_name);
     // A relative init.file in the file is relative to the file; one given by --set, to the
     // working directory.
     if (auto file = root["init"]["file"].value<std::string>(); file && !file->empty()) {

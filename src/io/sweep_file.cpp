@@ -1,6 +1,7 @@
 #include "io/sweep_file.hpp"
 
 #include "io/config.hpp"
+#include "io/toml_document.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -63,13 +64,7 @@ std::vector<double> values(const toml::node* node, const std::string& source,
 
 SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
                       const std::string& base_dir) {
-    toml::table root;
-    try {
-        root = toml::parse(text, source_name);
-    } catch (const toml::parse_error& e) {
-        throw ConfigError(fmt::format("{}:{}:{}: {}", source_name, e.source().begin.line,
-                                      e.source().begin.column, e.description()));
-    }
+    toml::table root = parse_toml(text, source_name);
     for (const auto& [k, v] : root)
         if (k != "base" && k != "angles_deg" && k != "mass_holdups" && k != "threads_per_point" &&
             k != "overrides")

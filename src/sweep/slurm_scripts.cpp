@@ -2,6 +2,8 @@
 
 #include "io/atomic_file.hpp"
 
+#include "io/shell_quote.hpp"
+
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -9,15 +11,6 @@
 namespace chuteflow::sweep {
 
 namespace fs = std::filesystem;
-
-namespace {
-// Single-quoted for the shell.
-std::string quoted(const std::string& s) {
-    std::string out = "'";
-    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
-} // namespace
 
 void write_slurm_scripts(const SweepPlan& plan, const std::string& out_dir,
                          const std::string& executable) {
@@ -41,9 +34,9 @@ void write_slurm_scripts(const SweepPlan& plan, const std::string& out_dir,
         "exec {exe} sweep {sweep} --out {out} --point \"$SLURM_ARRAY_TASK_ID\"\n",
         fmt::arg("name", name), fmt::arg("n", plan.points.size()),
         fmt::arg("last", plan.points.size() - 1), fmt::arg("threads", threads),
-        fmt::arg("log", out), fmt::arg("exe", quoted(exe)),
-        fmt::arg("sweep", quoted((fs::path(out) / kSweepFile).string())),
-        fmt::arg("out", quoted(out)));
+        fmt::arg("log", out), fmt::arg("exe", io::shell_quoted(exe)),
+        fmt::arg("sweep", io::shell_quoted((fs::path(out) / kSweepFile).string())),
+        fmt::arg("out", io::shell_quoted(out)));
     const std::string aggregate =
         fmt::format("#!/bin/bash\n"
                     "# chuteflow sweep {name}: phase_diagram.csv and scaling.json once the array "
@@ -53,8 +46,8 @@ void write_slurm_scripts(const SweepPlan& plan, const std::string& out_dir,
                     "#SBATCH --cpus-per-task=1\n"
                     "#SBATCH --output={log}/slurm-aggregate-%j.log\n"
                     "exec {exe} analyze {out}\n",
-                    fmt::arg("name", name), fmt::arg("log", out), fmt::arg("exe", quoted(exe)),
-                    fmt::arg("out", quoted(out)));
+                    fmt::arg("name", name), fmt::arg("log", out),
+                    fmt::arg("exe", io::shell_quoted(exe)), fmt::arg("out", io::shell_quoted(out)));
     const std::string submit = "#!/bin/bash\n"
                                "# Submits the point array, then the tables after it.\n"
                                "set -euo pipefail\n"
