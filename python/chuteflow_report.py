@@ -101,9 +101,14 @@ def run_figures(d, out):
     save(fig, out, "kinetic_energy.png", figures)
 
     z = profile["z"]
+    # Up to where grains still are (nu >= 1e-3): above, a few rare grains make noise.
+    present = profile["nu"] >= 1e-3
+    z_top = (z[present].max() if present.any() else z[-1]) + 1
     fig, axes = plt.subplots(1, 3, figsize=(11, 4.5), sharey=True)
     for ax, key, label in zip(axes, ["nu", "vx", "T"], ["ν", "v_x  [√(gD)]", "T  [gD]"]):
-        ax.plot(profile[key], z, lw=1.2)
+        values = profile[key] if key == "nu" else np.where(present, profile[key], np.nan)
+        ax.plot(values, z, lw=1.2)
+        ax.set_ylim(0, z_top)
         for name, style in [("com_z", "r--"), ("median_z", "g:")]:
             if summary.get(name) is not None:
                 ax.axhline(summary[name], color=style[0], ls=style[1:], lw=1,

@@ -210,3 +210,19 @@ TEST(Sweep, EmitSlurmWritesAnArrayAndItsTasksRunOnePointEach) {
     EXPECT_NE(out_of_range.output.find("--point 4: the sweep has 4 points (0 to 3)"),
               std::string::npos);
 }
+
+TEST(Sweep, ShippedSweepExamplesPlanEveryPoint) {
+    // --emit-slurm plans (and validates) every point without running one.
+    for (const auto& [file, points] :
+         {std::pair{"reduced_sweep.toml", 16}, std::pair{"paper_sweep.toml", 390}}) {
+        const fs::path out = fs::temp_directory_path() / (std::string("chuteflow_example_") + file);
+        fs::remove_all(out);
+        const Result r = sh(std::string(CHUTEFLOW_BINARY) + " sweep " + CHUTEFLOW_SOURCE_DIR +
+                            "/examples/" + file + " --out " + out.string() + " --emit-slurm");
+        ASSERT_EQ(r.status, 0) << r.output;
+        EXPECT_NE(
+            slurp(out / "sweep.slurm").find("#SBATCH --array=0-" + std::to_string(points - 1)),
+            std::string::npos)
+            << file;
+    }
+}
