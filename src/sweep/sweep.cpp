@@ -80,6 +80,12 @@ SweepResult run_mpi(const io::SweepSpec& spec, const SweepOptions& o) {
         mine.push_back(i);
         work.push_back(point_work(plan, plan.points[i]));
     }
+    if (mpi.rank() == 0 && o.log)
+        *o.log << fmt::format("chuteflow sweep: {} points over {} MPI ranks x {} threads -> {} "
+                              "(rank 0 reports its own points; each point's run.log has its "
+                              "progress)\n",
+                              plan.points.size(), mpi.size(), plan.spec.threads_per_point,
+                              o.out_dir);
     SweepProgress progress(mpi.rank() == 0 ? o.log : nullptr, false, mine.size(), work);
     int failed = 0, interrupted = 0;
     for (std::size_t k = 0; k < mine.size(); ++k) {
