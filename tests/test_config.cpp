@@ -73,6 +73,10 @@ TEST(Config, RefusesUnknownKeysWrongTypesAndImpossibleValues) {
     EXPECT_EQ(refusal("[geometry]\nlength = \"long\"\n"),
               "geometry.length: expected a number, got a string");
     EXPECT_EQ(refusal("[geometry]\nwidth = -3\n"), "geometry.width: must be positive, got -3");
+    // Found by the fuzzer: a channel this long overflowed the lattice's site count.
+    EXPECT_EQ(refusal("[geometry]\nlength = 55555555555559\n"),
+              "geometry.length: must be at most 1e+07 D (this version's limit), got "
+              "55555555555559");
     EXPECT_EQ(refusal("[contact]\nrestitution = 1.2\n"),
               "contact.restitution: must be in (0, 1], got 1.2");
     EXPECT_EQ(refusal("[wall]\nrestitution = 0\n"), "wall.restitution: must be in (0, 1], got 0");

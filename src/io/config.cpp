@@ -44,6 +44,17 @@ Check unit_interval_open() {
 Check angle() {
     return [](double v) { return v >= 0.0 && v < 90.0 ? "" : std::string("must be in [0, 90)"); };
 }
+// Channel sizes: positive, and at most kMaxExtent (beyond, the lattice and the cell grid
+// would not fit in memory; sizes come as doubles, counts are taken from them).
+constexpr double kMaxExtent = 1.0e7;
+Check extent() {
+    return [](double v) {
+        if (!(v > 0.0)) return std::string("must be positive");
+        return v <= kMaxExtent
+                   ? std::string()
+                   : fmt::format("must be at most {:g} D (this version's limit)", kMaxExtent);
+    };
+}
 Check any() {
     return [](double) { return std::string(); };
 }
@@ -51,8 +62,8 @@ Check any() {
 // The one list of keys: parsing, validation and writing all walk it.
 std::vector<Binding> bindings(Config& c) {
     return {
-        {"geometry", "length", &c.geometry.length, positive()},
-        {"geometry", "width", &c.geometry.width, positive()},
+        {"geometry", "length", &c.geometry.length, extent()},
+        {"geometry", "width", &c.geometry.width, extent()},
         {"geometry", "periodic_y", &c.geometry.periodic_y, any()},
         {"flow", "angle_deg", &c.flow.angle_deg, angle()},
         {"flow", "mass_holdup", &c.flow.mass_holdup, positive()},
