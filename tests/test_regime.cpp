@@ -76,10 +76,11 @@ double wall_layering(double, double z) {
     return 0.5 + 0.25 * std::exp(-z / 0.6) * std::cos(2 * kPi * (z - 0.45) / 0.9);
 }
 
-analysis::Regime classify(const analysis::FieldMaps& m, std::vector<double> com_y = {}) {
+analysis::Regime classify(const analysis::FieldMaps& m, std::vector<double> com_y = {},
+                          double mean_vx = 10.0) {
     static std::vector<double> kept;
     kept = std::move(com_y);
-    return analysis::classify_regime({&m, kW, 10.0, kept});
+    return analysis::classify_regime({&m, kW, mean_vx, kept});
 }
 
 } // namespace
@@ -105,10 +106,12 @@ TEST(Regime, OneRowOfRollsIsR) {
 }
 
 TEST(Regime, WeakRollsBelowTheFractionOfTheMeanFlowAreNotRolls) {
-    // u_s = 0.06: above the absolute floor but under 1 % of a mean flow of 10.
+    // u_s = 0.06: above the absolute floor but under 0.5 % of a mean flow of 40 (and a
+    // row of rolls under a mean flow of 10).
     const auto m = make_maps(slab, rolls(1, 0.1));
-    EXPECT_GT(classify(m).features.secondary_speed, analysis::kRollMinSpeed);
-    EXPECT_EQ(classify(m).label, 'U');
+    EXPECT_GT(classify(m, {}, 40.0).features.secondary_speed, analysis::kRollMinSpeed);
+    EXPECT_EQ(classify(m, {}, 40.0).label, 'U');
+    EXPECT_EQ(classify(m, {}, 10.0).label, 'R');
 }
 
 TEST(Regime, StackedRowsOfRollsAreS) {

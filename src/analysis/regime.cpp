@@ -87,7 +87,11 @@ int count_rows(std::vector<Roll> rolls) {
 }
 
 void secondary_flow(const FieldMaps& m, const Grid& g, double mean_vx, RegimeFeatures& f) {
-    const std::vector<double> psi = stream_function(m);
+    std::vector<double> psi = stream_function(m);
+    // Only the flow's body counts: in the dilute atmosphere the few grains' velocities are
+    // noise, and psi there (the flux integrated through the body below) is no circulation.
+    for (std::size_t k = 0; k < psi.size(); ++k)
+        if (m.bins.nu[k] < kRollMinNu) psi[k] = 0.0;
     double psi_max = 0.0;
     for (double p : psi) psi_max = std::max(psi_max, std::abs(p));
     // The local holdup of the densest column sets the height the circulation spans.

@@ -6,7 +6,8 @@
 //   B basal ordered layer topped by rolls.
 // Criteria (thresholds below, all documented in docs/regimes.md):
 // - Secondary flow: the stream function psi(y, z) = int_0^z nu v_y dz' of the mass flux
-//   (nu v_y = d psi/dz, nu v_z = -d psi/dy; psi = 0 on the base). Its scale is the speed
+//   (nu v_y = d psi/dz, nu v_z = -d psi/dy; psi = 0 on the base), taken where
+//   nu >= kRollMinNu (the flow's body, not its dilute atmosphere). Its scale is the speed
 //   u_s = 2 max|psi| / H (H = the column's int nu dz, the local holdup): a circulation of
 //   speed u through the flow's height gives u_s ~ u. There is a secondary flow when
 //   u_s >= kRollMinSpeed and u_s >= kRollMinFraction |<v_x>|. A roll is a connected region
@@ -38,9 +39,12 @@
 
 namespace chuteflow::analysis {
 
-inline constexpr double kRollMinSpeed = 0.05;    // sqrt(gD)
-inline constexpr double kRollMinFraction = 0.01; // of the mean streamwise velocity
+inline constexpr double kRollMinSpeed = 0.05; // sqrt(gD)
+// Of the mean streamwise velocity: the default run's two rolls (examples/default.toml,
+// 100 sqrt(D/g), plain in the streamlines of its report) circulate at 0.99 % of it.
+inline constexpr double kRollMinFraction = 0.005;
 inline constexpr double kRollLevel = 0.3;
+inline constexpr double kRollMinNu = 0.1; // psi is considered where nu >= this
 inline constexpr int kRollMinBins = 4;
 inline constexpr double kWallGasWidth = 2.0; // D
 inline constexpr double kAsymmetryOffset = 0.03;
