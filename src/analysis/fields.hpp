@@ -16,7 +16,10 @@ struct BinAverages {
 struct FieldMaps {
     std::size_t ny = 0, nz = 0;
     double bin_y = 0, bin_z = 0;
-    BinAverages bins; // index iz * ny + iy; bin centres ((iy + 1/2) bin_y, (iz + 1/2) bin_z)
+    BinAverages bins; // index iz * ny + iy
+    // Bin centres.
+    double y(std::size_t iy) const { return (static_cast<double>(iy) + 0.5) * bin_y; }
+    double z(std::size_t iz) const { return (static_cast<double>(iz) + 0.5) * bin_z; }
 };
 
 struct Profile {

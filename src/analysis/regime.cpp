@@ -11,13 +11,6 @@ namespace chuteflow::analysis {
 
 namespace {
 
-struct Grid {
-    std::size_t ny, nz;
-    double by, bz;
-    double y(std::size_t iy) const { return (static_cast<double>(iy) + 0.5) * by; }
-    double z(std::size_t iz) const { return (static_cast<double>(iz) + 0.5) * bz; }
-};
-
 struct Roll {
     std::size_t z_lo, z_hi, y_lo, y_hi;
 };
@@ -37,21 +30,21 @@ std::vector<double> stream_function(const FieldMaps& m) {
 }
 
 // Connected same-sign regions of |psi| >= level.
-std::vector<Roll> find_rolls(const std::vector<double>& psi, const Grid& g, double level) {
+std::vector<Roll> find_rolls(const std::vector<double>& psi, const FieldMaps& m, double level) {
     std::vector<int> seen(psi.size(), 0);
     std::vector<Roll> rolls;
     std::vector<std::size_t> stack;
     for (std::size_t start = 0; start < psi.size(); ++start) {
         if (seen[start] || std::abs(psi[start]) < level) continue;
         const bool positive = psi[start] > 0;
-        Roll r{g.nz, 0, g.ny, 0};
+        Roll r{m.nz, 0, m.ny, 0};
         int bins = 0;
         stack.assign(1, start);
         seen[start] = 1;
         while (!stack.empty()) {
             const std::size_t k = stack.back();
             stack.pop_back();
-            const std::size_t iy = k % g.ny, iz = k / g.ny;
+            const std::size_t iy = k % m.ny, iz = k / m.ny;
             ++bins;
             r.z_lo = std::min(r.z_lo, iz);
             r.z_hi = std::max(r.z_hi, iz);
@@ -64,9 +57,9 @@ std::vector<Roll> find_rolls(const std::vector<double>& psi, const Grid& g, doub
                 }
             };
             if (iy > 0) visit(k - 1);
-            if (iy + 1 < g.ny) visit(k + 1);
-            if (iz > 0) visit(k - g.ny);
-            if (iz + 1 < g.nz) visit(k + g.ny);
+            if (iy + 1 < m.ny) visit(k + 1);
+            if (iz > 0) visit(k - m.ny);
+            if (iz + 1 < m.nz) visit(k + m.ny);
         }
         if (bins >= kRollMinBins) rolls.push_back(r);
     }
@@ -86,7 +79,7 @@ int count_rows(std::vector<Roll> rolls) {
     return rows;
 }
 
-void secondary_flow(const FieldMaps& m, const Grid& g, double mean_vx, RegimeFeatures& f) {
+void secondary_flow(const FieldMaps& m, double mean_vx, RegimeFeatures& f) {
     std::vector<double> psi = stream_function(m);
     // Only the flow's body counts: in the dilute atmosphere the few grains' velocities are
     // noise, and psi there (the flux integrated through the body below) is no circulation.
@@ -105,7 +98,7 @@ void secondary_flow(const FieldMaps& m, const Grid& g, double mean_vx, RegimeFea
     f.secondary_flow = f.secondary_speed >= kRollMinSpeed &&
                        f.secondary_speed >= kRollMinFraction * std::abs(mean_vx);
     if (!f.secondary_flow) return;
-    const std::vector<Roll> rolls = find_rolls(psi, g, kRollLevel * psi_max);
+    const std::vector<Roll> rolls = find_rolls(psi, m, kRollLevel * psi_max);
     f.rolls = static_cast<int>(rolls.size());
     f.roll_rows = count_rows(rolls);
 }
@@ -136,7 +129,7 @@ std::vector<double> running_mean(const std::vector<double>& v, std::size_t width
     return out;
 }
 
-void dense_core(const FieldMaps& m, const Grid& g, RegimeFeatures& f) {
+void dense_core(const FieldMaps& m, RegimeFeatures& f) {
     // The densest region, 3x3 smoothed so that one noisy bin does not decide: the bins
     // within 10 % of the maximum, their centroid in y.
     std::vector<double> smooth(m.ny * m.nz, 0.0);
@@ -154,17 +147,17 @@ void dense_core(const FieldMaps& m, const Grid& g, RegimeFeatures& f) {
     int count_y = 0;
     for (std::size_t k = 0; k < smooth.size(); ++k)
         if (smooth[k] >= 0.9 * best) {
-            sum_y += g.y(k % m.ny);
+            sum_y += m.y(k % m.ny);
             ++count_y;
         }
-    f.core_y = count_y ? sum_y / count_y : 0.5 * g.y(m.ny - 1);
+    f.core_y = count_y ? sum_y / count_y : 0.5 * m.y(m.ny - 1);
     const auto by = static_cast<std::size_t>(
         std::clamp(std::lround(f.core_y / m.bin_y - 0.5), 0L, static_cast<long>(m.ny) - 1));
     // The column through the core, 2 D wide: is the core lifted over a dilute layer?
     const long half = static_cast<long>(bins_within(1.0, m.bin_y));
     std::vector<double> z(m.nz), nu(m.nz, 0.0);
     for (std::size_t iz = 0; iz < m.nz; ++iz) {
-        z[iz] = g.z(iz);
+        z[iz] = m.z(iz);
         int count = 0;
         for (long dy = -half; dy <= half; ++dy) {
             const long iy = static_cast<long>(by) + dy;
@@ -256,11 +249,10 @@ Regime classify_regime(const RegimeInputs& in) {
     if (!in.maps || in.maps->ny == 0 || in.maps->nz == 0)
         throw std::invalid_argument("the regime needs the (y, z) field maps");
     const FieldMaps& m = *in.maps;
-    const Grid g{m.ny, m.nz, m.bin_y, m.bin_z};
     Regime r;
     RegimeFeatures& f = r.features;
-    secondary_flow(m, g, in.mean_vx, f);
-    dense_core(m, g, f);
+    secondary_flow(m, in.mean_vx, f);
+    dense_core(m, f);
     asymmetry(m, in, f);
     basal_layers(m, f);
 

@@ -8,13 +8,16 @@
 
 namespace chuteflow::app {
 
-namespace {
 std::string duration_text(double s) {
     if (s < 60) return fmt::format("{:.0f}s", s);
     if (s < 3600) return fmt::format("{:.0f}m{:02.0f}s", std::floor(s / 60), std::fmod(s, 60));
     return fmt::format("{:.0f}h{:02.0f}m", std::floor(s / 3600), std::fmod(s / 60, 60));
 }
-} // namespace
+
+std::string progress_bar(double fraction, int width) {
+    const int filled = std::clamp(static_cast<int>(fraction * width), 0, width);
+    return "[" + std::string(filled, '#') + std::string(width - filled, '-') + "]";
+}
 
 ProgressReporter::ProgressReporter(std::ostream& out, bool terminal, std::uint64_t total_steps,
                                    std::size_t grains)
@@ -47,10 +50,7 @@ void ProgressReporter::report(const core::StepView& view) {
         "t = {:.2f} / {:.2f} ({:5.1f}%)  {:.3g} grain-steps/s  ETA {}", view.time,
         static_cast<double>(total_) * view.dt, 100.0 * fraction, rate, duration_text(eta));
     if (terminal_) {
-        constexpr int kWidth = 24;
-        const int filled = std::clamp(static_cast<int>(fraction * kWidth), 0, kWidth);
-        out_ << "\r[" << std::string(filled, '#') << std::string(kWidth - filled, '-') << "] "
-             << line << "\x1b[K" << std::flush;
+        out_ << '\r' << progress_bar(fraction, 24) << ' ' << line << "\x1b[K" << std::flush;
     } else
         out_ << line << '\n' << std::flush;
 }

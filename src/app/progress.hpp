@@ -7,8 +7,14 @@
 #include <chrono>
 #include <cstdint>
 #include <ostream>
+#include <string>
 
 namespace chuteflow::app {
+
+// "42s", "3m05s", "1h20m": a duration for people (ETAs).
+std::string duration_text(double seconds);
+// "[#####-----...]": `fraction` (0..1) of a bar of `width` cells.
+std::string progress_bar(double fraction, int width);
 
 class ProgressReporter : public core::Observer {
 public:

@@ -8,6 +8,7 @@
 #include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 #include "io/csv_writer.hpp"
+#include "io/json_writer.hpp"
 #include "measure/field_accumulator.hpp"
 #include "measure/field_observer.hpp"
 #include "measure/timeseries_observer.hpp"
@@ -98,11 +99,15 @@ private:
 
 std::string performance_json(const PreparedRun& run, const core::Engine& engine,
                              const RunResult& r) {
-    return fmt::format("{{\n  \"threads\": {},\n  \"steps\": {},\n  \"elapsed_s\": {},\n"
-                       "  \"grain_steps_per_s\": {},\n  \"neighbor_rebuilds\": {},\n"
-                       "  \"dt\": {},\n  \"contact_time\": {}\n}}\n",
-                       run.params.threads, engine.step(), r.elapsed_s, r.grain_steps_per_s,
-                       engine.rebuilds(), run.params.dt, run.contact_time);
+    io::JsonObject j;
+    j.integer("threads", static_cast<std::size_t>(run.params.threads));
+    j.integer("steps", engine.step());
+    j.number("elapsed_s", r.elapsed_s);
+    j.number("grain_steps_per_s", r.grain_steps_per_s);
+    j.integer("neighbor_rebuilds", engine.rebuilds());
+    j.number("dt", run.params.dt);
+    j.number("contact_time", run.contact_time);
+    return j.text();
 }
 
 } // namespace

@@ -48,8 +48,8 @@ void write_fields_hdf5(const std::string& path, const analysis::FieldMaps& m) {
         dataset(file, path, "vz", m.bins.vz, 2, grid);
         dataset(file, path, "T", m.bins.T, 2, grid);
         std::vector<double> y(m.ny), z(m.nz);
-        for (std::size_t k = 0; k < m.ny; ++k) y[k] = (k + 0.5) * m.bin_y;
-        for (std::size_t k = 0; k < m.nz; ++k) z[k] = (k + 0.5) * m.bin_z;
+        for (std::size_t k = 0; k < m.ny; ++k) y[k] = m.y(k);
+        for (std::size_t k = 0; k < m.nz; ++k) z[k] = m.z(k);
         const hsize_t ny[1] = {m.ny}, nz[1] = {m.nz};
         dataset(file, path, "y", y, 1, ny);
         dataset(file, path, "z", z, 1, nz);

@@ -6,11 +6,6 @@
 
 namespace chuteflow::io {
 
-namespace {
-// Marks an item whose value is the child object of that index.
-constexpr const char* kChild = "\x01";
-} // namespace
-
 void JsonObject::number(const std::string& key, double v) {
     items_.emplace_back(key, std::isfinite(v) ? fmt::format("{}", v) : "null");
 }
@@ -44,27 +39,21 @@ void JsonObject::estimate(const std::string& key, const analysis::Estimate& e) {
     number(key + "_err", e.error);
 }
 
+// The child rendered now, its lines indented one level more.
 void JsonObject::object(const std::string& key, const JsonObject& child) {
-    items_.emplace_back(key, kChild + std::to_string(children_.size()));
-    children_.emplace_back(key, child);
-}
-
-std::string JsonObject::text_at(int indent) const {
-    const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
-    std::string out = "{\n";
-    for (std::size_t k = 0; k < items_.size(); ++k) {
-        const auto& [key, value] = items_[k];
-        const std::string v =
-            value.rfind(kChild, 0) == 0
-                ? children_[std::stoul(value.substr(1))].second.text_at(indent + 2)
-                : value;
-        out += fmt::format("{}\"{}\": {}{}\n", pad, key, v, k + 1 < items_.size() ? "," : "");
-    }
-    return out + std::string(static_cast<std::size_t>(indent), ' ') + "}";
+    std::string text = child.text();
+    text.pop_back(); // its final newline
+    std::string nested;
+    for (char c : text) nested += c == '\n' ? std::string("\n  ") : std::string(1, c);
+    items_.emplace_back(key, nested);
 }
 
 std::string JsonObject::text() const {
-    return text_at(0) + "\n";
+    std::string out = "{\n";
+    for (std::size_t k = 0; k < items_.size(); ++k)
+        out += fmt::format("  \"{}\": {}{}\n", items_[k].first, items_[k].second,
+                           k + 1 < items_.size() ? "," : "");
+    return out + "}\n";
 }
 
 } // namespace chuteflow::io

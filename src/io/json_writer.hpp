@@ -24,9 +24,7 @@ public:
     std::string text() const; // ends with a newline
 
 private:
-    std::string text_at(int indent) const;
-    std::vector<std::pair<std::string, std::string>> items_;
-    std::vector<std::pair<std::string, JsonObject>> children_; // placeholders refer here
+    std::vector<std::pair<std::string, std::string>> items_; // key, rendered value
 };
 
 } // namespace chuteflow::io

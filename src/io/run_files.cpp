@@ -21,8 +21,7 @@ std::string fields_csv(const analysis::FieldMaps& m) {
     std::string out = "y,z,nu,vx,vy,vz,T\n";
     for (std::size_t iz = 0; iz < m.nz; ++iz)
         for (std::size_t iy = 0; iy < m.ny; ++iy)
-            out += fmt::format("{},{},{}\n", (iy + 0.5) * m.bin_y, (iz + 0.5) * m.bin_z,
-                               bins_row(m.bins, iz * m.ny + iy));
+            out += fmt::format("{},{},{}\n", m.y(iy), m.z(iz), bins_row(m.bins, iz * m.ny + iy));
     return out;
 }
 

@@ -71,7 +71,7 @@ PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>&
                           const PoolOptions& o) {
     PoolResult result;
     std::vector<double> work;
-    for (std::size_t i : indices) work.push_back(point_work(plan, plan.points[i]));
+    for (std::size_t i : indices) work.push_back(point_work(plan.points[i]));
     SweepProgress progress(o.log, o.log_is_terminal, indices.size(), work);
     std::map<pid_t, std::size_t> running; // pid -> position in `indices`
     std::size_t next = 0;

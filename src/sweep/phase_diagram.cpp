@@ -66,7 +66,7 @@ SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir,
         }
         t.rows.push_back(std::move(row));
     }
-    const io::Config base = point_config(plan, plan.points.front());
+    const io::Config& base = plan.points.front().config;
     t.scaling = analysis::analyse_scaling(scaling, base.geometry.width, base.wall.friction);
     return t;
 }

@@ -20,7 +20,7 @@ PointResult run_point(const SweepPlan& plan, const SweepPoint& point, const std:
     std::filesystem::create_directories(dir);
     std::ofstream log(std::filesystem::path(dir) / kPointLog, std::ios::app);
     try {
-        const app::PreparedRun prepared = app::prepare_run(point_config(plan, point));
+        const app::PreparedRun prepared = app::prepare_run(point.config);
         if (app::run_finished(dir, prepared.config)) {
             result.outcome = PointOutcome::already_finished;
             return result;

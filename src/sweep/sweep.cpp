@@ -27,9 +27,11 @@ int cores() {
     return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-// Threads per point where the sweep file leaves it to us (0): a SLURM task's CPUs, else
-// one (MPI ranks and array tasks are usually laid out one per core).
-std::int64_t default_threads() {
+// Threads per point for MPI ranks, SLURM tasks and --point: the sweep file's, or where it
+// leaves it to us (0) a SLURM task's CPUs, else one (ranks and array tasks are usually laid
+// out one per core).
+std::int64_t threads_per_point(const io::SweepSpec& spec) {
+    if (spec.threads_per_point > 0) return spec.threads_per_point;
     if (const char* c = std::getenv("SLURM_CPUS_PER_TASK")) return std::max(1, std::atoi(c));
     return 1;
 }
@@ -68,8 +70,7 @@ SweepResult run_one_point(const SweepPlan& plan, const SweepOptions& o) {
 
 SweepResult run_mpi(const io::SweepSpec& spec, const SweepOptions& o) {
     MpiSession mpi;
-    const SweepPlan plan =
-        plan_sweep(spec, spec.threads_per_point > 0 ? spec.threads_per_point : default_threads());
+    const SweepPlan plan = plan_sweep(spec, threads_per_point(spec));
     if (mpi.rank() == 0) write_resolved_sweep(plan, o.out_dir);
     mpi.barrier();
     // Round-robin over the grid: neighbouring points (similar cost) go to different ranks.
@@ -78,7 +79,7 @@ SweepResult run_mpi(const io::SweepSpec& spec, const SweepOptions& o) {
     for (std::size_t i = static_cast<std::size_t>(mpi.rank()); i < plan.points.size();
          i += static_cast<std::size_t>(mpi.size())) {
         mine.push_back(i);
-        work.push_back(point_work(plan, plan.points[i]));
+        work.push_back(point_work(plan.points[i]));
     }
     if (mpi.rank() == 0 && o.log)
         *o.log << fmt::format("chuteflow sweep: {} points over {} MPI ranks x {} threads -> {} "
@@ -140,13 +141,10 @@ SweepResult run_sweep(SweepOptions o) {
     const io::SweepSpec spec = io::load_sweep(o.sweep_file);
     if (o.out_dir.empty()) o.out_dir = (fs::path("runs") / fs::path(o.sweep_file).stem()).string();
     if (o.point) {
-        const std::int64_t threads =
-            spec.threads_per_point > 0 ? spec.threads_per_point : default_threads();
-        return run_one_point(plan_sweep(spec, threads), o);
+        return run_one_point(plan_sweep(spec, threads_per_point(spec)), o);
     }
     if (o.emit_slurm) {
-        const SweepPlan plan = plan_sweep(spec, spec.threads_per_point > 0 ? spec.threads_per_point
-                                                                           : default_threads());
+        const SweepPlan plan = plan_sweep(spec, threads_per_point(spec));
         write_resolved_sweep(plan, o.out_dir);
         write_slurm_scripts(plan, o.out_dir, o.executable);
         if (o.log)

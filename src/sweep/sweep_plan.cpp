@@ -36,25 +36,21 @@ SweepPlan plan_sweep(io::SweepSpec spec, std::int64_t threads_per_point) {
             p.overrides.push_back(fmt::format("flow.angle_deg={}", angle));
             p.overrides.push_back(fmt::format("flow.mass_holdup={}", holdup));
             p.overrides.push_back(fmt::format("run.threads={}", plan.spec.threads_per_point));
-            point_config(plan, p); // refused here, before anything runs
+            p.config = io::load_config(plan.spec.base, p.overrides); // refused here, early
             plan.points.push_back(std::move(p));
         }
     return plan;
-}
-
-io::Config point_config(const SweepPlan& plan, const SweepPoint& point) {
-    return io::load_config(plan.spec.base, point.overrides);
 }
 
 bool point_finished(const SweepPlan& plan, const SweepPoint& point, const std::string& out_dir) {
     const std::string dir = plan.point_dir(out_dir, point);
     if (!std::filesystem::exists(std::filesystem::path(dir) / app::kPerformanceFile)) return false;
     // Compared with the resolved configuration (the automatic dt as the run chose it).
-    return app::run_finished(dir, app::prepare_run(point_config(plan, point)).config);
+    return app::run_finished(dir, app::prepare_run(point.config).config);
 }
 
-double point_work(const SweepPlan& plan, const SweepPoint& point) {
-    const io::Config c = point_config(plan, point);
+double point_work(const SweepPoint& point) {
+    const io::Config& c = point.config;
     const double grains =
         point.mass_holdup * 6.0 * c.geometry.length * c.geometry.width / std::numbers::pi;
     return grains * c.run.duration;

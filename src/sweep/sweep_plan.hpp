@@ -20,6 +20,7 @@ struct SweepPoint {
     double angle_deg = 0, mass_holdup = 0;
     std::string name;                   // e.g. theta33_H5
     std::vector<std::string> overrides; // the sweep's, then flow and run.threads
+    io::Config config;                  // the base file read with the overrides
 };
 
 struct SweepPlan {
@@ -33,14 +34,11 @@ struct SweepPlan {
 // flow.particles or init.file fix N) or when a point's configuration is refused.
 SweepPlan plan_sweep(io::SweepSpec spec, std::int64_t threads_per_point);
 
-// The point's configuration (the base file read with the point's overrides).
-io::Config point_config(const SweepPlan& plan, const SweepPoint& point);
-
 // Whether the point's directory holds its finished run.
 bool point_finished(const SweepPlan& plan, const SweepPoint& point, const std::string& out_dir);
 
 // The point's cost in grains x simulated time (N from its holdup and the channel): what
 // the sweep's ETA weighs points by.
-double point_work(const SweepPlan& plan, const SweepPoint& point);
+double point_work(const SweepPoint& point);
 
 } // namespace chuteflow::sweep

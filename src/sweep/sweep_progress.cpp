@@ -1,5 +1,7 @@
 #include "sweep/sweep_progress.hpp"
 
+#include "app/progress.hpp"
+
 #include <fmt/format.h>
 
 #include <numeric>
@@ -11,12 +13,6 @@ double since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 } // namespace
-
-std::string human_duration(double s) {
-    if (s < 90) return fmt::format("{:.0f} s", s);
-    if (s < 5400) return fmt::format("{:.0f} min", s / 60);
-    return fmt::format("{:.1f} h", s / 3600);
-}
 
 SweepProgress::SweepProgress(std::ostream* out, bool terminal, std::size_t total,
                              std::vector<double> work)
@@ -30,7 +26,7 @@ std::string SweepProgress::status(std::size_t running) const {
     std::string eta = "ETA after the first point";
     if (done_work_ > 0) {
         const double rate = done_work_ / since(start_);
-        eta = "ETA " + human_duration((total_work_ - done_work_) / rate);
+        eta = "ETA " + app::duration_text((total_work_ - done_work_) / rate);
     }
     return fmt::format("{}/{} points, {} running, {}", ended_, total_, running, eta);
 }
@@ -41,10 +37,8 @@ void SweepProgress::tick(std::size_t running) {
     if (since(last_report_) < interval) return;
     last_report_ = std::chrono::steady_clock::now();
     if (terminal_) {
-        const int width = 30;
-        const int filled = total_work_ > 0 ? static_cast<int>(width * done_work_ / total_work_) : 0;
-        *out_ << fmt::format("\r[{}{}] {}   ", std::string(filled, '#'),
-                             std::string(width - filled, '-'), status(running))
+        const double fraction = total_work_ > 0 ? done_work_ / total_work_ : 0.0;
+        *out_ << '\r' << app::progress_bar(fraction, 30) << ' ' << status(running) << "\x1b[K"
               << std::flush;
     } else {
         *out_ << "chuteflow sweep: " << status(running) << '\n' << std::flush;

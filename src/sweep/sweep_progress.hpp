@@ -28,7 +28,4 @@ private:
     std::chrono::steady_clock::time_point start_, last_report_;
 };
 
-// "3 min", "1.2 h": a duration for people.
-std::string human_duration(double seconds);
-
 } // namespace chuteflow::sweep
