@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <utility>
 
@@ -36,9 +37,8 @@ brute_force(const core::Particles& p, const core::Channel& ch, double skin) {
     return pairs;
 }
 
-void expect_matches_brute_force(const core::Channel& ch) {
+core::CellGrid expect_matches_brute_force(const core::Channel& ch, core::Particles p) {
     const double skin = 0.15;
-    core::Particles p = random_grains(600, ch, 6.0, 3);
     const auto expected = brute_force(p, ch, skin);
     core::CellGrid grid;
     grid.bin(p, ch, 1.2 + skin);
@@ -56,6 +56,11 @@ void expect_matches_brute_force(const core::Channel& ch) {
         }
     EXPECT_EQ(found, expected);
     EXPECT_GT(expected.size(), 100u);
+    return grid;
+}
+
+core::CellGrid expect_matches_brute_force(const core::Channel& ch) {
+    return expect_matches_brute_force(ch, random_grains(600, ch, 6.0, 3));
 }
 } // namespace
 
@@ -70,6 +75,21 @@ TEST(NeighborList, MatchesBruteForceWhenPeriodicInBothDirections) {
 TEST(NeighborList, MatchesBruteForceInABoxOfFewCells) {
     // Two or three cells per axis: the periodic stencil must not visit a cell twice.
     expect_matches_brute_force({2.8, 4.0, true});
+}
+
+TEST(NeighborList, GrainsFarAboveTheFlowShareATallTopCell) {
+    // Touching pairs thrown up to 10^6 D (the top is open): the grid's layers stay bounded
+    // (at most max(32, 8 N / columns)) and the list still finds every pair.
+    const core::Channel ch{10.0, 7.0, false};
+    core::Particles p = random_grains(600, ch, 6.0, 3);
+    for (double z : {1e2, 1e3, 1e4, 1e5, 1e6}) {
+        p.add(3.0, 3.0, z, 0, 0, 0, 0, 0, 0, 1.0);
+        p.add(3.5, 3.2, z + 0.5, 0, 0, 0, 0, 0, 0, 1.0);
+    }
+    const std::size_t n = p.size();
+    const auto d = expect_matches_brute_force(ch, std::move(p)).dims();
+    EXPECT_LE(d[2], std::max(32.0, 8.0 * static_cast<double>(n) / (d[0] * d[1])));
+    EXPECT_GT(d[2], 4); // the flow itself keeps its layers (6 D of grains)
 }
 
 TEST(NeighborList, CarriesShearHistoryThroughReordering) {

@@ -25,10 +25,18 @@ void CellGrid::bin(const Particles& p, const Channel& channel, double min_cell) 
     for (std::size_t i = 0; i < n; ++i) zmax = std::max(zmax, p.z[i]);
     nx_ = std::max(1, static_cast<int>(channel.length / min_cell));
     ny_ = std::max(1, static_cast<int>(channel.width / min_cell));
-    nz_ = std::max(1, static_cast<int>(zmax / min_cell) + 1);
+    // Layers up to the highest grain, but at most ~8 cells per grain: the top is open, and a
+    // grain thrown far above the flow must not make the grid huge. Grains above the last
+    // layer share it (a taller top cell: the search stays exact, only their few pairs cost
+    // more).
+    const double layer_cap =
+        std::max(32.0, 8.0 * static_cast<double>(n) / (static_cast<double>(nx_) * ny_));
+    nz_ = std::max(1, static_cast<int>(std::min(zmax / min_cell + 1.0, layer_cap)));
     const double sx = nx_ / channel.length, sy = ny_ / channel.width, sz = 1.0 / min_cell;
+    // Clamped as doubles: a coordinate far outside the grid must not overflow the cast.
     auto clamp_cell = [](double v, int cells) {
-        return std::clamp(static_cast<int>(std::floor(v)), 0, cells - 1);
+        const double f = std::floor(v);
+        return !(f > 0.0) ? 0 : f >= cells - 1 ? cells - 1 : static_cast<int>(f);
     };
 
     const std::size_t cells = static_cast<std::size_t>(nx_) * ny_ * nz_;
