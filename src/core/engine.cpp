@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <sstream>
 
@@ -188,7 +189,7 @@ void Engine::step_once() {
 void Engine::kick_drift(int thread) {
     const double dt = params_.dt, half = 0.5 * dt;
     const double limit2 = 0.25 * params_.skin * params_.skin;
-    const Vec3 c = drift_;
+    const Vec3 c = drift_, g = params_.gravity;
     double* __restrict x = p_.x.data();
     double* __restrict y = p_.y.data();
     double* __restrict z = p_.z.data();
@@ -198,14 +199,15 @@ void Engine::kick_drift(int thread) {
     double* __restrict wx = p_.wx.data();
     double* __restrict wy = p_.wy.data();
     double* __restrict wz = p_.wz.data();
-    const double* __restrict fx = p_.fx.data();
-    const double* __restrict fy = p_.fy.data();
-    const double* __restrict fz = p_.fz.data();
-    const double* __restrict tx = p_.tx.data();
-    const double* __restrict ty = p_.ty.data();
-    const double* __restrict tz = p_.tz.data();
+    double* __restrict fx = p_.fx.data();
+    double* __restrict fy = p_.fy.data();
+    double* __restrict fz = p_.fz.data();
+    double* __restrict tx = p_.tx.data();
+    double* __restrict ty = p_.ty.data();
+    double* __restrict tz = p_.tz.data();
     const double* __restrict im = p_.inv_mass.data();
     const double* __restrict ii = p_.inv_inertia.data();
+    const double* __restrict mass = p_.mass.data();
     const double* __restrict x0 = x0_.data();
     const double* __restrict y0 = y0_.data();
     const double* __restrict z0 = z0_.data();
@@ -221,6 +223,11 @@ void Engine::kick_drift(int thread) {
         wx[i] += hi * tx[i];
         wy[i] += hi * ty[i];
         wz[i] += hi * tz[i];
+        // The loads are used up: start the next ones from gravity while the lines are in cache.
+        fx[i] = mass[i] * g.x;
+        fy[i] = mass[i] * g.y;
+        fz[i] = mass[i] * g.z;
+        tx[i] = ty[i] = tz[i] = 0.0;
         x[i] += dt * vx[i];
         y[i] += dt * vy[i];
         z[i] += dt * vz[i];
@@ -303,61 +310,78 @@ StepView Engine::view() const {
 
 void Engine::compute_forces(double kick) {
 #pragma omp parallel num_threads(params_.threads)
-    force_pass(omp_get_thread_num(), kick);
+    {
+        const int t = omp_get_thread_num();
+        reset_loads(t);
+        force_pass(t, kick);
+    }
     gather_forces();
 }
 
-// The loads of one thread's rows, then (after a barrier of the enclosing parallel region)
-// the reduction into its block and the second half kick.
-void Engine::force_pass(int t, double kick) {
+// Gravity on the thread's block (kick_drift does the same in its pass).
+void Engine::reset_loads(int thread) {
     const Vec3 g = params_.gravity;
-    {
-        ThreadLoads& l = loads_[t];
-        // A thread writes the loads of its own block directly, starting from gravity, and
-        // those it puts on grains past its block into its interface buffer.
-        for (std::size_t i = block_[t]; i < block_[t + 1]; ++i) {
-            p_.fx[i] = p_.mass[i] * g.x;
-            p_.fy[i] = p_.mass[i] * g.y;
-            p_.fz[i] = p_.mass[i] * g.z;
-            p_.tx[i] = p_.ty[i] = p_.tz[i] = 0.0;
-        }
-        for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz})
-            std::fill(a->begin(), a->end(), 0.0);
-        l.boundary = {};
-        l.max_overlap = 0.0;
-        pair_forces(t);
-        wall_forces(t);
+    for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i) {
+        p_.fx[i] = p_.mass[i] * g.x;
+        p_.fy[i] = p_.mass[i] * g.y;
+        p_.fz[i] = p_.mass[i] * g.z;
+        p_.tx[i] = p_.ty[i] = p_.tz[i] = 0.0;
+    }
+}
+
+// The loads of one thread's rows (its block's own loads start from gravity, see
+// reset_loads), then (after a barrier of the enclosing parallel region) the reduction into
+// its block and the second half kick.
+void Engine::force_pass(int t, double kick) {
+    ThreadLoads& l = loads_[t];
+    // A thread writes the loads of its own block directly, and those it puts on grains past
+    // its block into its interface buffer.
+    for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) std::fill(a->begin(), a->end(), 0.0);
+    l.boundary = {};
+    l.max_overlap = 0.0;
+    contact_forces(t);
 #pragma omp barrier
-        // Add what earlier threads' rows put on this block, always in thread order (bitwise
-        // reproducible), then the second half kick while the loads are in cache.
-        for (std::size_t i = block_[t]; i < block_[t + 1]; ++i) {
-            double fx = p_.fx[i], fy = p_.fy[i], fz = p_.fz[i];
-            double tx = p_.tx[i], ty = p_.ty[i], tz = p_.tz[i];
-            for (int u = 0; u < t; ++u) {
-                const ThreadLoads& o = loads_[u];
-                if (i - o.first >= o.fx.size()) continue;
-                const std::size_t q = i - o.first;
-                fx += o.fx[q];
-                fy += o.fy[q];
-                fz += o.fz[q];
-                tx += o.tx[q];
-                ty += o.ty[q];
-                tz += o.tz[q];
-            }
-            p_.fx[i] = fx;
-            p_.fy[i] = fy;
-            p_.fz[i] = fz;
-            p_.tx[i] = tx;
-            p_.ty[i] = ty;
-            p_.tz[i] = tz;
-            const double hm = kick * p_.inv_mass[i], hi = kick * p_.inv_inertia[i];
-            p_.vx[i] += hm * fx;
-            p_.vy[i] += hm * fy;
-            p_.vz[i] += hm * fz;
-            p_.wx[i] += hi * tx;
-            p_.wy[i] += hi * ty;
-            p_.wz[i] += hi * tz;
+    const std::size_t first = block_[t], last = block_[t + 1];
+    // Add what earlier threads' rows put on this block, always in thread order (bitwise
+    // reproducible); an interface is a few cells, so this touches few grains.
+    for (int u = 0; u < t; ++u) {
+        const ThreadLoads& o = loads_[u];
+        const std::size_t begin = std::max(first, o.first);
+        const std::size_t end = std::min(last, o.first + o.fx.size());
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::size_t q = i - o.first;
+            p_.fx[i] += o.fx[q];
+            p_.fy[i] += o.fy[q];
+            p_.fz[i] += o.fz[q];
+            p_.tx[i] += o.tx[q];
+            p_.ty[i] += o.ty[q];
+            p_.tz[i] += o.tz[q];
         }
+    }
+    // The second half kick.
+    double* __restrict vx = p_.vx.data();
+    double* __restrict vy = p_.vy.data();
+    double* __restrict vz = p_.vz.data();
+    double* __restrict wx = p_.wx.data();
+    double* __restrict wy = p_.wy.data();
+    double* __restrict wz = p_.wz.data();
+    const double* __restrict fx = p_.fx.data();
+    const double* __restrict fy = p_.fy.data();
+    const double* __restrict fz = p_.fz.data();
+    const double* __restrict tx = p_.tx.data();
+    const double* __restrict ty = p_.ty.data();
+    const double* __restrict tz = p_.tz.data();
+    const double* __restrict im = p_.inv_mass.data();
+    const double* __restrict ii = p_.inv_inertia.data();
+#pragma omp simd
+    for (std::size_t i = first; i < last; ++i) {
+        const double hm = kick * im[i], hi = kick * ii[i];
+        vx[i] += hm * fx[i];
+        vy[i] += hm * fy[i];
+        vz[i] += hm * fz[i];
+        wx[i] += hi * tx[i];
+        wy[i] += hi * ty[i];
+        wz[i] += hi * tz[i];
     }
 }
 
@@ -378,7 +402,11 @@ void Engine::gather_forces() {
     }
 }
 
-void Engine::pair_forces(int thread) {
+// Grain-grain contacts row by row, each row followed by its grain's wall contacts: the
+// grain's loads are complete for this thread once its row is done (a half list: later rows
+// never reach it), so the walls add theirs in the same order as a separate pass would, while
+// the grain's data are in cache.
+void Engine::contact_forces(int thread) {
     ThreadLoads& l = loads_[thread];
     // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the
     // compiler need not reload them for every pair.
@@ -416,9 +444,10 @@ void Engine::pair_forces(int thread) {
     const LinearSpringDashpot law = grain_law_;
     double max_overlap = 0.0;
     for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i) {
-        const Vec3 xi{x[i], y[i], z[i]}, vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
-        const double ri = radius[i], mi = mass[i];
+        const Vec3 xi{x[i], y[i], z[i]};
+        const double ri = radius[i];
         Vec3 fi{}, ti{};
+        bool touched = false; // a row without contacts leaves its grain's loads as they are
         for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
             const std::uint32_t j = partner[k];
             double dx = xi.x - x[j], dy = xi.y - y[j];
@@ -427,9 +456,19 @@ void Engine::pair_forces(int thread) {
             const double r2 = dx * dx + dy * dy + dz * dz;
             const double rj = radius[j], contact = ri + rj;
             if (r2 >= contact * contact) {
-                sx[k] = sy[k] = sz[k] = 0.0; // contact open: history forgotten
+                // Contact open: history forgotten, stored only if it is not already +0 (bit
+                // patterns: a -0 is reset too), so that the lines of a gas's open pairs are
+                // not written back every step.
+                if ((std::bit_cast<std::uint64_t>(sx[k]) | std::bit_cast<std::uint64_t>(sy[k]) |
+                     std::bit_cast<std::uint64_t>(sz[k])) != 0)
+                    sx[k] = sy[k] = sz[k] = 0.0;
                 continue;
             }
+            touched = true;
+            // Grain i's velocities and mass are loaded only for a contact (most listed
+            // pairs of a gas are open).
+            const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
+            const double mi = mass[i];
             const double r = std::sqrt(r2);
             const Vec3 nrm = (1.0 / r) * Vec3{dx, dy, dz};
             const Vec3 wsum = ri * wi + rj * Vec3{wx[j], wy[j], wz[j]};
@@ -461,65 +500,67 @@ void Engine::pair_forces(int thread) {
             }
             max_overlap = std::max(max_overlap, (contact - r) / (2.0 * std::min(ri, rj)));
         }
-        fx[i] += fi.x;
-        fy[i] += fi.y;
-        fz[i] += fi.z;
-        tx[i] += ti.x;
-        ty[i] += ti.y;
-        tz[i] += ti.z;
+        const bool walls = near_walls(i);
+        if (!touched && !walls) continue; // the grain's loads stay as they are
+        Vec3 force{fx[i], fy[i], fz[i]}, torque{tx[i], ty[i], tz[i]};
+        if (touched) {
+            force += fi;
+            torque += ti;
+        }
+        if (walls) wall_contacts(i, l, force, torque, max_overlap);
+        fx[i] = force.x;
+        fy[i] = force.y;
+        fz[i] = force.z;
+        tx[i] = torque.x;
+        ty[i] = torque.y;
+        tz[i] = torque.z;
     }
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
 
-void Engine::wall_forces(int thread) {
-    ThreadLoads& l = loads_[thread];
+// Whether grain i touches a wall or still holds the history of a wall contact.
+inline bool Engine::near_walls(std::size_t i) const {
+    const double r = p_.radius[i], y = p_.y[i];
+    return p_.z[i] < r || wall_shear_.touching[i] != 0 ||
+           (!params_.channel.periodic_y && (y < r || params_.channel.width - y < r));
+}
+
+// Base and side-wall contacts of grain i, added to its loads in wall order.
+inline void Engine::wall_contacts(std::size_t i, ThreadLoads& l, Vec3& force, Vec3& torque,
+                                  double& max_overlap) {
     const Particles& p = p_;
-    const double width = params_.channel.width;
-    const bool side_walls = !params_.channel.periodic_y;
-    const int walls = side_walls ? WallShear::kWalls : 1;
+    const double r = p.radius[i];
+    const double distance[WallShear::kWalls] = {p.z[i], p.y[i], params_.channel.width - p.y[i]};
     static constexpr Vec3 kNormal[WallShear::kWalls] = {{0, 0, 1}, {0, 1, 0}, {0, -1, 0}};
-    std::uint8_t* touching = wall_shear_.touching.data();
-    double max_overlap = 0.0;
-    for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i) {
-        const double r = p.radius[i];
-        const double distance[WallShear::kWalls] = {p.z[i], p.y[i], width - p.y[i]};
-        const bool near = distance[0] < r || (side_walls && (distance[1] < r || distance[2] < r));
-        if (!near && touching[i] == 0) continue; // the common case: nothing to do
-        for (int w = 0; w < walls; ++w) {
-            const std::uint8_t bit = static_cast<std::uint8_t>(1u << w);
-            auto& shx = wall_shear_.x[w];
-            auto& shy = wall_shear_.y[w];
-            auto& shz = wall_shear_.z[w];
-            if (distance[w] >= r) {
-                if (touching[i] & bit) {
-                    shx[i] = shy[i] = shz[i] = 0.0; // contact open: history forgotten
-                    touching[i] &= static_cast<std::uint8_t>(~bit);
-                }
-                continue;
+    const int walls = params_.channel.periodic_y ? 1 : WallShear::kWalls;
+    std::uint8_t& touching = wall_shear_.touching[i];
+    for (int w = 0; w < walls; ++w) {
+        const std::uint8_t bit = static_cast<std::uint8_t>(1u << w);
+        double& shx = wall_shear_.x[w][i];
+        double& shy = wall_shear_.y[w][i];
+        double& shz = wall_shear_.z[w][i];
+        if (distance[w] >= r) {
+            if (touching & bit) {
+                shx = shy = shz = 0.0; // contact open: history forgotten
+                touching &= static_cast<std::uint8_t>(~bit);
             }
-            const Vec3 nrm = kNormal[w];
-            const Vec3 vrel =
-                Vec3{p.vx[i], p.vy[i], p.vz[i]} - r * cross(Vec3{p.wx[i], p.wy[i], p.wz[i]}, nrm);
-            Vec3 shear{shx[i], shy[i], shz[i]};
-            const ContactLoad c = wall_law_.apply({nrm, r - distance[w], vrel, p.mass[i]}, shear);
-            shx[i] = shear.x;
-            shy[i] = shear.y;
-            shz[i] = shear.z;
-            touching[i] |= bit;
-            p_.fx[i] += c.force.x;
-            p_.fy[i] += c.force.y;
-            p_.fz[i] += c.force.z;
-            p_.tx[i] += r * c.torque_per_radius.x;
-            p_.ty[i] += r * c.torque_per_radius.y;
-            p_.tz[i] += r * c.torque_per_radius.z;
-            Vec3& on_boundary = w == 0   ? l.boundary.base
-                                : w == 1 ? l.boundary.left
-                                         : l.boundary.right;
-            on_boundary += -c.force;
-            max_overlap = std::max(max_overlap, (r - distance[w]) / (2.0 * r));
+            continue;
         }
+        const Vec3 nrm = kNormal[w];
+        const Vec3 vrel =
+            Vec3{p.vx[i], p.vy[i], p.vz[i]} - r * cross(Vec3{p.wx[i], p.wy[i], p.wz[i]}, nrm);
+        Vec3 shear{shx, shy, shz};
+        const ContactLoad c = wall_law_.apply({nrm, r - distance[w], vrel, p.mass[i]}, shear);
+        shx = shear.x;
+        shy = shear.y;
+        shz = shear.z;
+        touching |= bit;
+        force += c.force;
+        torque += r * c.torque_per_radius;
+        Vec3& on_boundary = w == 0 ? l.boundary.base : w == 1 ? l.boundary.left : l.boundary.right;
+        on_boundary += -c.force;
+        max_overlap = std::max(max_overlap, (r - distance[w]) / (2.0 * r));
     }
-    l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
 
 std::vector<std::uint32_t> Engine::contact_counts() const {

@@ -102,10 +102,10 @@ private:
     // Loads at the current positions; then v += kick * F / m (the second half kick; 0 for
     // none), fused with the threads' reduction while the loads are in cache.
     void compute_forces(double kick);
+    void reset_loads(int thread);
     void force_pass(int thread, double kick); // inside a parallel region of `threads`
     void gather_forces();                     // boundary loads, overlap bound
-    void pair_forces(int thread);
-    void wall_forces(int thread);
+    void contact_forces(int thread);          // grain-grain and wall contacts of the thread's rows
     void check_positions() const;
 
     // What one thread accumulates besides its own block's loads: those on the grains
@@ -117,6 +117,9 @@ private:
         BoundaryForces boundary;
         double max_overlap = 0.0;
     };
+    bool near_walls(std::size_t i) const;
+    void wall_contacts(std::size_t i, ThreadLoads& loads, Vec3& force, Vec3& torque,
+                       double& max_overlap);
 
     EngineParams params_;
     Particles p_;
