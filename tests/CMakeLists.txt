@@ -20,6 +20,7 @@ add_executable(chuteflow_tests
   test_sweep.cpp
   test_snapshots.cpp
   test_report.cpp
+  test_staggered_allocator.cpp
 )
 target_link_libraries(chuteflow_tests PRIVATE chuteflow_sweep fmt::fmt GTest::gtest_main
   ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})

@@ -148,3 +148,51 @@ TEST(Determinism, OneAndTwoThreadsAgreeToRoundingOverAShortRun) {
     EXPECT_GT(a.neighbor_pairs(), 500u);
     EXPECT_GT(a.max_overlap_fraction(), 0.0);
 }
+
+namespace {
+// Records the grains' velocities at the steps it asks for.
+class EveryNth : public core::Observer {
+public:
+    explicit EveryNth(std::uint64_t n) : n_(n) {}
+    bool reads_grains(std::uint64_t step) const override { return step % n_ == 0; }
+    void on_step(const core::StepView& v) override {
+        if (v.step % n_ == 0) seen.push_back({v.step, v.particles.vx, v.particles.wy});
+    }
+    struct Seen {
+        std::uint64_t step;
+        core::GrainVector<double> vx, wy;
+    };
+    std::vector<Seen> seen;
+
+private:
+    std::uint64_t n_;
+};
+} // namespace
+
+// Between the steps nobody looks at, the engine leaves a step's second half kick to the next
+// step's pass: the trajectory must be bitwise that of steps taken one at a time (each of
+// which ends on whole-step velocities), and an observer must see whole-step velocities.
+TEST(Determinism, DeferredHalfKicksGiveTheStepByStepTrajectory) {
+    for (int threads : {1, 2}) {
+        core::Engine one = dense_flow(threads), chunked = dense_flow(threads);
+        EveryNth watch(250);
+        core::Observer* observers[] = {&watch};
+        std::vector<EveryNth::Seen> expected;
+        for (std::uint64_t s = 1; s <= 3000; ++s) {
+            one.advance(1);
+            if (s % 250 == 0) expected.push_back({s, one.particles().vx, one.particles().wy});
+        }
+        chunked.advance(1700, observers);
+        chunked.advance(1300, observers);
+        EXPECT_EQ(one.particles().x, chunked.particles().x) << threads;
+        EXPECT_EQ(one.particles().vz, chunked.particles().vz) << threads;
+        EXPECT_EQ(one.particles().wx, chunked.particles().wx) << threads;
+        ASSERT_EQ(watch.seen.size(), expected.size());
+        for (std::size_t k = 0; k < expected.size(); ++k) {
+            EXPECT_EQ(watch.seen[k].step, expected[k].step);
+            EXPECT_EQ(watch.seen[k].vx, expected[k].vx) << "step " << expected[k].step;
+            EXPECT_EQ(watch.seen[k].wy, expected[k].wy) << "step " << expected[k].step;
+        }
+        EXPECT_GT(one.rebuilds(), 1u); // the rebuild path is crossed too
+    }
+}

@@ -106,22 +106,22 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         core::EngineState& e = c.engine;
         e.step = r.value<std::uint64_t>();
         e.rebuilds = r.value<std::uint64_t>();
-        for (auto* a : particle_arrays(e.particles)) *a = r.vector<double>();
-        e.particles.id = r.vector<std::uint32_t>();
+        for (auto* a : particle_arrays(e.particles)) r.vector(*a);
+        r.vector(e.particles.id);
         for (int k = 0; k < core::WallShear::kWalls; ++k) {
-            e.wall_shear.x[k] = r.vector<double>();
-            e.wall_shear.y[k] = r.vector<double>();
-            e.wall_shear.z[k] = r.vector<double>();
+            r.vector(e.wall_shear.x[k]);
+            r.vector(e.wall_shear.y[k]);
+            r.vector(e.wall_shear.z[k]);
         }
-        e.wall_shear.touching = r.vector<std::uint8_t>();
-        e.row_start = r.vector<std::uint32_t>();
-        e.partner = r.vector<std::uint32_t>();
-        e.shear_x = r.vector<double>();
-        e.shear_y = r.vector<double>();
-        e.shear_z = r.vector<double>();
-        e.x0 = r.vector<double>();
-        e.y0 = r.vector<double>();
-        e.z0 = r.vector<double>();
+        r.vector(e.wall_shear.touching);
+        r.vector(e.row_start);
+        r.vector(e.partner);
+        r.vector(e.shear_x);
+        r.vector(e.shear_y);
+        r.vector(e.shear_z);
+        r.vector(e.x0);
+        r.vector(e.y0);
+        r.vector(e.z0);
         e.drift = get_vec3(r);
         e.boundary.base = get_vec3(r);
         e.boundary.left = get_vec3(r);

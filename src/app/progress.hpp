@@ -22,6 +22,7 @@ public:
                      std::size_t grains);
     static constexpr double kTerminalInterval = 1.0, kPlainInterval = 30.0;
     void on_step(const core::StepView& view) override;
+    bool reads_grains(std::uint64_t) const override { return false; } // time only
     // Ends the in-place line (a terminal) once the run is over.
     void finish(const core::StepView& view);
     double elapsed_s() const;

@@ -77,13 +77,13 @@ void Engine::rebuild() {
     grid_.bin(p_, params_.channel, 2.0 * max_radius_ + params_.skin);
     const auto& order = grid_.order();
     p_.permute(order);
-    std::vector<double> scratch;
+    GrainVector<double> scratch;
     for (int w = 0; w < WallShear::kWalls; ++w) {
         apply_order(wall_shear_.x[w], order, scratch);
         apply_order(wall_shear_.y[w], order, scratch);
         apply_order(wall_shear_.z[w], order, scratch);
     }
-    std::vector<std::uint8_t> scratch_bits;
+    GrainVector<std::uint8_t> scratch_bits;
     apply_order(wall_shear_.touching, order, scratch_bits);
     list_.rebuild(p_, grid_, params_.channel, params_.skin, order, params_.threads);
     x0_ = p_.x;
@@ -145,7 +145,13 @@ void Engine::size_thread_buffers() {
 void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) {
     for (std::uint64_t s = 0; s < steps; ++s) {
         const BoundaryForces before = boundary_;
-        step_once();
+        // A step ends on whole-step velocities when someone will look at them: the caller
+        // after the last step, an observer that reads the grains. Otherwise its second half
+        // kick is left to the next step's pass over the grains (same operations, same
+        // order: bitwise the same trajectory), which saves a pass over the velocities.
+        bool finish = s + 1 == steps;
+        for (Observer* o : observers) finish = finish || o->reads_grains(step_ + 1);
+        step_once(finish);
         ++step_;
         if (!observers.empty()) {
             StepView v = view();
@@ -161,18 +167,22 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
 // thread kicks and drifts its own block, one thread combines the displacement sums in
 // thread order (bitwise reproducible), and the threads go on to the forces. A stale list
 // leaves the region for the rebuild, then the forces run in a region of their own.
-void Engine::step_once() {
-    const double kick = 0.5 * params_.dt;
+void Engine::step_once(bool finish) {
+    const double kick = finish ? 0.5 * params_.dt : 0.0;
 #pragma omp parallel num_threads(params_.threads)
     {
         const int t = omp_get_thread_num();
-        kick_drift(t);
+        if (kick_pending_)
+            kick_drift<true>(t);
+        else
+            kick_drift<false>(t);
 #pragma omp barrier
 #pragma omp single
         combine_drift();
         // (the single's closing barrier: every thread sees stale_)
         if (!stale_) force_pass(t, kick);
     }
+    kick_pending_ = !finish;
     if (stale_) {
         rebuild();
         compute_forces(kick);
@@ -185,7 +195,9 @@ void Engine::step_once() {
 // test. Two grains cannot have come closer by more than |d_i - c| + |d_j - c| for their
 // displacements d since the last build and any common vector c; with c the mean
 // displacement (one step old), a flow that moves as a whole does not wear the skin out. A
-// NaN also marks the list stale (and is reported at the rebuild).
+// NaN also marks the list stale (and is reported at the rebuild). With kPendingKick the
+// previous step's second half kick comes first.
+template <bool kPendingKick>
 void Engine::kick_drift(int thread) {
     const double dt = params_.dt, half = 0.5 * dt;
     const double limit2 = 0.25 * params_.skin * params_.skin;
@@ -217,12 +229,14 @@ void Engine::kick_drift(int thread) {
 #pragma omp simd reduction(| : stale) reduction(+ : sx, sy, sz)
     for (std::size_t i = first; i < last; ++i) {
         const double hm = half * im[i], hi = half * ii[i];
-        vx[i] += hm * fx[i];
-        vy[i] += hm * fy[i];
-        vz[i] += hm * fz[i];
-        wx[i] += hi * tx[i];
-        wy[i] += hi * ty[i];
-        wz[i] += hi * tz[i];
+        for (int kick = 0; kick < (kPendingKick ? 2 : 1); ++kick) {
+            vx[i] += hm * fx[i];
+            vy[i] += hm * fy[i];
+            vz[i] += hm * fz[i];
+            wx[i] += hi * tx[i];
+            wy[i] += hi * ty[i];
+            wz[i] += hi * tz[i];
+        }
         // The loads are used up: start the next ones from gravity while the lines are in cache.
         fx[i] = mass[i] * g.x;
         fy[i] = mass[i] * g.y;
@@ -358,7 +372,7 @@ void Engine::force_pass(int t, double kick) {
             p_.tz[i] += o.tz[q];
         }
     }
-    // The second half kick.
+    if (kick == 0.0) return; // no second half kick (see step_once)
     double* __restrict vx = p_.vx.data();
     double* __restrict vy = p_.vy.data();
     double* __restrict vz = p_.vz.data();

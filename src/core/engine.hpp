@@ -41,8 +41,8 @@ public:
 // wall telling whether it is non-zero (most grains touch no wall: they are skipped cheaply).
 struct WallShear {
     static constexpr int kWalls = 3;
-    std::array<std::vector<double>, kWalls> x, y, z;
-    std::vector<std::uint8_t> touching;
+    std::array<GrainVector<double>, kWalls> x, y, z;
+    GrainVector<std::uint8_t> touching;
 };
 
 // Everything the step loop carries from one step to the next: a checkpoint of it continues
@@ -51,9 +51,9 @@ struct EngineState {
     std::uint64_t step = 0, rebuilds = 0;
     Particles particles;
     WallShear wall_shear;
-    std::vector<std::uint32_t> row_start, partner; // the neighbour list
-    std::vector<double> shear_x, shear_y, shear_z; // its shear histories
-    std::vector<double> x0, y0, z0;                // positions at the last rebuild
+    GrainVector<std::uint32_t> row_start, partner; // the neighbour list
+    GrainVector<double> shear_x, shear_y, shear_z; // its shear histories
+    GrainVector<double> x0, y0, z0;                // positions at the last rebuild
     Vec3 drift;
     BoundaryForces boundary;
     double max_overlap = 0;
@@ -96,12 +96,13 @@ private:
     void rebuild();
     void balance_threads();
     void size_thread_buffers();
-    void step_once();
+    void step_once(bool finish); // finish: end on whole-step velocities (see advance)
+    template <bool kPendingKick>
     void kick_drift(int thread);
     void combine_drift();
     // Loads at the current positions; then v += kick * F / m (the second half kick; 0 for
     // none), fused with the threads' reduction while the loads are in cache.
-    void compute_forces(double kick);
+    void compute_forces(double kick); // kick: the second half kick's time step, 0 for none
     void reset_loads(int thread);
     void force_pass(int thread, double kick); // inside a parallel region of `threads`
     void gather_forces();                     // boundary loads, overlap bound
@@ -136,9 +137,10 @@ private:
     std::vector<DriftPart> drift_parts_;
     std::vector<std::size_t> block_;   // thread t owns rows [block_[t], block_[t + 1])
     std::vector<double> work_;         // cumulative work estimate (balance_threads)
-    std::vector<double> x0_, y0_, z0_; // positions at the last rebuild
+    GrainVector<double> x0_, y0_, z0_; // positions at the last rebuild
     Vec3 drift_{};                     // mean displacement since then (see kick_drift)
     bool stale_ = false;
+    bool kick_pending_ = false; // the last step's second half kick is still to be applied
     BoundaryForces boundary_;
     double max_overlap_ = 0.0;
     double max_radius_ = 0.0;

@@ -22,9 +22,9 @@ public:
                  const std::vector<std::uint32_t>& previous_index, int threads = 1);
 
     // Reinstates a saved list (see EngineState); the next rebuild carries its histories.
-    void restore(std::vector<std::uint32_t> row_start, std::vector<std::uint32_t> partner,
-                 std::vector<double> shear_x, std::vector<double> shear_y,
-                 std::vector<double> shear_z) {
+    void restore(GrainVector<std::uint32_t> row_start, GrainVector<std::uint32_t> partner,
+                 GrainVector<double> shear_x, GrainVector<double> shear_y,
+                 GrainVector<double> shear_z) {
         row_start_ = std::move(row_start);
         partner_ = std::move(partner);
         shear_x_ = std::move(shear_x);
@@ -41,18 +41,18 @@ public:
     double* shear_x() { return shear_x_.data(); }
     double* shear_y() { return shear_y_.data(); }
     double* shear_z() { return shear_z_.data(); }
-    const std::vector<double>& shear_x_values() const { return shear_x_; }
-    const std::vector<double>& shear_y_values() const { return shear_y_; }
-    const std::vector<double>& shear_z_values() const { return shear_z_; }
-    const std::vector<std::uint32_t>& partners() const { return partner_; }
-    const std::vector<std::uint32_t>& row_starts() const { return row_start_; }
+    const GrainVector<double>& shear_x_values() const { return shear_x_; }
+    const GrainVector<double>& shear_y_values() const { return shear_y_; }
+    const GrainVector<double>& shear_z_values() const { return shear_z_; }
+    const GrainVector<std::uint32_t>& partners() const { return partner_; }
+    const GrainVector<std::uint32_t>& row_starts() const { return row_start_; }
 
 private:
-    std::vector<std::uint32_t> row_start_, partner_;
-    std::vector<double> shear_x_, shear_y_, shear_z_;
+    GrainVector<std::uint32_t> row_start_, partner_;
+    GrainVector<double> shear_x_, shear_y_, shear_z_;
     // The previous list, kept to transfer histories.
-    std::vector<std::uint32_t> old_row_start_, old_partner_;
-    std::vector<double> old_shear_x_, old_shear_y_, old_shear_z_;
+    GrainVector<std::uint32_t> old_row_start_, old_partner_;
+    GrainVector<double> old_shear_x_, old_shear_y_, old_shear_z_;
     std::vector<std::vector<std::uint32_t>> local_; // per-thread rows under construction
 };
 

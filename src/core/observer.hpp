@@ -43,6 +43,13 @@ class Observer {
 public:
     virtual ~Observer() = default;
     virtual void on_step(const StepView& view) = 0;
+    // Whether on_step will read the grains after step `step`. On the other steps the view's
+    // velocities may lack the step's second half kick (the engine saves a pass over the
+    // grains); time, step and boundary forces are always whole.
+    virtual bool reads_grains(std::uint64_t step) const {
+        (void)step;
+        return true;
+    }
 };
 
 } // namespace chuteflow::core

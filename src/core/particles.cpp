@@ -24,11 +24,11 @@ void Particles::add(double px, double py, double pz, double pvx, double pvy, dou
 }
 
 void Particles::permute(const std::vector<std::uint32_t>& order) {
-    std::vector<double> tmp;
+    GrainVector<double> tmp;
     for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
                     &mass, &inv_mass, &inv_inertia})
         apply_order(*a, order, tmp);
-    std::vector<std::uint32_t> tmp_id;
+    GrainVector<std::uint32_t> tmp_id;
     apply_order(id, order, tmp_id);
 }
 

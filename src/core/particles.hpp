@@ -1,6 +1,8 @@
 #pragma once
 // Particle state as structure of arrays: each kernel streams only the arrays it needs,
 // and the compiler can vectorise the per-grain loops (integrator, wall contacts).
+#include "core/staggered_allocator.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -8,9 +10,8 @@
 namespace chuteflow::core {
 
 // Reorders v by `order` (new index -> old index); `scratch` is reused storage.
-template <typename T>
-void apply_order(std::vector<T>& v, const std::vector<std::uint32_t>& order,
-                 std::vector<T>& scratch) {
+template <typename Vector>
+void apply_order(Vector& v, const std::vector<std::uint32_t>& order, Vector& scratch) {
     scratch.resize(v.size());
     for (std::size_t i = 0; i < order.size(); ++i) scratch[i] = v[order[i]];
     v.swap(scratch);
@@ -18,18 +19,18 @@ void apply_order(std::vector<T>& v, const std::vector<std::uint32_t>& order,
 
 struct Particles {
     // Kinematics.
-    std::vector<double> x, y, z;    // centre position (D)
-    std::vector<double> vx, vy, vz; // velocity (sqrt(gD))
-    std::vector<double> wx, wy, wz; // angular velocity (sqrt(g/D))
+    GrainVector<double> x, y, z;    // centre position (D)
+    GrainVector<double> vx, vy, vz; // velocity (sqrt(gD))
+    GrainVector<double> wx, wy, wz; // angular velocity (sqrt(g/D))
     // Accumulated loads of the current step.
-    std::vector<double> fx, fy, fz; // force (mg)
-    std::vector<double> tx, ty, tz; // torque (mgD)
+    GrainVector<double> fx, fy, fz; // force (mg)
+    GrainVector<double> tx, ty, tz; // torque (mgD)
     // Constant properties.
-    std::vector<double> radius;
-    std::vector<double> mass;
-    std::vector<double> inv_mass;
-    std::vector<double> inv_inertia; // 1 / (m d^2 / 10)
-    std::vector<std::uint32_t> id;   // stable identity: grains are re-ordered for locality
+    GrainVector<double> radius;
+    GrainVector<double> mass;
+    GrainVector<double> inv_mass;
+    GrainVector<double> inv_inertia; // 1 / (m d^2 / 10)
+    GrainVector<std::uint32_t> id;   // stable identity: grains are re-ordered for locality
 
     std::size_t size() const { return x.size(); }
 

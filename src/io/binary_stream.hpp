@@ -19,8 +19,8 @@ public:
         const auto* b = reinterpret_cast<const char*>(&v);
         out_.append(b, sizeof(T));
     }
-    template <typename T>
-    void vector(const std::vector<T>& v) {
+    template <typename T, typename Allocator>
+    void vector(const std::vector<T, Allocator>& v) {
         value<std::uint64_t>(v.size());
         if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
     }
@@ -44,14 +44,19 @@ public:
         at_ += sizeof(T);
         return v;
     }
-    template <typename T>
-    std::vector<T> vector() {
+    template <typename T, typename Allocator = std::allocator<T>>
+    std::vector<T, Allocator> vector() {
         const auto n = value<std::uint64_t>();
         if (n > (end_ - at_) / sizeof(T)) throw std::runtime_error("truncated data");
-        std::vector<T> v(n);
+        std::vector<T, Allocator> v(n);
         if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
         at_ += n * sizeof(T);
         return v;
+    }
+    // Reads a vector into `v`, whatever its allocator.
+    template <typename T, typename Allocator>
+    void vector(std::vector<T, Allocator>& v) {
+        v = vector<T, Allocator>();
     }
     bool at_end() const { return at_ == end_; }
 

@@ -18,6 +18,7 @@ public:
     }
     double start() const { return start_; }
     double stop() const { return stop_; }
+    bool reads_grains(std::uint64_t step) const override { return step % every_ == 0; }
     void on_step(const core::StepView& view) override {
         if (view.step % every_ != 0) return;
         // Half a step of slack: sample times are whole multiples of dt.

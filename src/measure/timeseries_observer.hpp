@@ -31,6 +31,7 @@ public:
     // Emits the row of the state shown (used at t = 0, with its instantaneous forces).
     void sample_now(const core::StepView& view);
     void on_step(const core::StepView& view) override;
+    bool reads_grains(std::uint64_t step) const override { return step % every_ == 0; }
 
 private:
     std::uint64_t every_;
