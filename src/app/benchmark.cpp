@@ -48,6 +48,61 @@ core::Particles protocol_lattice(double widen) {
     return setup::orthorhombic_lattice(s);
 }
 
+// `copies` copies of a channel's grains side by side across it, in a channel `copies` times
+// as wide (the inner walls removed; shear histories start afresh): a wide channel's flow,
+// N times `copies`.
+core::Particles tiled_across(const core::Particles& p, int copies, double width) {
+    core::Particles tiled;
+    for (int c = 0; c < copies; ++c)
+        for (std::size_t i = 0; i < p.size(); ++i)
+            tiled.add(p.x[i], p.y[i] + c * width, p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i],
+                      p.wy[i], p.wz[i], 2.0 * p.radius[i]);
+    return tiled;
+}
+
+void print(const BenchResult& r, const core::Engine& engine, std::uint64_t rebuilds,
+           std::ostream& out) {
+    out << fmt::format("{:<9} {:<9} threads {}  N {:>8}  {:>7} steps  {:8.2f} s  {:6.2f} M "
+                       "grain-steps/s  ({:.2f} M per thread)  {:.2f} listed pairs/grain, "
+                       "rebuild every {:.0f} steps\n",
+                       r.name, r.phase, r.threads, r.grains, r.steps, r.seconds,
+                       r.grain_steps_per_s() / 1e6, r.grain_steps_per_s() / 1e6 / r.threads,
+                       static_cast<double>(engine.neighbor_pairs()) / r.grains,
+                       rebuilds ? static_cast<double>(r.steps) / rebuilds : INFINITY)
+        << std::flush;
+}
+
+// Times `engine.advance` over `duration`; returns the measurement.
+BenchResult timed(const std::string& name, const char* phase, core::Engine& engine, double duration,
+                  std::ostream& out) {
+    const auto steps = static_cast<std::uint64_t>(std::llround(duration / engine.params().dt));
+    const std::uint64_t rebuilds_before = engine.rebuilds();
+    const auto start = std::chrono::steady_clock::now();
+    engine.advance(steps);
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    BenchResult r{name, phase, engine.params().threads, engine.particles().size(), steps, s};
+    print(r, engine, engine.rebuilds() - rebuilds_before, out);
+    return r;
+}
+
+// The protocol's flow after its 10 time units of collapse, tiled across the channel 1, 8 and
+// 77 times (W up to 5,236, N up to 10^6), each timed for 0.5 time units of flowing.
+void run_flowing_scaling(int threads, double scale, std::vector<BenchResult>& results,
+                         std::ostream& out) {
+    core::EngineParams params = protocol_params(68.0, threads);
+    params.gravity = gravity(35.0);
+    core::Engine collapse(params, protocol_lattice(1.0));
+    collapse.advance(static_cast<std::uint64_t>(std::llround(10.0 / params.dt)));
+    for (int copies : {1, 8, 77}) {
+        core::EngineParams tiled = params;
+        tiled.channel.width = params.channel.width * copies;
+        core::Engine engine(tiled,
+                            tiled_across(collapse.particles(), copies, params.channel.width));
+        results.push_back(timed("scaling", "flowing", engine, 0.5 * scale, out));
+    }
+}
+
 void run_phases(const std::string& name, double widen, const std::vector<Phase>& phases,
                 int threads, double scale, std::vector<BenchResult>& results, std::ostream& out) {
     // The widened lattice keeps 62 sites per 67.58 D of width.
@@ -62,25 +117,11 @@ void run_phases(const std::string& name, double widen, const std::vector<Phase>&
             params.gravity = gravity(angle);
             engine = core::Engine(params, engine.particles());
         }
-        const auto steps =
-            static_cast<std::uint64_t>(std::llround(ph.duration * scale / params.dt));
-        const std::uint64_t rebuilds_before = engine.rebuilds();
-        const auto start = std::chrono::steady_clock::now();
-        engine.advance(steps);
-        const std::uint64_t rebuilds = engine.rebuilds() - rebuilds_before;
-        const double s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (!ph.timed) continue;
-        BenchResult r{name, ph.name, threads, engine.particles().size(), steps, s};
-        out << fmt::format("{:<9} {:<9} threads {}  N {:>8}  {:>7} steps  {:8.2f} s  {:6.2f} M "
-                           "grain-steps/s  ({:.2f} M per thread)  {:.2f} listed pairs/grain, "
-                           "rebuild every {:.0f} steps\n",
-                           r.name, r.phase, threads, r.grains, steps, s,
-                           r.grain_steps_per_s() / 1e6, r.grain_steps_per_s() / 1e6 / threads,
-                           static_cast<double>(engine.neighbor_pairs()) / r.grains,
-                           rebuilds ? static_cast<double>(steps) / rebuilds : INFINITY)
-            << std::flush;
-        results.push_back(r);
+        if (ph.timed)
+            results.push_back(timed(name, ph.name, engine, ph.duration * scale, out));
+        else
+            engine.advance(
+                static_cast<std::uint64_t>(std::llround(ph.duration * scale / params.dt)));
     }
 }
 
@@ -100,6 +141,7 @@ std::vector<BenchResult> run_benchmark(const BenchOptions& o, std::ostream& out)
             for (double widen : {1.0, 8.0, 77.0})
                 run_phases(o.name, widen, {{"collapse", 0.5, true, 35.0}}, threads, o.time_scale,
                            results, out);
+            run_flowing_scaling(threads, o.time_scale, results, out);
         } else {
             throw std::invalid_argument("bench: unknown benchmark '" + o.name +
                                         "' (protocol, dense or scaling)");

@@ -7,8 +7,10 @@
 //   k_n = 2e5, k_t = 2/7 k_n, e = 0.97 (grains and walls), mu = 0.33 / 0.596, dt = 1e-4,
 //   skin 0.1. Phase "collapse" times the first 10 time units, phase "flowing" the next 5.
 // "dense": the same grains settled at theta = 0 for 5 time units, then timed for 2.
-// "scaling": the protocol lattice widened f times (N = 12,987 f), the first 0.5 time units
-//   timed, for f = 1, 8, 77 (N up to 10^6).
+// "scaling": phase "collapse": the protocol lattice widened f times (N = 12,987 f), the first
+//   0.5 time units timed, for f = 1, 8, 77 (N up to 10^6); phase "flowing": the protocol's
+//   flow after its 10 time units of collapse (not timed, nor scaled by time_scale), tiled
+//   f times across the channel (W = 68 f, inner walls removed), 0.5 time units timed.
 #include <ostream>
 #include <string>
 #include <vector>
