@@ -16,6 +16,40 @@ std::string describe_grain(const Particles& p, std::size_t i) {
     return s.str();
 }
 
+// The grains' velocities, spins and loads, with the masses and inertias a kick reads: the
+// element operations shared by the kick-drift pass, the finishing half kick and the load
+// reset. (The loops using them are `omp simd`: they vectorise whatever the aliasing.)
+struct KickArrays {
+    double *vx, *vy, *vz, *wx, *wy, *wz;
+    double *fx, *fy, *fz, *tx, *ty, *tz;
+    const double *inv_mass, *inv_inertia, *mass;
+
+    explicit KickArrays(Particles& p)
+        : vx(p.vx.data()), vy(p.vy.data()), vz(p.vz.data()), wx(p.wx.data()), wy(p.wy.data()),
+          wz(p.wz.data()), fx(p.fx.data()), fy(p.fy.data()), fz(p.fz.data()), tx(p.tx.data()),
+          ty(p.ty.data()), tz(p.tz.data()), inv_mass(p.inv_mass.data()),
+          inv_inertia(p.inv_inertia.data()), mass(p.mass.data()) {}
+
+    // A half kick of grain i over time h: v += h F / m, w += h T / I.
+    void kick(std::size_t i, double h) const {
+        const double hm = h * inv_mass[i], hi = h * inv_inertia[i];
+        vx[i] += hm * fx[i];
+        vy[i] += hm * fy[i];
+        vz[i] += hm * fz[i];
+        wx[i] += hi * tx[i];
+        wy[i] += hi * ty[i];
+        wz[i] += hi * tz[i];
+    }
+
+    // Grain i's loads back to its weight alone.
+    void reset_loads(std::size_t i, Vec3 g) const {
+        fx[i] = mass[i] * g.x;
+        fy[i] = mass[i] * g.y;
+        fz[i] = mass[i] * g.z;
+        tx[i] = ty[i] = tz[i] = 0.0;
+    }
+};
+
 } // namespace
 
 Engine::Engine(const EngineParams& params, Particles initial)
@@ -202,24 +236,10 @@ void Engine::kick_drift(int thread) {
     const double dt = params_.dt, half = 0.5 * dt;
     const double limit2 = 0.25 * params_.skin * params_.skin;
     const Vec3 c = drift_, g = params_.gravity;
+    const KickArrays k(p_);
     double* __restrict x = p_.x.data();
     double* __restrict y = p_.y.data();
     double* __restrict z = p_.z.data();
-    double* __restrict vx = p_.vx.data();
-    double* __restrict vy = p_.vy.data();
-    double* __restrict vz = p_.vz.data();
-    double* __restrict wx = p_.wx.data();
-    double* __restrict wy = p_.wy.data();
-    double* __restrict wz = p_.wz.data();
-    double* __restrict fx = p_.fx.data();
-    double* __restrict fy = p_.fy.data();
-    double* __restrict fz = p_.fz.data();
-    double* __restrict tx = p_.tx.data();
-    double* __restrict ty = p_.ty.data();
-    double* __restrict tz = p_.tz.data();
-    const double* __restrict im = p_.inv_mass.data();
-    const double* __restrict ii = p_.inv_inertia.data();
-    const double* __restrict mass = p_.mass.data();
     const double* __restrict x0 = x0_.data();
     const double* __restrict y0 = y0_.data();
     const double* __restrict z0 = z0_.data();
@@ -228,23 +248,13 @@ void Engine::kick_drift(int thread) {
     const std::size_t first = block_[thread], last = block_[thread + 1];
 #pragma omp simd reduction(| : stale) reduction(+ : sx, sy, sz)
     for (std::size_t i = first; i < last; ++i) {
-        const double hm = half * im[i], hi = half * ii[i];
-        for (int kick = 0; kick < (kPendingKick ? 2 : 1); ++kick) {
-            vx[i] += hm * fx[i];
-            vy[i] += hm * fy[i];
-            vz[i] += hm * fz[i];
-            wx[i] += hi * tx[i];
-            wy[i] += hi * ty[i];
-            wz[i] += hi * tz[i];
-        }
+        if constexpr (kPendingKick) k.kick(i, half);
+        k.kick(i, half);
         // The loads are used up: start the next ones from gravity while the lines are in cache.
-        fx[i] = mass[i] * g.x;
-        fy[i] = mass[i] * g.y;
-        fz[i] = mass[i] * g.z;
-        tx[i] = ty[i] = tz[i] = 0.0;
-        x[i] += dt * vx[i];
-        y[i] += dt * vy[i];
-        z[i] += dt * vz[i];
+        k.reset_loads(i, g);
+        x[i] += dt * k.vx[i];
+        y[i] += dt * k.vy[i];
+        z[i] += dt * k.vz[i];
         const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
         sx += dx;
         sy += dy;
@@ -334,13 +344,9 @@ void Engine::compute_forces(double kick) {
 
 // Gravity on the thread's block (kick_drift does the same in its pass).
 void Engine::reset_loads(int thread) {
-    const Vec3 g = params_.gravity;
-    for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i) {
-        p_.fx[i] = p_.mass[i] * g.x;
-        p_.fy[i] = p_.mass[i] * g.y;
-        p_.fz[i] = p_.mass[i] * g.z;
-        p_.tx[i] = p_.ty[i] = p_.tz[i] = 0.0;
-    }
+    const KickArrays k(p_);
+    for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i)
+        k.reset_loads(i, params_.gravity);
 }
 
 // The loads of one thread's rows (its block's own loads start from gravity, see
@@ -373,30 +379,9 @@ void Engine::force_pass(int t, double kick) {
         }
     }
     if (kick == 0.0) return; // no second half kick (see step_once)
-    double* __restrict vx = p_.vx.data();
-    double* __restrict vy = p_.vy.data();
-    double* __restrict vz = p_.vz.data();
-    double* __restrict wx = p_.wx.data();
-    double* __restrict wy = p_.wy.data();
-    double* __restrict wz = p_.wz.data();
-    const double* __restrict fx = p_.fx.data();
-    const double* __restrict fy = p_.fy.data();
-    const double* __restrict fz = p_.fz.data();
-    const double* __restrict tx = p_.tx.data();
-    const double* __restrict ty = p_.ty.data();
-    const double* __restrict tz = p_.tz.data();
-    const double* __restrict im = p_.inv_mass.data();
-    const double* __restrict ii = p_.inv_inertia.data();
+    const KickArrays k(p_);
 #pragma omp simd
-    for (std::size_t i = first; i < last; ++i) {
-        const double hm = kick * im[i], hi = kick * ii[i];
-        vx[i] += hm * fx[i];
-        vy[i] += hm * fy[i];
-        vz[i] += hm * fz[i];
-        wx[i] += hi * tx[i];
-        wy[i] += hi * ty[i];
-        wz[i] += hi * tz[i];
-    }
+    for (std::size_t i = first; i < last; ++i) k.kick(i, kick);
 }
 
 void Engine::gather_forces() {

@@ -102,7 +102,7 @@ private:
     void combine_drift();
     // Loads at the current positions; then v += kick * F / m (the second half kick; 0 for
     // none), fused with the threads' reduction while the loads are in cache.
-    void compute_forces(double kick); // kick: the second half kick's time step, 0 for none
+    void compute_forces(double kick);
     void reset_loads(int thread);
     void force_pass(int thread, double kick); // inside a parallel region of `threads`
     void gather_forces();                     // boundary loads, overlap bound

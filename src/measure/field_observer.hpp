@@ -20,7 +20,7 @@ public:
     double stop() const { return stop_; }
     bool reads_grains(std::uint64_t step) const override { return step % every_ == 0; }
     void on_step(const core::StepView& view) override {
-        if (view.step % every_ != 0) return;
+        if (!reads_grains(view.step)) return;
         // Half a step of slack: sample times are whole multiples of dt.
         const double slack = 0.5 * view.dt;
         if (view.time + slack >= start_ && view.time - slack <= stop_)

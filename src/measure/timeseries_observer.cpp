@@ -40,7 +40,7 @@ void TimeseriesObserver::sample_now(const core::StepView& view) {
 void TimeseriesObserver::on_step(const core::StepView& view) {
     sum_ += view.step_boundary_forces;
     ++count_;
-    if (view.step % every_ != 0) return;
+    if (!reads_grains(view.step)) return;
     TimeseriesRow row = sample_state(view.particles, view.time);
     const double inv = 1.0 / static_cast<double>(count_);
     row.boundary = inv * sum_;
