@@ -36,12 +36,23 @@ measure::BinSums get_sums(io::BinaryReader& r) {
     return s;
 }
 
-// The per-grain arrays of Particles, in a fixed order.
-template <typename P>
-auto particle_arrays(P& p) {
-    return std::array{&p.x,  &p.y,      &p.z,    &p.vx,       &p.vy,         &p.vz, &p.wx,
-                      &p.wy, &p.wz,     &p.fx,   &p.fy,       &p.fz,         &p.tx, &p.ty,
-                      &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia};
+// Calls `f` on every array of the engine state, in the checkpoint's order (one list for the
+// writer and the reader, so that they cannot disagree). State is EngineState, const or not.
+template <typename State, typename F>
+void for_each_engine_array(State& e, F&& f) {
+    auto& p = e.particles;
+    for (auto* a : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
+                    &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia})
+        f(*a);
+    f(p.id);
+    for (int k = 0; k < core::WallShear::kWalls; ++k) {
+        f(e.wall_shear.x[k]);
+        f(e.wall_shear.y[k]);
+        f(e.wall_shear.z[k]);
+    }
+    f(e.wall_shear.touching);
+    for (auto* a : {&e.row_start, &e.partner}) f(*a);
+    for (auto* a : {&e.shear_x, &e.shear_y, &e.shear_z, &e.x0, &e.y0, &e.z0}) f(*a);
 }
 } // namespace
 
@@ -52,22 +63,7 @@ std::string encode_checkpoint(const RunCheckpoint& c) {
     const core::EngineState& e = c.engine;
     w.value(e.step);
     w.value(e.rebuilds);
-    for (const auto* a : particle_arrays(e.particles)) w.vector(*a);
-    w.vector(e.particles.id);
-    for (int k = 0; k < core::WallShear::kWalls; ++k) {
-        w.vector(e.wall_shear.x[k]);
-        w.vector(e.wall_shear.y[k]);
-        w.vector(e.wall_shear.z[k]);
-    }
-    w.vector(e.wall_shear.touching);
-    w.vector(e.row_start);
-    w.vector(e.partner);
-    w.vector(e.shear_x);
-    w.vector(e.shear_y);
-    w.vector(e.shear_z);
-    w.vector(e.x0);
-    w.vector(e.y0);
-    w.vector(e.z0);
+    for_each_engine_array(e, [&w](const auto& v) { w.vector(v); });
     put(w, e.drift);
     put(w, e.boundary.base);
     put(w, e.boundary.left);
@@ -106,22 +102,7 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         core::EngineState& e = c.engine;
         e.step = r.value<std::uint64_t>();
         e.rebuilds = r.value<std::uint64_t>();
-        for (auto* a : particle_arrays(e.particles)) r.vector(*a);
-        r.vector(e.particles.id);
-        for (int k = 0; k < core::WallShear::kWalls; ++k) {
-            r.vector(e.wall_shear.x[k]);
-            r.vector(e.wall_shear.y[k]);
-            r.vector(e.wall_shear.z[k]);
-        }
-        r.vector(e.wall_shear.touching);
-        r.vector(e.row_start);
-        r.vector(e.partner);
-        r.vector(e.shear_x);
-        r.vector(e.shear_y);
-        r.vector(e.shear_z);
-        r.vector(e.x0);
-        r.vector(e.y0);
-        r.vector(e.z0);
+        for_each_engine_array(e, [&r](auto& v) { r.vector(v); });
         e.drift = get_vec3(r);
         e.boundary.base = get_vec3(r);
         e.boundary.left = get_vec3(r);
