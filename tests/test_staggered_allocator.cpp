@@ -26,6 +26,13 @@ TEST(StaggeredAllocator, LargeArraysSpreadOverTheCacheLinesOfAPage) {
     }
 }
 
+TEST(StaggeredAllocator, SmallArraysStartOnACacheLineToo) {
+    for (std::size_t n : {1, 7, 100, 5000}) {
+        GrainVector<double> v(n, 1.0);
+        EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % 64, 0u) << n;
+    }
+}
+
 TEST(StaggeredAllocator, GrowsCopiesAndSwapsLikeAVector) {
     GrainVector<std::uint32_t> v;
     for (std::uint32_t i = 0; i < 200000; ++i) v.push_back(i); // small blocks, then large

@@ -154,11 +154,18 @@ void Engine::balance_threads() {
         }
         work_[i + 1] = work_[i] + w;
     }
+    // Blocks start on a cache-line boundary of every array (they are line-aligned, see
+    // GrainVector), so that each thread's vector loops load whole lines: a block starting
+    // mid-line made the second thread's kick-drift pass ~1.6x slower (measured), every
+    // vector load straddling two lines.
+    constexpr std::size_t kGrainsPerLine = detail::kCacheLine / sizeof(double);
     block_.assign(threads + 1, n);
     block_[0] = 0;
-    for (int t = 1; t < threads; ++t)
-        block_[t] = static_cast<std::size_t>(
+    for (int t = 1; t < threads; ++t) {
+        const auto split = static_cast<std::size_t>(
             std::lower_bound(work_.begin(), work_.end(), work_[n] * t / threads) - work_.begin());
+        block_[t] = split / kGrainsPerLine * kGrainsPerLine;
+    }
     size_thread_buffers();
 }
 

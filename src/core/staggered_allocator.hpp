@@ -7,7 +7,9 @@
 // evict each other's lines before they are used up. (Measured on this project's 2-core EPYC
 // VM: one loop over 32 arrays of 10^6 doubles costs 81 ns per element with page-aligned
 // arrays and 10 ns with staggered ones.) This allocator shifts each large block by a
-// different number of cache lines, so that side-by-side streams spread over the sets.
+// different number of cache lines, so that side-by-side streams spread over the sets, and
+// starts every block on a cache line (the engine splits the grains between threads on line
+// boundaries, so that every thread's vector loops load whole lines).
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -19,8 +21,8 @@ namespace chuteflow::core {
 namespace detail {
 inline constexpr std::size_t kCacheLine = 64;
 inline constexpr std::size_t kStaggerLines = 64;       // a page's worth of L1 sets
-inline constexpr std::size_t kStaggerFrom = 64 * 1024; // smaller blocks come from the heap
-// A header before each large block: the pointer operator new returned.
+inline constexpr std::size_t kStaggerFrom = 64 * 1024; // smaller blocks are not staggered
+// A header before each block: the pointer operator new returned.
 inline constexpr std::size_t kHeader = kCacheLine;
 
 inline std::size_t next_stagger() {
@@ -38,10 +40,10 @@ public:
     template <typename U>
     StaggeredAllocator(const StaggeredAllocator<U>&) noexcept {}
 
+    // Every block starts on a cache line; large ones are staggered.
     T* allocate(std::size_t n) {
         const std::size_t bytes = n * sizeof(T);
-        if (bytes < detail::kStaggerFrom) return std::allocator<T>{}.allocate(n);
-        const std::size_t shift = detail::next_stagger();
+        const std::size_t shift = bytes < detail::kStaggerFrom ? 0 : detail::next_stagger();
         auto* raw = static_cast<std::byte*>(
             ::operator new (detail::kHeader + shift + bytes, std::align_val_t{detail::kCacheLine}));
         std::byte* data = raw + detail::kHeader + shift;
@@ -49,8 +51,7 @@ public:
         return reinterpret_cast<T*>(data);
     }
 
-    void deallocate(T* p, std::size_t n) noexcept {
-        if (n * sizeof(T) < detail::kStaggerFrom) return std::allocator<T>{}.deallocate(p, n);
+    void deallocate(T* p, std::size_t) noexcept {
         auto* data = reinterpret_cast<std::byte*>(p);
         ::operator delete (*reinterpret_cast<std::byte**>(data - sizeof(std::byte*)),
                            std::align_val_t{detail::kCacheLine});
