@@ -204,42 +204,36 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
     }
 }
 
-// One step in one parallel region when the list stays valid (the common case): each
-// thread kicks and drifts its own block, one thread combines the displacement sums in
-// thread order (bitwise reproducible), and the threads go on to the forces. A stale list
-// leaves the region for the rebuild, then the forces run in a region of their own.
+// A step: the forces at the drifted positions, then either the second half kick (`finish`:
+// the step ends on whole-step velocities) or, fused into the contact pass, the next step's
+// kicks and drift chunk by chunk while the chunk's lines are in cache (one sweep over the
+// grains per step: the first kick-drift pass of an `advance`, or after a finished step, is
+// the only separate one). Either way the same operations in the same order: bitwise the
+// same trajectory. A stale list is rebuilt between the drift and the forces.
 void Engine::step_once(bool finish) {
+    if (!drifted_) {
+#pragma omp parallel num_threads(params_.threads)
+        kick_drift_pass(omp_get_thread_num());
+        combine_drift();
+    }
+    if (stale_) rebuild();
     const double kick = finish ? 0.5 * params_.dt : 0.0;
 #pragma omp parallel num_threads(params_.threads)
-    {
-        const int t = omp_get_thread_num();
-        if (kick_pending_)
-            kick_drift<true>(t);
-        else
-            kick_drift<false>(t);
-#pragma omp barrier
-#pragma omp single
-        combine_drift();
-        // (the single's closing barrier: every thread sees stale_)
-        if (!stale_) force_pass(t, kick);
-    }
-    kick_pending_ = !finish;
-    if (stale_) {
-        rebuild();
-        compute_forces(kick);
-    } else {
-        gather_forces();
-    }
+    force_pass(omp_get_thread_num(), kick, !finish);
+    gather_forces();
+    drifted_ = !finish;
+    if (drifted_) combine_drift();
 }
 
-// First half kick and drift of the thread's block, and its share of the list's validity
-// test. Two grains cannot have come closer by more than |d_i - c| + |d_j - c| for their
-// displacements d since the last build and any common vector c; with c the mean
-// displacement (one step old), a flow that moves as a whole does not wear the skin out. A
-// NaN also marks the list stale (and is reported at the rebuild). With kPendingKick the
-// previous step's second half kick comes first.
+// Kicks (with kPendingKick, the previous step's second half kick first), drift, loads
+// reset and share of the list's validity test of grains [first, last). Two grains cannot
+// have come closer by more than |d_i - c| + |d_j - c| for their displacements d since the
+// last build and any common vector c; with c the mean displacement (one step old), a flow
+// that moves as a whole does not wear the skin out. A NaN also marks the list stale (and is
+// reported at the rebuild). Not inlined: both passes run the same code on the same chunks,
+// so the displacement sums round alike.
 template <bool kPendingKick>
-void Engine::kick_drift(int thread) {
+[[gnu::noinline]] Engine::DriftSum Engine::kick_drift(std::size_t first, std::size_t last) {
     const double dt = params_.dt, half = 0.5 * dt;
     const double limit2 = 0.25 * params_.skin * params_.skin;
     const Vec3 c = drift_, g = params_.gravity;
@@ -252,7 +246,6 @@ void Engine::kick_drift(int thread) {
     const double* __restrict z0 = z0_.data();
     int stale = 0;
     double sx = 0.0, sy = 0.0, sz = 0.0;
-    const std::size_t first = block_[thread], last = block_[thread + 1];
 #pragma omp simd reduction(| : stale) reduction(+ : sx, sy, sz)
     for (std::size_t i = first; i < last; ++i) {
         if constexpr (kPendingKick) k.kick(i, half);
@@ -269,15 +262,33 @@ void Engine::kick_drift(int thread) {
         const double ex = dx - c.x, ey = dy - c.y, ez = dz - c.z;
         stale |= !(ex * ex + ey * ey + ez * ez <= limit2);
     }
-    drift_parts_[thread] = {{sx, sy, sz}, stale != 0};
+    return {{sx, sy, sz}, stale != 0};
+}
+
+void Engine::kick_drift_pass(int thread) {
+    const std::size_t first = block_[thread], last = block_[thread + 1];
+    auto& chunks = drift_parts_[thread].chunks;
+    chunks.resize((last - first + kChunk - 1) / kChunk);
+    for (std::size_t c = first; c < last; c += kChunk)
+        chunks[(c - first) / kChunk] = kick_drift<false>(c, std::min(c + kChunk, last));
+    fold_drift(thread);
+}
+
+void Engine::fold_drift(int thread) {
+    DriftPart& d = drift_parts_[thread];
+    d.total = {};
+    for (const DriftSum& c : d.chunks) {
+        d.total.sum += c.sum;
+        d.total.stale = d.total.stale || c.stale;
+    }
 }
 
 void Engine::combine_drift() {
     Vec3 sum{};
     bool stale = false;
     for (const DriftPart& d : drift_parts_) {
-        sum += d.sum;
-        stale = stale || d.stale;
+        sum += d.total.sum;
+        stale = stale || d.total.stale;
     }
     drift_ = (1.0 / static_cast<double>(p_.size())) * sum;
     stale_ = stale || !(norm2(drift_) <= kMaxCommonDrift * kMaxCommonDrift);
@@ -344,12 +355,12 @@ void Engine::compute_forces(double kick) {
     {
         const int t = omp_get_thread_num();
         reset_loads(t);
-        force_pass(t, kick);
+        force_pass(t, kick, false);
     }
     gather_forces();
 }
 
-// Gravity on the thread's block (kick_drift does the same in its pass).
+// Gravity on the thread's block (kick_drift does the same).
 void Engine::reset_loads(int thread) {
     const KickArrays k(p_);
     for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i)
@@ -358,15 +369,16 @@ void Engine::reset_loads(int thread) {
 
 // The loads of one thread's rows (its block's own loads start from gravity, see
 // reset_loads), then (after a barrier of the enclosing parallel region) the reduction into
-// its block and the second half kick.
-void Engine::force_pass(int t, double kick) {
+// its block, the kick-drift of the chunks other threads' rows reach (with `drift`) and the
+// second half kick.
+void Engine::force_pass(int t, double kick, bool drift) {
     ThreadLoads& l = loads_[t];
     // A thread writes the loads of its own block directly, and those it puts on grains past
     // its block into its interface buffer.
     for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) std::fill(a->begin(), a->end(), 0.0);
     l.boundary = {};
     l.max_overlap = 0.0;
-    contact_forces(t);
+    contact_forces(t, drift);
 #pragma omp barrier
     const std::size_t first = block_[t], last = block_[t + 1];
     // Add what earlier threads' rows put on this block, always in thread order (bitwise
@@ -384,6 +396,14 @@ void Engine::force_pass(int t, double kick) {
             p_.ty[i] += o.ty[q];
             p_.tz[i] += o.tz[q];
         }
+    }
+    if (drift) {
+        // The chunks earlier threads' rows reach: complete only now, and no longer read.
+        auto& chunks = drift_parts_[t].chunks;
+        const std::size_t shared_end = unshared_begin(t);
+        for (std::size_t c = first; c < shared_end; c += kChunk)
+            chunks[(c - first) / kChunk] = kick_drift<true>(c, std::min(c + kChunk, last));
+        fold_drift(t);
     }
     if (kick == 0.0) return; // no second half kick (see step_once)
     const KickArrays k(p_);
@@ -412,7 +432,17 @@ void Engine::gather_forces() {
 // grain's loads are complete for this thread once its row is done (a half list: later rows
 // never reach it), so the walls add theirs in the same order as a separate pass would, while
 // the grain's data are in cache.
-void Engine::contact_forces(int thread) {
+// Each chunk of rows is followed, with `drift`, by its grains' kick-drift once no row left
+// reads or loads them: rows only reach later grains, so after the chunk's rows its grains'
+// loads are complete, unless an earlier thread's rows reach them (those wait for the
+// barrier, see force_pass).
+std::size_t Engine::unshared_begin(int thread) const {
+    std::size_t end = block_[thread];
+    for (int u = 0; u < thread; ++u) end = std::max(end, loads_[u].first + loads_[u].fx.size());
+    return std::min(end, block_[thread + 1]);
+}
+
+void Engine::contact_forces(int thread, bool drift) {
     ThreadLoads& l = loads_[thread];
     // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the
     // compiler need not reload them for every pair.
@@ -449,77 +479,85 @@ void Engine::contact_forces(int thread) {
     const Channel ch = params_.channel;
     const LinearSpringDashpot law = grain_law_;
     double max_overlap = 0.0;
-    for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i) {
-        const Vec3 xi{x[i], y[i], z[i]};
-        const double ri = radius[i];
-        Vec3 fi{}, ti{};
-        bool touched = false; // a row without contacts leaves its grain's loads as they are
-        for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
-            const std::uint32_t j = partner[k];
-            double dx = xi.x - x[j], dy = xi.y - y[j];
-            const double dz = xi.z - z[j];
-            ch.minimum_image(dx, dy);
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            const double rj = radius[j], contact = ri + rj;
-            if (r2 >= contact * contact) {
-                // Contact open: history forgotten, stored only if it is not already +0 (bit
-                // patterns: a -0 is reset too), so that the lines of a gas's open pairs are
-                // not written back every step.
-                if ((std::bit_cast<std::uint64_t>(sx[k]) | std::bit_cast<std::uint64_t>(sy[k]) |
-                     std::bit_cast<std::uint64_t>(sz[k])) != 0)
-                    sx[k] = sy[k] = sz[k] = 0.0;
-                continue;
+    const std::size_t first = block_[thread], shared_end = unshared_begin(thread);
+    if (drift) drift_parts_[thread].chunks.resize((end - first + kChunk - 1) / kChunk);
+    for (std::size_t c = first; c < end; c += kChunk) {
+        const std::size_t c_end = std::min(c + kChunk, end);
+        for (std::size_t i = c; i < c_end; ++i) {
+            const Vec3 xi{x[i], y[i], z[i]};
+            const double ri = radius[i];
+            Vec3 fi{}, ti{};
+            bool touched = false; // a row without contacts leaves its grain's loads as they are
+            for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+                const std::uint32_t j = partner[k];
+                double dx = xi.x - x[j], dy = xi.y - y[j];
+                const double dz = xi.z - z[j];
+                ch.minimum_image(dx, dy);
+                const double r2 = dx * dx + dy * dy + dz * dz;
+                const double rj = radius[j], contact = ri + rj;
+                if (r2 >= contact * contact) {
+                    // Contact open: history forgotten, stored only if it is not already +0 (bit
+                    // patterns: a -0 is reset too), so that the lines of a gas's open pairs are
+                    // not written back every step.
+                    if ((std::bit_cast<std::uint64_t>(sx[k]) | std::bit_cast<std::uint64_t>(sy[k]) |
+                         std::bit_cast<std::uint64_t>(sz[k])) != 0)
+                        sx[k] = sy[k] = sz[k] = 0.0;
+                    continue;
+                }
+                touched = true;
+                // Grain i's velocities and mass are loaded only for a contact (most listed
+                // pairs of a gas are open).
+                const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
+                const double mi = mass[i];
+                const double r = std::sqrt(r2);
+                const Vec3 nrm = (1.0 / r) * Vec3{dx, dy, dz};
+                const Vec3 wsum = ri * wi + rj * Vec3{wx[j], wy[j], wz[j]};
+                const Vec3 vrel = vi - Vec3{vx[j], vy[j], vz[j]} - cross(wsum, nrm);
+                const double mj = mass[j];
+                Vec3 shear{sx[k], sy[k], sz[k]};
+                const ContactLoad c =
+                    law.apply({nrm, contact - r, vrel, mi * mj / (mi + mj)}, shear);
+                sx[k] = shear.x;
+                sy[k] = shear.y;
+                sz[k] = shear.z;
+                fi += c.force;
+                ti += ri * c.torque_per_radius;
+                const Vec3 tj = rj * c.torque_per_radius;
+                if (j < end) {
+                    fx[j] -= c.force.x;
+                    fy[j] -= c.force.y;
+                    fz[j] -= c.force.z;
+                    tx[j] += tj.x;
+                    ty[j] += tj.y;
+                    tz[j] += tj.z;
+                } else {
+                    const std::size_t q = j - end;
+                    lfx[q] -= c.force.x;
+                    lfy[q] -= c.force.y;
+                    lfz[q] -= c.force.z;
+                    ltx[q] += tj.x;
+                    lty[q] += tj.y;
+                    ltz[q] += tj.z;
+                }
+                max_overlap = std::max(max_overlap, (contact - r) / (2.0 * std::min(ri, rj)));
             }
-            touched = true;
-            // Grain i's velocities and mass are loaded only for a contact (most listed
-            // pairs of a gas are open).
-            const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
-            const double mi = mass[i];
-            const double r = std::sqrt(r2);
-            const Vec3 nrm = (1.0 / r) * Vec3{dx, dy, dz};
-            const Vec3 wsum = ri * wi + rj * Vec3{wx[j], wy[j], wz[j]};
-            const Vec3 vrel = vi - Vec3{vx[j], vy[j], vz[j]} - cross(wsum, nrm);
-            const double mj = mass[j];
-            Vec3 shear{sx[k], sy[k], sz[k]};
-            const ContactLoad c = law.apply({nrm, contact - r, vrel, mi * mj / (mi + mj)}, shear);
-            sx[k] = shear.x;
-            sy[k] = shear.y;
-            sz[k] = shear.z;
-            fi += c.force;
-            ti += ri * c.torque_per_radius;
-            const Vec3 tj = rj * c.torque_per_radius;
-            if (j < end) {
-                fx[j] -= c.force.x;
-                fy[j] -= c.force.y;
-                fz[j] -= c.force.z;
-                tx[j] += tj.x;
-                ty[j] += tj.y;
-                tz[j] += tj.z;
-            } else {
-                const std::size_t q = j - end;
-                lfx[q] -= c.force.x;
-                lfy[q] -= c.force.y;
-                lfz[q] -= c.force.z;
-                ltx[q] += tj.x;
-                lty[q] += tj.y;
-                ltz[q] += tj.z;
+            const bool walls = near_walls(i);
+            if (!touched && !walls) continue; // the grain's loads stay as they are
+            Vec3 force{fx[i], fy[i], fz[i]}, torque{tx[i], ty[i], tz[i]};
+            if (touched) {
+                force += fi;
+                torque += ti;
             }
-            max_overlap = std::max(max_overlap, (contact - r) / (2.0 * std::min(ri, rj)));
+            if (walls) wall_contacts(i, l, force, torque, max_overlap);
+            fx[i] = force.x;
+            fy[i] = force.y;
+            fz[i] = force.z;
+            tx[i] = torque.x;
+            ty[i] = torque.y;
+            tz[i] = torque.z;
         }
-        const bool walls = near_walls(i);
-        if (!touched && !walls) continue; // the grain's loads stay as they are
-        Vec3 force{fx[i], fy[i], fz[i]}, torque{tx[i], ty[i], tz[i]};
-        if (touched) {
-            force += fi;
-            torque += ti;
-        }
-        if (walls) wall_contacts(i, l, force, torque, max_overlap);
-        fx[i] = force.x;
-        fy[i] = force.y;
-        fz[i] = force.z;
-        tx[i] = torque.x;
-        ty[i] = torque.y;
-        tz[i] = torque.z;
+        if (drift && c >= shared_end)
+            drift_parts_[thread].chunks[(c - first) / kChunk] = kick_drift<true>(c, c_end);
     }
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }

@@ -97,16 +97,30 @@ private:
     void balance_threads();
     void size_thread_buffers();
     void step_once(bool finish); // finish: end on whole-step velocities (see advance)
+    // A grain range's kick(s) and drift (see kick_drift_pass), with its displacement sum.
+    struct DriftSum {
+        Vec3 sum;
+        bool stale = false;
+    };
     template <bool kPendingKick>
-    void kick_drift(int thread);
-    void combine_drift();
+    DriftSum kick_drift(std::size_t first, std::size_t last);
+    void kick_drift_pass(int thread); // first half kick and drift of the thread's block
+    void fold_drift(int thread);      // the block's chunk sums, in chunk order
+    void combine_drift();             // the threads' sums, in thread order
     // Loads at the current positions; then v += kick * F / m (the second half kick; 0 for
     // none), fused with the threads' reduction while the loads are in cache.
     void compute_forces(double kick);
     void reset_loads(int thread);
-    void force_pass(int thread, double kick); // inside a parallel region of `threads`
-    void gather_forces();                     // boundary loads, overlap bound
-    void contact_forces(int thread);          // grain-grain and wall contacts of the thread's rows
+    // Inside a parallel region of `threads`. With `drift`, each chunk of rows is kicked
+    // twice (the step's second half kick, the next step's first) and drifted as soon as its
+    // loads are complete, while its lines are in cache (see step_once).
+    void force_pass(int thread, double kick, bool drift);
+    void gather_forces(); // boundary loads, overlap bound
+    // Grain-grain and wall contacts of the thread's rows (and, with `drift`, the kick-drift
+    // of each chunk whose loads are complete).
+    void contact_forces(int thread, bool drift);
+    // First grain of the thread's block that no earlier thread's rows reach.
+    std::size_t unshared_begin(int thread) const;
     void check_positions() const;
 
     // What one thread accumulates besides its own block's loads: those on the grains
@@ -129,10 +143,13 @@ private:
     NeighborList list_;
     WallShear wall_shear_;
     std::vector<ThreadLoads> loads_;
-    // Each thread's displacement sum and list test (kick_drift), combined in thread order.
+    // Each thread's displacement sum and list test: its chunks' (kChunk grains each, from
+    // the block's start), folded in chunk order, then the threads' in thread order, so the
+    // sum's rounding is the same whichever pass drifted the grains.
+    static constexpr std::size_t kChunk = 64;
     struct alignas(64) DriftPart {
-        Vec3 sum;
-        bool stale = false;
+        DriftSum total;
+        std::vector<DriftSum> chunks;
     };
     std::vector<DriftPart> drift_parts_;
     std::vector<std::size_t> block_;   // thread t owns rows [block_[t], block_[t + 1])
@@ -140,7 +157,9 @@ private:
     GrainVector<double> x0_, y0_, z0_; // positions at the last rebuild
     Vec3 drift_{};                     // mean displacement since then (see kick_drift)
     bool stale_ = false;
-    bool kick_pending_ = false; // the last step's second half kick is still to be applied
+    // Within `advance`: the grains were already kicked and drifted past the last force
+    // evaluation (by the fused pass), so the next step starts with its forces.
+    bool drifted_ = false;
     BoundaryForces boundary_;
     double max_overlap_ = 0.0;
     double max_radius_ = 0.0;
