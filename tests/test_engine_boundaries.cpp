@@ -169,11 +169,14 @@ private:
 };
 } // namespace
 
-// Between the steps nobody looks at, the engine leaves a step's second half kick to the next
-// step's pass: the trajectory must be bitwise that of steps taken one at a time (each of
-// which ends on whole-step velocities), and an observer must see whole-step velocities.
+// Between the steps nobody looks at, the engine does a step's second half kick together
+// with the next step's first kick and drift, chunk by chunk inside the contact pass (chunks
+// other threads' rows reach after the barrier): the trajectory must be bitwise that of steps
+// taken one at a time (each of which ends on whole-step velocities), and an observer must
+// see whole-step velocities. Three threads: a block with earlier threads' rows on both
+// sides of its own.
 TEST(Determinism, DeferredHalfKicksGiveTheStepByStepTrajectory) {
-    for (int threads : {1, 2}) {
+    for (int threads : {1, 2, 3}) {
         core::Engine one = dense_flow(threads), chunked = dense_flow(threads);
         EveryNth watch(250);
         core::Observer* observers[] = {&watch};

@@ -80,7 +80,7 @@ Engine::Engine(const EngineParams& params, Particles initial)
     loads_.resize(params_.threads);
     drift_parts_.resize(params_.threads);
     rebuild();
-    compute_forces(0.0);
+    compute_forces();
 }
 
 void Engine::check_positions() const {
@@ -188,8 +188,8 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
         const BoundaryForces before = boundary_;
         // A step ends on whole-step velocities when someone will look at them: the caller
         // after the last step, an observer that reads the grains. Otherwise its second half
-        // kick is left to the next step's pass over the grains (same operations, same
-        // order: bitwise the same trajectory), which saves a pass over the velocities.
+        // kick is done with the next step's first and drift inside the contact pass (same
+        // operations, same order: bitwise the same trajectory; see step_once).
         bool finish = s + 1 == steps;
         for (Observer* o : observers) finish = finish || o->reads_grains(step_ + 1);
         step_once(finish);
@@ -350,12 +350,12 @@ StepView Engine::view() const {
     return {step_, time(), params_.dt, p_, params_.gravity, boundary_};
 }
 
-void Engine::compute_forces(double kick) {
+void Engine::compute_forces() {
 #pragma omp parallel num_threads(params_.threads)
     {
         const int t = omp_get_thread_num();
         reset_loads(t);
-        force_pass(t, kick, false);
+        force_pass(t, 0.0, false);
     }
     gather_forces();
 }
@@ -428,6 +428,13 @@ void Engine::gather_forces() {
     }
 }
 
+// The first grain of the thread's block that no earlier thread's rows reach.
+std::size_t Engine::unshared_begin(int thread) const {
+    std::size_t end = block_[thread];
+    for (int u = 0; u < thread; ++u) end = std::max(end, loads_[u].first + loads_[u].fx.size());
+    return std::min(end, block_[thread + 1]);
+}
+
 // Grain-grain contacts row by row, each row followed by its grain's wall contacts: the
 // grain's loads are complete for this thread once its row is done (a half list: later rows
 // never reach it), so the walls add theirs in the same order as a separate pass would, while
@@ -436,12 +443,6 @@ void Engine::gather_forces() {
 // reads or loads them: rows only reach later grains, so after the chunk's rows its grains'
 // loads are complete, unless an earlier thread's rows reach them (those wait for the
 // barrier, see force_pass).
-std::size_t Engine::unshared_begin(int thread) const {
-    std::size_t end = block_[thread];
-    for (int u = 0; u < thread; ++u) end = std::max(end, loads_[u].first + loads_[u].fx.size());
-    return std::min(end, block_[thread + 1]);
-}
-
 void Engine::contact_forces(int thread, bool drift) {
     ThreadLoads& l = loads_[thread];
     // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the

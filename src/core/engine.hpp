@@ -107,9 +107,7 @@ private:
     void kick_drift_pass(int thread); // first half kick and drift of the thread's block
     void fold_drift(int thread);      // the block's chunk sums, in chunk order
     void combine_drift();             // the threads' sums, in thread order
-    // Loads at the current positions; then v += kick * F / m (the second half kick; 0 for
-    // none), fused with the threads' reduction while the loads are in cache.
-    void compute_forces(double kick);
+    void compute_forces();            // loads at the current positions (construction)
     void reset_loads(int thread);
     // Inside a parallel region of `threads`. With `drift`, each chunk of rows is kicked
     // twice (the step's second half kick, the next step's first) and drifted as soon as its

@@ -44,8 +44,9 @@ public:
     virtual ~Observer() = default;
     virtual void on_step(const StepView& view) = 0;
     // Whether on_step will read the grains after step `step`. On the other steps the view's
-    // velocities may lack the step's second half kick (the engine saves a pass over the
-    // grains); time, step and boundary forces are always whole.
+    // grains are not a state of that step (the engine has already kicked and drifted them
+    // towards the next, in the sweep that computed the step's forces); time, step and
+    // boundary forces are always whole.
     virtual bool reads_grains(std::uint64_t step) const {
         (void)step;
         return true;
