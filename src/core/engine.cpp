@@ -524,22 +524,20 @@ void Engine::contact_forces(int thread, bool drift) {
                 fi += c.force;
                 ti += ri * c.torque_per_radius;
                 const Vec3 tj = rj * c.torque_per_radius;
-                if (j < end) {
-                    fx[j] -= c.force.x;
-                    fy[j] -= c.force.y;
-                    fz[j] -= c.force.z;
-                    tx[j] += tj.x;
-                    ty[j] += tj.y;
-                    tz[j] += tj.z;
-                } else {
-                    const std::size_t q = j - end;
-                    lfx[q] -= c.force.x;
-                    lfy[q] -= c.force.y;
-                    lfz[q] -= c.force.z;
-                    ltx[q] += tj.x;
-                    lty[q] += tj.y;
-                    ltz[q] += tj.z;
-                }
+                // The reaction on j: into the block's loads, or past it into the interface.
+                const auto react = [&](double* ax, double* ay, double* az, double* bx, double* by,
+                                       double* bz, std::size_t q) {
+                    ax[q] -= c.force.x;
+                    ay[q] -= c.force.y;
+                    az[q] -= c.force.z;
+                    bx[q] += tj.x;
+                    by[q] += tj.y;
+                    bz[q] += tj.z;
+                };
+                if (j < end)
+                    react(fx, fy, fz, tx, ty, tz, j);
+                else
+                    react(lfx, lfy, lfz, ltx, lty, ltz, j - end);
                 max_overlap = std::max(max_overlap, (contact - r) / (2.0 * std::min(ri, rj)));
             }
             const bool walls = near_walls(i);
