@@ -159,6 +159,10 @@ TEST(Sweep, InterruptedSweepResumesItsPoints) {
     ASSERT_EQ(killed.status, 0);
     for (int k = 0; k < 100 && sh("kill -0 $(cat " + pid_file + ")").status == 0; ++k)
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // The sweep itself ends once its running points have written their checkpoints (it used
+    // to wait forever for the points it had not started).
+    ASSERT_NE(sh("kill -0 $(cat " + pid_file + ") 2> /dev/null").status, 0)
+        << "the interrupted sweep is still running";
     const std::string log = slurp(dir / "log");
     EXPECT_NE(log.find("interrupted (checkpoint written)"), std::string::npos) << log;
     EXPECT_FALSE(fs::exists(dir / "out" / "theta40_H4" / "performance.json"));

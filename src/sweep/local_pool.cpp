@@ -76,7 +76,9 @@ PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>&
     std::map<pid_t, std::size_t> running; // pid -> position in `indices`
     std::size_t next = 0;
     bool stopping = false;
-    while (next < indices.size() || !running.empty()) {
+    // Once stopping, the points not started stay for the resumed sweep: only the running
+    // ones are waited for.
+    while ((!stopping && next < indices.size()) || !running.empty()) {
         if (!stopping && o.stop_requested && o.stop_requested->load()) {
             stopping = result.stopped = true;
             for (const auto& [pid, k] : running) kill(pid, SIGTERM);
