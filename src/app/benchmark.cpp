@@ -5,9 +5,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 namespace chuteflow::app {
@@ -48,6 +50,11 @@ core::Particles protocol_lattice(double widen) {
     return setup::orthorhombic_lattice(s);
 }
 
+// The protocol lattice widened `widen` times keeps 62 sites per 67.58 D of width.
+double widened_width(double widen) {
+    return 68.0 + 1.09 * 62.0 * (widen - 1.0);
+}
+
 // `copies` copies of a channel's grains side by side across it, in a channel `copies` times
 // as wide (the inner walls removed; shear histories start afresh): a wide channel's flow,
 // N times `copies`.
@@ -72,17 +79,47 @@ void print(const BenchResult& r, const core::Engine& engine, std::uint64_t rebui
         << std::flush;
 }
 
+// Seconds `engine.advance` takes over `steps`.
+double advance_seconds(core::Engine& engine, std::uint64_t steps) {
+    const auto start = std::chrono::steady_clock::now();
+    engine.advance(steps);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 // Times `engine.advance` over `duration`; returns the measurement.
 BenchResult timed(const std::string& name, const char* phase, core::Engine& engine, double duration,
                   std::ostream& out) {
     const auto steps = static_cast<std::uint64_t>(std::llround(duration / engine.params().dt));
     const std::uint64_t rebuilds_before = engine.rebuilds();
-    const auto start = std::chrono::steady_clock::now();
-    engine.advance(steps);
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s = advance_seconds(engine, steps);
     BenchResult r{name, phase, engine.params().threads, engine.particles().size(), steps, s};
     print(r, engine, engine.rebuilds() - rebuilds_before, out);
+    return r;
+}
+
+// The scaling sizes' measurement: the same `duration` from the same state, repeated on
+// copies of `engine` so that the small sizes (a fraction of a second each) run about as many
+// grain-steps as 10^5 grains do once; the median time is kept, the spread printed. (A single
+// 0.4 s measurement at N = 12,987 varied by 1.5x on this noisy VM.)
+BenchResult timed_repeats(const char* phase, const core::Engine& engine, double duration,
+                          std::ostream& out) {
+    const std::size_t n = engine.particles().size();
+    const int repeats = static_cast<int>(std::clamp(std::llround(2e5 / n), 1LL, 5LL));
+    const auto steps = static_cast<std::uint64_t>(std::llround(duration / engine.params().dt));
+    std::vector<double> seconds;
+    std::optional<core::Engine> run;
+    for (int k = 0; k < repeats; ++k) {
+        run.emplace(engine);
+        seconds.push_back(advance_seconds(*run, steps));
+    }
+    std::sort(seconds.begin(), seconds.end());
+    BenchResult r{"scaling", phase, engine.params().threads, n, steps, seconds[seconds.size() / 2]};
+    print(r, *run, run->rebuilds() - engine.rebuilds(), out);
+    if (repeats > 1)
+        out << fmt::format("          median of {} runs: {:.2f} to {:.2f} M grain-steps/s\n",
+                           repeats, n * steps / seconds.back() / 1e6,
+                           n * steps / seconds.front() / 1e6)
+            << std::flush;
     return r;
 }
 
@@ -97,20 +134,18 @@ void run_flowing_scaling(int threads, double scale, std::vector<BenchResult>& re
     for (int copies : {1, 8, 77}) {
         core::EngineParams tiled = params;
         tiled.channel.width = params.channel.width * copies;
-        core::Engine engine(tiled,
-                            tiled_across(collapse.particles(), copies, params.channel.width));
-        results.push_back(timed("scaling", "flowing", engine, 0.5 * scale, out));
+        const core::Engine engine(tiled,
+                                  tiled_across(collapse.particles(), copies, params.channel.width));
+        results.push_back(timed_repeats("flowing", engine, 0.5 * scale, out));
     }
 }
 
-void run_phases(const std::string& name, double widen, const std::vector<Phase>& phases,
-                int threads, double scale, std::vector<BenchResult>& results, std::ostream& out) {
-    // The widened lattice keeps 62 sites per 67.58 D of width.
-    const double width = 68.0 + 1.09 * 62.0 * (widen - 1.0);
-    core::EngineParams params = protocol_params(width, threads);
+void run_phases(const std::string& name, const std::vector<Phase>& phases, int threads,
+                double scale, std::vector<BenchResult>& results, std::ostream& out) {
+    core::EngineParams params = protocol_params(68.0, threads);
     double angle = phases.front().angle_deg;
     params.gravity = gravity(angle);
-    core::Engine engine(params, protocol_lattice(widen));
+    core::Engine engine(params, protocol_lattice(1.0));
     for (const Phase& ph : phases) {
         if (ph.angle_deg != angle) { // a change of inclination: a fresh engine
             angle = ph.angle_deg;
@@ -132,15 +167,18 @@ std::vector<BenchResult> run_benchmark(const BenchOptions& o, std::ostream& out)
     for (int threads : o.threads) {
         if (threads < 1) throw std::invalid_argument("bench: thread counts must be at least 1");
         if (o.name == "protocol") {
-            run_phases(o.name, 1.0, {{"collapse", 10.0, true, 35.0}, {"flowing", 5.0, true, 35.0}},
+            run_phases(o.name, {{"collapse", 10.0, true, 35.0}, {"flowing", 5.0, true, 35.0}},
                        threads, o.time_scale, results, out);
         } else if (o.name == "dense") {
-            run_phases(o.name, 1.0, {{"settle", 5.0, false, 0.0}, {"settled", 2.0, true, 0.0}},
-                       threads, o.time_scale, results, out);
+            run_phases(o.name, {{"settle", 5.0, false, 0.0}, {"settled", 2.0, true, 0.0}}, threads,
+                       o.time_scale, results, out);
         } else if (o.name == "scaling") {
-            for (double widen : {1.0, 8.0, 77.0})
-                run_phases(o.name, widen, {{"collapse", 0.5, true, 35.0}}, threads, o.time_scale,
-                           results, out);
+            for (double widen : {1.0, 8.0, 77.0}) {
+                core::EngineParams params = protocol_params(widened_width(widen), threads);
+                params.gravity = gravity(35.0);
+                const core::Engine engine(params, protocol_lattice(widen));
+                results.push_back(timed_repeats("collapse", engine, 0.5 * o.time_scale, out));
+            }
             run_flowing_scaling(threads, o.time_scale, results, out);
         } else {
             throw std::invalid_argument("bench: unknown benchmark '" + o.name +
