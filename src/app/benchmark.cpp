@@ -104,7 +104,7 @@ BenchResult timed(const std::string& name, const char* phase, core::Engine& engi
 BenchResult timed_repeats(const char* phase, const core::Engine& engine, double duration,
                           std::ostream& out) {
     const std::size_t n = engine.particles().size();
-    const int repeats = static_cast<int>(std::clamp(std::llround(2e5 / n), 1LL, 5LL));
+    const int repeats = static_cast<int>(std::clamp(std::llround(3e5 / n), 1LL, 5LL));
     const auto steps = static_cast<std::uint64_t>(std::llround(duration / engine.params().dt));
     std::vector<double> seconds;
     std::optional<core::Engine> run;

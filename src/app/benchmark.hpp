@@ -11,7 +11,7 @@
 //   0.5 time units timed, for f = 1, 8, 77 (N up to 10^6); phase "flowing": the protocol's
 //   flow after its 10 time units of collapse (not timed, nor scaled by time_scale), tiled
 //   f times across the channel (W = 68 f, inner walls removed), 0.5 time units timed. Each
-//   size's measurement is repeated from the same state (5, 2 and 1 times) and the median kept.
+//   size's measurement is repeated from the same state (5, 3 and 1 times) and the median kept.
 #include <ostream>
 #include <string>
 #include <vector>
