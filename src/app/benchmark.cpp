@@ -97,10 +97,11 @@ BenchResult timed(const std::string& name, const char* phase, core::Engine& engi
     return r;
 }
 
-// The scaling sizes' measurement: the same `duration` from the same state, repeated on
-// copies of `engine` so that the small sizes (a fraction of a second each) run about as many
-// grain-steps as 10^5 grains do once; the median time is kept, the spread printed. (A single
-// 0.4 s measurement at N = 12,987 varied by 1.5x on this noisy VM.)
+// The scaling sizes' measurement: the same `duration` from the same state, on copies of
+// `engine`, 3e5 / N times (at most 5: 5, 3 and 1 at the bench's sizes); the median time is
+// kept, the spread printed. The small sizes run a fraction of a second each, where a shared
+// machine's noise is largest (one 0.4 s run at 12,987 grains varied 1.5x on the VM of
+// docs/performance.md, two at 103,896 gave 12.1 and 19.1 M grain-steps/s).
 BenchResult timed_repeats(const char* phase, const core::Engine& engine, double duration,
                           std::ostream& out) {
     const std::size_t n = engine.particles().size();
