@@ -12,7 +12,7 @@ for target in config init_file; do
   mkdir -p "$work"
   echo "fuzzing ${target} for ${seconds} s"
   ./build-fuzz/fuzz/fuzz_${target} -max_total_time="$seconds" -max_len=4096 \
-    -print_final_stats=1 "$work" "fuzz/corpus/${target}" > "build-fuzz/fuzz_${target}.log" 2>&1 || {
+    -print_final_stats=1 -artifact_prefix=build-fuzz/ "$work" "fuzz/corpus/${target}" > "build-fuzz/fuzz_${target}.log" 2>&1 || {
     grep -E "ERROR|SUMMARY|out-of-memory|Test unit" "build-fuzz/fuzz_${target}.log" | head -n 20
     echo "fuzzing ${target}: failed (full log: build-fuzz/fuzz_${target}.log)"
     exit 1

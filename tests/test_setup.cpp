@@ -2,6 +2,7 @@
 #include "setup/holdup.hpp"
 #include "setup/init_file.hpp"
 #include "setup/lattice_packing.hpp"
+#include "setup/packing_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <numeric>
+#include <set>
 
 using namespace chuteflow;
 
@@ -112,4 +115,26 @@ TEST(InitFile, RefusesBadFilesNamingTheRow) {
 TEST(InitFile, MissingFileIsNamed) {
     EXPECT_THROW(setup::read_init_file("/nonexistent/grains.csv", {10, 10, false}, 1.0),
                  setup::InitFileError);
+}
+
+// The sparse partial shuffle gives the sites a full shuffle of [0, n) would (the packings,
+// hence every run's initial state, stay those of earlier versions), and a layer of 10^12
+// sites costs nothing.
+TEST(RandomSubset, MatchesAFullFisherYatesAndScalesWithK) {
+    for (std::uint64_t seed : {1u, 7u, 2015u})
+        for (std::size_t n : {1u, 10u, 1000u})
+            for (std::size_t k : {std::size_t{0}, n / 3, n}) {
+                setup::Random a(seed), b(seed);
+                std::vector<std::size_t> order(n);
+                std::iota(order.begin(), order.end(), 0);
+                for (std::size_t i = 0; i < k; ++i) std::swap(order[i], order[i + b.below(n - i)]);
+                order.resize(k);
+                std::sort(order.begin(), order.end());
+                EXPECT_EQ(setup::random_subset(n, k, a), order) << n << " " << k;
+            }
+    setup::Random rng(3);
+    const auto huge = setup::random_subset(1'000'000'000'000, 999, rng);
+    ASSERT_EQ(huge.size(), 999u);
+    EXPECT_EQ(std::set<std::size_t>(huge.begin(), huge.end()).size(), 999u);
+    EXPECT_LT(huge.back(), 1'000'000'000'000u);
 }

@@ -1,17 +1,28 @@
 #include "setup/packing_helpers.hpp"
 
 #include <algorithm>
-#include <numeric>
+#include <unordered_map>
 
 namespace chuteflow::setup {
 
+// The first k steps of a Fisher-Yates shuffle of [0, n), with the permutation held as the
+// entries it moved (a map of at most 2k) instead of n of them: a layer of a long, dilute
+// channel can have far more sites than grains (the fuzzer found 3e8 sites for 999 grains).
 std::vector<std::size_t> random_subset(std::size_t n, std::size_t k, Random& rng) {
-    std::vector<std::size_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    for (std::size_t i = 0; i < k; ++i) std::swap(order[i], order[i + rng.below(n - i)]);
-    order.resize(k);
-    std::sort(order.begin(), order.end());
-    return order;
+    std::unordered_map<std::size_t, std::size_t> moved;
+    const auto at = [&](std::size_t i) {
+        const auto it = moved.find(i);
+        return it == moved.end() ? i : it->second;
+    };
+    std::vector<std::size_t> chosen(k);
+    for (std::size_t i = 0; i < k; ++i) {
+        const std::size_t j = i + rng.below(n - i);
+        const std::size_t vi = at(i), vj = at(j);
+        moved[j] = vi;
+        chosen[i] = vj; // entry i is final: later steps only swap entries past it
+    }
+    std::sort(chosen.begin(), chosen.end());
+    return chosen;
 }
 
 void remove_mean_velocity(core::Particles& p) {
