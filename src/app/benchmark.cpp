@@ -79,6 +79,11 @@ void print(const BenchResult& r, const core::Engine& engine, std::uint64_t rebui
         << std::flush;
 }
 
+// The steps of `duration` time units.
+std::uint64_t steps_of(double duration, const core::EngineParams& params) {
+    return static_cast<std::uint64_t>(std::llround(duration / params.dt));
+}
+
 // Seconds `engine.advance` takes over `steps`.
 double advance_seconds(core::Engine& engine, std::uint64_t steps) {
     const auto start = std::chrono::steady_clock::now();
@@ -89,7 +94,7 @@ double advance_seconds(core::Engine& engine, std::uint64_t steps) {
 // Times `engine.advance` over `duration`; returns the measurement.
 BenchResult timed(const std::string& name, const char* phase, core::Engine& engine, double duration,
                   std::ostream& out) {
-    const auto steps = static_cast<std::uint64_t>(std::llround(duration / engine.params().dt));
+    const std::uint64_t steps = steps_of(duration, engine.params());
     const std::uint64_t rebuilds_before = engine.rebuilds();
     const double s = advance_seconds(engine, steps);
     BenchResult r{name, phase, engine.params().threads, engine.particles().size(), steps, s};
@@ -106,7 +111,7 @@ BenchResult timed_repeats(const char* phase, const core::Engine& engine, double 
                           std::ostream& out) {
     const std::size_t n = engine.particles().size();
     const int repeats = static_cast<int>(std::clamp(std::llround(3e5 / n), 1LL, 5LL));
-    const auto steps = static_cast<std::uint64_t>(std::llround(duration / engine.params().dt));
+    const std::uint64_t steps = steps_of(duration, engine.params());
     std::vector<double> seconds;
     std::optional<core::Engine> run;
     for (int k = 0; k < repeats; ++k) {
@@ -131,7 +136,7 @@ void run_flowing_scaling(int threads, double scale, std::vector<BenchResult>& re
     core::EngineParams params = protocol_params(68.0, threads);
     params.gravity = gravity(35.0);
     core::Engine collapse(params, protocol_lattice(1.0));
-    collapse.advance(static_cast<std::uint64_t>(std::llround(10.0 / params.dt)));
+    collapse.advance(steps_of(10.0, params));
     for (int copies : {1, 8, 77}) {
         core::EngineParams tiled = params;
         tiled.channel.width = params.channel.width * copies;
@@ -156,8 +161,7 @@ void run_phases(const std::string& name, const std::vector<Phase>& phases, int t
         if (ph.timed)
             results.push_back(timed(name, ph.name, engine, ph.duration * scale, out));
         else
-            engine.advance(
-                static_cast<std::uint64_t>(std::llround(ph.duration * scale / params.dt)));
+            engine.advance(steps_of(ph.duration * scale, params));
     }
 }
 

@@ -172,6 +172,7 @@ void Engine::balance_threads() {
 void Engine::size_thread_buffers() {
     const auto& partners = list_.partners();
     for (int u = 0; u < params_.threads; ++u) {
+        drift_parts_[u].chunks.resize((block_[u + 1] - block_[u] + kChunk - 1) / kChunk);
         ThreadLoads& l = loads_[u];
         std::size_t last = block_[u + 1];
         if (block_[u + 1] > block_[u])
@@ -265,12 +266,18 @@ template <bool kPendingKick>
     return {{sx, sy, sz}, stale != 0};
 }
 
-void Engine::kick_drift_pass(int thread) {
+// The kick-drift of the chunks of the thread's block that start in [from, to), each sum
+// into the chunk's slot.
+template <bool kPendingKick>
+void Engine::drift_chunks(int thread, std::size_t from, std::size_t to) {
     const std::size_t first = block_[thread], last = block_[thread + 1];
     auto& chunks = drift_parts_[thread].chunks;
-    chunks.resize((last - first + kChunk - 1) / kChunk);
-    for (std::size_t c = first; c < last; c += kChunk)
-        chunks[(c - first) / kChunk] = kick_drift<false>(c, std::min(c + kChunk, last));
+    for (std::size_t c = from; c < to; c += kChunk)
+        chunks[(c - first) / kChunk] = kick_drift<kPendingKick>(c, std::min(c + kChunk, last));
+}
+
+void Engine::kick_drift_pass(int thread) {
+    drift_chunks<false>(thread, block_[thread], block_[thread + 1]);
     fold_drift(thread);
 }
 
@@ -399,10 +406,7 @@ void Engine::force_pass(int t, double kick, bool drift) {
     }
     if (drift) {
         // The chunks earlier threads' rows reach: complete only now, and no longer read.
-        auto& chunks = drift_parts_[t].chunks;
-        const std::size_t shared_end = unshared_begin(t);
-        for (std::size_t c = first; c < shared_end; c += kChunk)
-            chunks[(c - first) / kChunk] = kick_drift<true>(c, std::min(c + kChunk, last));
+        drift_chunks<true>(t, first, unshared_begin(t));
         fold_drift(t);
     }
     if (kick == 0.0) return; // no second half kick (see step_once)
@@ -438,11 +442,10 @@ std::size_t Engine::unshared_begin(int thread) const {
 // Grain-grain contacts row by row, each row followed by its grain's wall contacts: the
 // grain's loads are complete for this thread once its row is done (a half list: later rows
 // never reach it), so the walls add theirs in the same order as a separate pass would, while
-// the grain's data are in cache.
-// Each chunk of rows is followed, with `drift`, by its grains' kick-drift once no row left
-// reads or loads them: rows only reach later grains, so after the chunk's rows its grains'
-// loads are complete, unless an earlier thread's rows reach them (those wait for the
-// barrier, see force_pass).
+// the grain's data are in cache. Each chunk of rows is followed, with `drift`, by its grains'
+// kick-drift once no row left reads or loads them: rows only reach later grains, so after the
+// chunk's rows its grains' loads are complete, unless an earlier thread's rows reach them (those
+// wait for the barrier, see force_pass).
 void Engine::contact_forces(int thread, bool drift) {
     ThreadLoads& l = loads_[thread];
     // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the
@@ -480,9 +483,8 @@ void Engine::contact_forces(int thread, bool drift) {
     const Channel ch = params_.channel;
     const LinearSpringDashpot law = grain_law_;
     double max_overlap = 0.0;
-    const std::size_t first = block_[thread], shared_end = unshared_begin(thread);
-    if (drift) drift_parts_[thread].chunks.resize((end - first + kChunk - 1) / kChunk);
-    for (std::size_t c = first; c < end; c += kChunk) {
+    const std::size_t shared_end = unshared_begin(thread);
+    for (std::size_t c = block_[thread]; c < end; c += kChunk) {
         const std::size_t c_end = std::min(c + kChunk, end);
         for (std::size_t i = c; i < c_end; ++i) {
             const Vec3 xi{x[i], y[i], z[i]};
@@ -555,8 +557,7 @@ void Engine::contact_forces(int thread, bool drift) {
             ty[i] = torque.y;
             tz[i] = torque.z;
         }
-        if (drift && c >= shared_end)
-            drift_parts_[thread].chunks[(c - first) / kChunk] = kick_drift<true>(c, c_end);
+        if (drift && c >= shared_end) drift_chunks<true>(thread, c, c_end);
     }
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }

@@ -104,6 +104,8 @@ private:
     };
     template <bool kPendingKick>
     DriftSum kick_drift(std::size_t first, std::size_t last);
+    template <bool kPendingKick>
+    void drift_chunks(int thread, std::size_t from, std::size_t to);
     void kick_drift_pass(int thread); // first half kick and drift of the thread's block
     void fold_drift(int thread);      // the block's chunk sums, in chunk order
     void combine_drift();             // the threads' sums, in thread order
