@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <utility>
 
@@ -90,6 +91,29 @@ TEST(NeighborList, GrainsFarAboveTheFlowShareATallTopCell) {
     const auto d = expect_matches_brute_force(ch, std::move(p)).dims();
     EXPECT_LE(d[2], std::max(32.0, 8.0 * static_cast<double>(n) / (d[0] * d[1])));
     EXPECT_GT(d[2], 4); // the flow itself keeps its layers (6 D of grains)
+}
+
+TEST(NeighborList, ALongDiluteChannelGetsWiderColumnsNotMoreCells) {
+    // 600 grains in 40 clusters along a channel 10^7 D long (one cluster across the periodic
+    // seam): min_cell wide cells would be ~3 * 10^8 columns. The columns are capped at
+    // max(4096, N), and the list still finds every pair through the periodic image.
+    for (const double length : {1e7, 1e12}) {
+        const core::Channel ch{length, 60.0, false};
+        setup::Random rng(11);
+        core::Particles p;
+        for (int cluster = 0; cluster < 40; ++cluster) {
+            const double x0 = cluster == 0 ? length - 1.5 : rng.uniform() * length;
+            const double y0 = 1.0 + rng.uniform() * 55.0;
+            for (int g = 0; g < 15; ++g) {
+                const double x = std::fmod(x0 + 3.0 * rng.uniform(), length);
+                p.add(x, y0 + 3.0 * rng.uniform(), 3.0 * rng.uniform(), 0, 0, 0, 0, 0, 0,
+                      0.8 + 0.4 * rng.uniform());
+            }
+        }
+        const auto d = expect_matches_brute_force(ch, std::move(p)).dims();
+        EXPECT_LE(static_cast<double>(d[0]) * d[1], 4096.0) << "length " << length;
+        EXPECT_GT(static_cast<double>(d[0]) * d[1], 1024.0) << "length " << length;
+    }
 }
 
 TEST(NeighborList, CarriesShearHistoryThroughReordering) {

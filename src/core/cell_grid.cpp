@@ -23,8 +23,26 @@ void CellGrid::bin(const Particles& p, const Channel& channel, double min_cell) 
     const std::size_t n = p.size();
     double zmax = 0.0;
     for (std::size_t i = 0; i < n; ++i) zmax = std::max(zmax, p.z[i]);
-    nx_ = std::max(1, static_cast<int>(channel.length / min_cell));
-    ny_ = std::max(1, static_cast<int>(channel.width / min_cell));
+    // Counted as doubles, clamped before the cast: a channel 10^12 D long must not overflow.
+    const auto cells_along = [min_cell](double extent) {
+        return static_cast<int>(std::clamp(std::floor(extent / min_cell), 1.0, 1e9));
+    };
+    nx_ = cells_along(channel.length);
+    ny_ = cells_along(channel.width);
+    // At most max(kMinColumns, n) columns: a long or wide channel holding few grains (a
+    // dilute gas, a 10^6 D channel) would otherwise get far more cells than grains, and the
+    // grid's memory and its counting sort would scale with the channel, not the grains.
+    // Columns are widened by halving their count along the axis that has more; the search
+    // stays exact (cells only need to be at least min_cell wide), it just visits more
+    // grains per cell. Flows of interest have ~10 grains per column and never reach this.
+    constexpr std::size_t kMinColumns = 4096;
+    const std::size_t max_columns = std::max(kMinColumns, n);
+    while (static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) > max_columns) {
+        if (nx_ >= ny_)
+            nx_ = (nx_ + 1) / 2;
+        else
+            ny_ = (ny_ + 1) / 2;
+    }
     // Layers up to the highest grain, but at most ~8 cells per grain: the top is open, and a
     // grain thrown far above the flow must not make the grid huge. Grains above the last
     // layer share it (a taller top cell: the search stays exact, only their few pairs cost
