@@ -4,6 +4,7 @@ add_library(chuteflow_core
   core/cell_grid.cpp
   core/contact_law.cpp
   core/engine.cpp
+  core/engine_multi_step.cpp
   core/neighbor_list.cpp
   core/particles.cpp
   core/time_step.cpp

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 using namespace chuteflow;
 using namespace chuteflow::testing;
@@ -198,4 +199,52 @@ TEST(Determinism, DeferredHalfKicksGiveTheStepByStepTrajectory) {
         }
         EXPECT_GT(one.rebuilds(), 1u); // the rebuild path is crossed too
     }
+}
+
+namespace {
+// Records every step's boundary forces without reading the grains.
+class BoundaryLog : public core::Observer {
+public:
+    bool reads_grains(std::uint64_t) const override { return false; }
+    void on_step(const core::StepView& v) override {
+        steps.push_back(v.step);
+        base.push_back(v.step_boundary_forces.base);
+        left.push_back(v.step_boundary_forces.left);
+    }
+    std::vector<std::uint64_t> steps;
+    std::vector<core::Vec3> base, left;
+};
+
+bool same_bits(const std::vector<core::Vec3>& a, const std::vector<core::Vec3>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < a.size(); ++k)
+        if (std::memcmp(&a[k], &b[k], sizeof(core::Vec3)) != 0) return false;
+    return true;
+}
+} // namespace
+
+// On one thread, steps nobody looks at go several to a sweep (engine_multi_step.cpp): the
+// sweeps kept must be bitwise the single steps, those whose list decisions differ (a rebuild
+// due inside the sweep) undone. Over 3000 steps of a collapsing packing both happen; the
+// boundary forces of every step must be those of single steps too.
+TEST(Determinism, MultiStepSweepsGiveTheStepByStepTrajectory) {
+    core::Engine one = dense_flow(1), swept = dense_flow(1);
+    BoundaryLog single_log, swept_log;
+    for (std::uint64_t s = 0; s < 3000; ++s) {
+        core::Observer* observers[] = {&single_log};
+        one.advance(1, observers);
+    }
+    core::Observer* observers[] = {&swept_log};
+    swept.advance(3000, observers);
+    EXPECT_EQ(one.multi_steps(), 0u); // advance(1) has no step to fuse
+    EXPECT_GT(swept.multi_steps(), 2000u);
+    EXPECT_GT(swept.multi_step_rollbacks(), 0u);
+    EXPECT_EQ(one.rebuilds(), swept.rebuilds());
+    EXPECT_GT(one.rebuilds(), 3u);
+    for (auto field : {&core::Particles::x, &core::Particles::z, &core::Particles::vx,
+                       &core::Particles::vz, &core::Particles::wy})
+        EXPECT_EQ(one.particles().*field, swept.particles().*field);
+    EXPECT_EQ(single_log.steps, swept_log.steps);
+    EXPECT_TRUE(same_bits(single_log.base, swept_log.base));
+    EXPECT_TRUE(same_bits(single_log.left, swept_log.left));
 }

@@ -170,6 +170,7 @@ void Engine::balance_threads() {
 }
 
 void Engine::size_thread_buffers() {
+    if (params_.threads == 1) update_reach();
     const auto& partners = list_.partners();
     for (int u = 0; u < params_.threads; ++u) {
         drift_parts_[u].chunks.resize((block_[u + 1] - block_[u] + kChunk - 1) / kChunk);
@@ -185,8 +186,28 @@ void Engine::size_thread_buffers() {
 }
 
 void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) {
+    const auto notify = [&](const BoundaryForces& before) {
+        if (observers.empty()) return;
+        StepView v = view();
+        v.step_boundary_forces = before;
+        v.step_boundary_forces += boundary_;
+        v.step_boundary_forces = 0.5 * v.step_boundary_forces;
+        for (Observer* o : observers) o->on_step(v);
+    };
     for (std::uint64_t s = 0; s < steps; ++s) {
         const BoundaryForces before = boundary_;
+        // Steps nobody looks at, several to a sweep when they can (see multi_step).
+        if (const int fronts = fronts_for(s, steps, observers); fronts > 1 && multi_step(fronts)) {
+            BoundaryForces previous = before;
+            for (int m = 0; m < fronts; ++m) {
+                ++step_;
+                boundary_ = fronts_[m].loads.boundary;
+                notify(previous);
+                previous = boundary_;
+            }
+            s += fronts - 1;
+            continue;
+        }
         // A step ends on whole-step velocities when someone will look at them: the caller
         // after the last step, an observer that reads the grains. Otherwise its second half
         // kick is done with the next step's first and drift inside the contact pass (same
@@ -195,13 +216,7 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
         for (Observer* o : observers) finish = finish || o->reads_grains(step_ + 1);
         step_once(finish);
         ++step_;
-        if (!observers.empty()) {
-            StepView v = view();
-            v.step_boundary_forces = before;
-            v.step_boundary_forces += boundary_;
-            v.step_boundary_forces = 0.5 * v.step_boundary_forces;
-            for (Observer* o : observers) o->on_step(v);
-        }
+        notify(before);
     }
 }
 
@@ -234,10 +249,10 @@ void Engine::step_once(bool finish) {
 // reported at the rebuild). Not inlined: both passes run the same code on the same chunks,
 // so the displacement sums round alike.
 template <bool kPendingKick>
-[[gnu::noinline]] Engine::DriftSum Engine::kick_drift(std::size_t first, std::size_t last) {
+[[gnu::noinline]] Engine::DriftSum Engine::kick_drift(std::size_t first, std::size_t last, Vec3 c) {
     const double dt = params_.dt, half = 0.5 * dt;
     const double limit2 = 0.25 * params_.skin * params_.skin;
-    const Vec3 c = drift_, g = params_.gravity;
+    const Vec3 g = params_.gravity;
     const KickArrays k(p_);
     double* __restrict x = p_.x.data();
     double* __restrict y = p_.y.data();
@@ -246,8 +261,8 @@ template <bool kPendingKick>
     const double* __restrict y0 = y0_.data();
     const double* __restrict z0 = z0_.data();
     int stale = 0;
-    double sx = 0.0, sy = 0.0, sz = 0.0;
-#pragma omp simd reduction(| : stale) reduction(+ : sx, sy, sz)
+    double sx = 0.0, sy = 0.0, sz = 0.0, ux = 0.0, uy = 0.0, uz = 0.0, excursion = 0.0;
+#pragma omp simd reduction(| : stale) reduction(+ : sx, sy, sz, ux, uy, uz) reduction(max : excursion)
     for (std::size_t i = first; i < last; ++i) {
         if constexpr (kPendingKick) k.kick(i, half);
         k.kick(i, half);
@@ -260,10 +275,15 @@ template <bool kPendingKick>
         sx += dx;
         sy += dy;
         sz += dz;
+        ux += k.vx[i];
+        uy += k.vy[i];
+        uz += k.vz[i];
         const double ex = dx - c.x, ey = dy - c.y, ez = dz - c.z;
-        stale |= !(ex * ex + ey * ey + ez * ez <= limit2);
+        const double e2 = ex * ex + ey * ey + ez * ez;
+        stale |= !(e2 <= limit2);
+        excursion = std::max(excursion, e2);
     }
-    return {{sx, sy, sz}, stale != 0};
+    return {{sx, sy, sz}, {ux, uy, uz}, excursion, stale != 0};
 }
 
 // The kick-drift of the chunks of the thread's block that start in [from, to), each sum
@@ -273,7 +293,8 @@ void Engine::drift_chunks(int thread, std::size_t from, std::size_t to) {
     const std::size_t first = block_[thread], last = block_[thread + 1];
     auto& chunks = drift_parts_[thread].chunks;
     for (std::size_t c = from; c < to; c += kChunk)
-        chunks[(c - first) / kChunk] = kick_drift<kPendingKick>(c, std::min(c + kChunk, last));
+        chunks[(c - first) / kChunk] =
+            kick_drift<kPendingKick>(c, std::min(c + kChunk, last), drift_);
 }
 
 void Engine::kick_drift_pass(int thread) {
@@ -284,20 +305,27 @@ void Engine::kick_drift_pass(int thread) {
 void Engine::fold_drift(int thread) {
     DriftPart& d = drift_parts_[thread];
     d.total = {};
-    for (const DriftSum& c : d.chunks) {
-        d.total.sum += c.sum;
-        d.total.stale = d.total.stale || c.stale;
-    }
+    for (const DriftSum& c : d.chunks) fold(d.total, c);
+}
+
+void Engine::fold(DriftSum& total, const DriftSum& chunk) {
+    total.sum += chunk.sum;
+    total.velocity += chunk.velocity;
+    total.excursion = std::max(total.excursion, chunk.excursion);
+    total.stale = total.stale || chunk.stale;
 }
 
 void Engine::combine_drift() {
-    Vec3 sum{};
+    Vec3 sum{}, velocity{};
     bool stale = false;
     for (const DriftPart& d : drift_parts_) {
         sum += d.total.sum;
+        velocity += d.total.velocity;
         stale = stale || d.total.stale;
     }
-    drift_ = (1.0 / static_cast<double>(p_.size())) * sum;
+    const double inv_n = 1.0 / static_cast<double>(p_.size());
+    drift_ = inv_n * sum;
+    mean_velocity_ = inv_n * velocity;
     stale_ = stale || !(norm2(drift_) <= kMaxCommonDrift * kMaxCommonDrift);
 }
 
@@ -422,10 +450,15 @@ void Engine::gather_forces() {
         boundary_ += l.boundary;
         max_overlap_ = std::max(max_overlap_, l.max_overlap);
     }
-    if (max_overlap_ > params_.max_overlap_fraction) {
+    check_overlap(max_overlap_, step_);
+}
+
+void Engine::check_overlap(double max_overlap, std::uint64_t step) const {
+    if (max_overlap > params_.max_overlap_fraction) {
         std::ostringstream s;
-        s << "an overlap reached " << max_overlap_ << " of a grain diameter at t = " << time()
-          << " (bound " << params_.max_overlap_fraction
+        s << "an overlap reached " << max_overlap
+          << " of a grain diameter at t = " << static_cast<double>(step) * params_.dt << " (bound "
+          << params_.max_overlap_fraction
           << "): contacts are too soft for these impacts; raise contact.stiffness or lower "
              "run.dt";
         throw SimulationFault(s.str());
@@ -448,6 +481,18 @@ std::size_t Engine::unshared_begin(int thread) const {
 // wait for the barrier, see force_pass).
 void Engine::contact_forces(int thread, bool drift) {
     ThreadLoads& l = loads_[thread];
+    const std::size_t end = block_[thread + 1];
+    const std::size_t shared_end = unshared_begin(thread);
+    for (std::size_t c = block_[thread]; c < end; c += kChunk) {
+        const std::size_t c_end = std::min(c + kChunk, end);
+        contact_rows(c, c_end, end, l);
+        if (drift && c >= shared_end) drift_chunks<true>(thread, c, c_end);
+    }
+}
+
+// Rows [first, last) (then each grain's wall contacts): the loads on grains below `end`
+// go to the particles, those past it to `l`'s interface.
+void Engine::contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l) {
     // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the
     // compiler need not reload them for every pair.
     const double* __restrict x = p_.x.data();
@@ -479,85 +524,78 @@ void Engine::contact_forces(int thread, bool drift) {
     double* __restrict ltx = l.tx.data();
     double* __restrict lty = l.ty.data();
     double* __restrict ltz = l.tz.data();
-    const std::size_t end = block_[thread + 1];
     const Channel ch = params_.channel;
     const LinearSpringDashpot law = grain_law_;
     double max_overlap = 0.0;
-    const std::size_t shared_end = unshared_begin(thread);
-    for (std::size_t c = block_[thread]; c < end; c += kChunk) {
-        const std::size_t c_end = std::min(c + kChunk, end);
-        for (std::size_t i = c; i < c_end; ++i) {
-            const Vec3 xi{x[i], y[i], z[i]};
-            const double ri = radius[i];
-            Vec3 fi{}, ti{};
-            bool touched = false; // a row without contacts leaves its grain's loads as they are
-            for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
-                const std::uint32_t j = partner[k];
-                double dx = xi.x - x[j], dy = xi.y - y[j];
-                const double dz = xi.z - z[j];
-                ch.minimum_image(dx, dy);
-                const double r2 = dx * dx + dy * dy + dz * dz;
-                const double rj = radius[j], contact = ri + rj;
-                if (r2 >= contact * contact) {
-                    // Contact open: history forgotten, stored only if it is not already +0 (bit
-                    // patterns: a -0 is reset too), so that the lines of a gas's open pairs are
-                    // not written back every step.
-                    if ((std::bit_cast<std::uint64_t>(sx[k]) | std::bit_cast<std::uint64_t>(sy[k]) |
-                         std::bit_cast<std::uint64_t>(sz[k])) != 0)
-                        sx[k] = sy[k] = sz[k] = 0.0;
-                    continue;
-                }
-                touched = true;
-                // Grain i's velocities and mass are loaded only for a contact (most listed
-                // pairs of a gas are open).
-                const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
-                const double mi = mass[i];
-                const double r = std::sqrt(r2);
-                const Vec3 nrm = (1.0 / r) * Vec3{dx, dy, dz};
-                const Vec3 wsum = ri * wi + rj * Vec3{wx[j], wy[j], wz[j]};
-                const Vec3 vrel = vi - Vec3{vx[j], vy[j], vz[j]} - cross(wsum, nrm);
-                const double mj = mass[j];
-                Vec3 shear{sx[k], sy[k], sz[k]};
-                const ContactLoad c =
-                    law.apply({nrm, contact - r, vrel, mi * mj / (mi + mj)}, shear);
-                sx[k] = shear.x;
-                sy[k] = shear.y;
-                sz[k] = shear.z;
-                fi += c.force;
-                ti += ri * c.torque_per_radius;
-                const Vec3 tj = rj * c.torque_per_radius;
-                // The reaction on j: into the block's loads, or past it into the interface.
-                const auto react = [&](double* ax, double* ay, double* az, double* bx, double* by,
-                                       double* bz, std::size_t q) {
-                    ax[q] -= c.force.x;
-                    ay[q] -= c.force.y;
-                    az[q] -= c.force.z;
-                    bx[q] += tj.x;
-                    by[q] += tj.y;
-                    bz[q] += tj.z;
-                };
-                if (j < end)
-                    react(fx, fy, fz, tx, ty, tz, j);
-                else
-                    react(lfx, lfy, lfz, ltx, lty, ltz, j - end);
-                max_overlap = std::max(max_overlap, (contact - r) / (2.0 * std::min(ri, rj)));
+    for (std::size_t i = first; i < last; ++i) {
+        const Vec3 xi{x[i], y[i], z[i]};
+        const double ri = radius[i];
+        Vec3 fi{}, ti{};
+        bool touched = false; // a row without contacts leaves its grain's loads as they are
+        for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+            const std::uint32_t j = partner[k];
+            double dx = xi.x - x[j], dy = xi.y - y[j];
+            const double dz = xi.z - z[j];
+            ch.minimum_image(dx, dy);
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            const double rj = radius[j], contact = ri + rj;
+            if (r2 >= contact * contact) {
+                // Contact open: history forgotten, stored only if it is not already +0 (bit
+                // patterns: a -0 is reset too), so that the lines of a gas's open pairs are
+                // not written back every step.
+                if ((std::bit_cast<std::uint64_t>(sx[k]) | std::bit_cast<std::uint64_t>(sy[k]) |
+                     std::bit_cast<std::uint64_t>(sz[k])) != 0)
+                    sx[k] = sy[k] = sz[k] = 0.0;
+                continue;
             }
-            const bool walls = near_walls(i);
-            if (!touched && !walls) continue; // the grain's loads stay as they are
-            Vec3 force{fx[i], fy[i], fz[i]}, torque{tx[i], ty[i], tz[i]};
-            if (touched) {
-                force += fi;
-                torque += ti;
-            }
-            if (walls) wall_contacts(i, l, force, torque, max_overlap);
-            fx[i] = force.x;
-            fy[i] = force.y;
-            fz[i] = force.z;
-            tx[i] = torque.x;
-            ty[i] = torque.y;
-            tz[i] = torque.z;
+            touched = true;
+            // Grain i's velocities and mass are loaded only for a contact (most listed
+            // pairs of a gas are open).
+            const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
+            const double mi = mass[i];
+            const double r = std::sqrt(r2);
+            const Vec3 nrm = (1.0 / r) * Vec3{dx, dy, dz};
+            const Vec3 wsum = ri * wi + rj * Vec3{wx[j], wy[j], wz[j]};
+            const Vec3 vrel = vi - Vec3{vx[j], vy[j], vz[j]} - cross(wsum, nrm);
+            const double mj = mass[j];
+            Vec3 shear{sx[k], sy[k], sz[k]};
+            const ContactLoad c = law.apply({nrm, contact - r, vrel, mi * mj / (mi + mj)}, shear);
+            sx[k] = shear.x;
+            sy[k] = shear.y;
+            sz[k] = shear.z;
+            fi += c.force;
+            ti += ri * c.torque_per_radius;
+            const Vec3 tj = rj * c.torque_per_radius;
+            // The reaction on j: into the block's loads, or past it into the interface.
+            const auto react = [&](double* ax, double* ay, double* az, double* bx, double* by,
+                                   double* bz, std::size_t q) {
+                ax[q] -= c.force.x;
+                ay[q] -= c.force.y;
+                az[q] -= c.force.z;
+                bx[q] += tj.x;
+                by[q] += tj.y;
+                bz[q] += tj.z;
+            };
+            if (j < end)
+                react(fx, fy, fz, tx, ty, tz, j);
+            else
+                react(lfx, lfy, lfz, ltx, lty, ltz, j - end);
+            max_overlap = std::max(max_overlap, (contact - r) / (2.0 * std::min(ri, rj)));
         }
-        if (drift && c >= shared_end) drift_chunks<true>(thread, c, c_end);
+        const bool walls = near_walls(i);
+        if (!touched && !walls) continue; // the grain's loads stay as they are
+        Vec3 force{fx[i], fy[i], fz[i]}, torque{tx[i], ty[i], tz[i]};
+        if (touched) {
+            force += fi;
+            torque += ti;
+        }
+        if (walls) wall_contacts(i, l, force, torque, max_overlap);
+        fx[i] = force.x;
+        fy[i] = force.y;
+        fz[i] = force.z;
+        tx[i] = torque.x;
+        ty[i] = torque.y;
+        tz[i] = torque.z;
     }
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
@@ -624,5 +662,8 @@ std::vector<std::uint32_t> Engine::contact_counts() const {
         }
     return count;
 }
+
+// Used by the multi-step sweep (engine_multi_step.cpp).
+template Engine::DriftSum Engine::kick_drift<true>(std::size_t, std::size_t, Vec3);
 
 } // namespace chuteflow::core

@@ -85,6 +85,9 @@ public:
     // The state as an observer sees it between steps (boundary forces instantaneous).
     StepView view() const;
     std::uint64_t rebuilds() const { return rebuilds_; }
+    // Steps taken inside multi-step sweeps, and sweeps discarded (see multi_step).
+    std::uint64_t multi_steps() const { return multi_steps_; }
+    std::uint64_t multi_step_rollbacks() const { return rollbacks_; }
     std::size_t neighbor_pairs() const { return list_.pairs(); }
     // Grain-grain contacts (overlapping pairs) of each grain at the current positions: the
     // coordination number of snapshots. Walls are not counted.
@@ -99,23 +102,27 @@ private:
     void step_once(bool finish); // finish: end on whole-step velocities (see advance)
     // A grain range's kick(s) and drift (see kick_drift_pass), with its displacement sum.
     struct DriftSum {
-        Vec3 sum;
-        bool stale = false;
+        Vec3 sum;             // of the displacements since the last rebuild
+        Vec3 velocity;        // of the velocities the grains drifted with
+        double excursion = 0; // largest |displacement - c|^2 (c: see kick_drift)
+        bool stale = false;   // some |displacement - c| > skin / 2, or NaN
     };
     template <bool kPendingKick>
-    DriftSum kick_drift(std::size_t first, std::size_t last);
+    DriftSum kick_drift(std::size_t first, std::size_t last, Vec3 c);
     template <bool kPendingKick>
     void drift_chunks(int thread, std::size_t from, std::size_t to);
     void kick_drift_pass(int thread); // first half kick and drift of the thread's block
     void fold_drift(int thread);      // the block's chunk sums, in chunk order
-    void combine_drift();             // the threads' sums, in thread order
-    void compute_forces();            // loads at the current positions (construction)
+    static void fold(DriftSum& total, const DriftSum& chunk);
+    void combine_drift();  // the threads' sums, in thread order
+    void compute_forces(); // loads at the current positions (construction)
     void reset_loads(int thread);
     // Inside a parallel region of `threads`. With `drift`, each chunk of rows is kicked
     // twice (the step's second half kick, the next step's first) and drifted as soon as its
     // loads are complete, while its lines are in cache (see step_once).
     void force_pass(int thread, double kick, bool drift);
     void gather_forces(); // boundary loads, overlap bound
+    void check_overlap(double max_overlap, std::uint64_t step) const;
     // Grain-grain and wall contacts of the thread's rows (and, with `drift`, the kick-drift
     // of each chunk whose loads are complete).
     void contact_forces(int thread, bool drift);
@@ -132,7 +139,40 @@ private:
         BoundaryForces boundary;
         double max_overlap = 0.0;
     };
+    void contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l);
     bool near_walls(std::size_t i) const;
+
+    // Several steps in one sweep over the grains (engine_multi_step.cpp): K fronts follow
+    // each other through the rows, front m computing step s + m's forces and drifting to
+    // s + m + 1 a chunk as soon as front m - 1 has drifted every grain the chunk's rows reach.
+    // The operations are those of K single steps in the same order; the sweep is kept only
+    // when it provably took the single steps' list decisions, else it is undone.
+    static constexpr int kMaxFronts = 8;
+    int fronts_for(std::uint64_t s, std::uint64_t steps,
+                   std::span<Observer* const> observers) const;
+    bool multi_step(int fronts);
+    void save_chunk(std::size_t first, std::size_t last); // into snapshot_, before front 0
+    void restore_snapshot();
+    void update_reach();
+    struct Front {
+        ThreadLoads loads;
+        DriftSum total; // chunk sums folded in chunk order
+        Vec3 reference; // the c its list test used
+    };
+    std::array<Front, kMaxFronts> fronts_;
+    std::vector<std::uint32_t> reach_; // per chunk: 1 + the largest partner of rows up to it
+    struct Snapshot {
+        std::array<GrainVector<double>, 9> grain; // x, y, z, v, w
+        std::array<GrainVector<double>, 3> shear; // the list's histories
+        std::array<GrainVector<double>, 3 * WallShear::kWalls> wall;
+        GrainVector<std::uint8_t> touching;
+    };
+    Snapshot snapshot_;
+    Vec3 mean_velocity_{}; // of the last drift (predicts the next steps' c)
+    std::uint64_t multi_steps_ = 0, rollbacks_ = 0;
+    // After a discarded sweep, the steps it covered are taken one at a time (a performance
+    // choice only: a kept sweep is bitwise the single steps).
+    std::uint64_t multi_from_ = 0;
     void wall_contacts(std::size_t i, ThreadLoads& loads, Vec3& force, Vec3& torque,
                        double& max_overlap);
 

@@ -1,0 +1,172 @@
+// Several steps in one sweep over the grains (one thread).
+//
+// A step reads every per-grain array and the whole list once: once the grains no longer fit
+// the caches, a step costs what streaming them from memory costs (measured: a 12,987-grain
+// step with the caches flushed costs what a step of 10^6 grains does). K steps in one sweep
+// read them once: front m computes step s + m's forces row chunk by row chunk and kicks and
+// drifts the chunk to s + m + 1, as soon as front m - 1 has drifted every grain the chunk's
+// rows reach (rows only reach later grains, within a cell slab). The fronts follow each other
+// a few hundred grains apart, so each chunk's lines serve all K steps while in cache.
+//
+// Every grain sees the operations of K single steps in the same order, so the trajectory is
+// bitwise that of single steps as long as the list decisions are the same. They may not be:
+// step s + m's list test uses the mean displacement c after step s + m - 1, which is known
+// only once front m - 1 has swept all the grains. Front m tests against a prediction ĉ (c
+// carried forward by the mean velocity) and records max |d - ĉ|; with |c - ĉ| known at the
+// end, the triangle inequality tells whether every grain passed (or, for the last front,
+// failed) the test against c. When it cannot tell, when the list is stale before the last
+// step, or when an overlap passes the bound, the sweep is undone from a snapshot front 0
+// takes chunk by chunk, and those steps are taken one at a time.
+#include "core/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace chuteflow::core {
+
+int Engine::fronts_for(std::uint64_t s, std::uint64_t steps,
+                       std::span<Observer* const> observers) const {
+    if (params_.threads != 1 || !drifted_ || stale_ || step_ < multi_from_) return 1;
+    int fronts = 0;
+    // Every step of the sweep must be one nobody looks at (see advance).
+    while (fronts < kMaxFronts && s + fronts + 1 < steps) {
+        for (Observer* o : observers)
+            if (o->reads_grains(step_ + fronts + 1)) return fronts;
+        ++fronts;
+    }
+    return fronts;
+}
+
+void Engine::update_reach() {
+    const std::size_t n = p_.size(), chunks = (n + kChunk - 1) / kChunk;
+    const auto& partners = list_.partners();
+    reach_.assign(chunks, 0);
+    std::size_t reach = 0;
+    for (std::size_t q = 0; q < chunks; ++q) {
+        const std::size_t first = q * kChunk, last = std::min(first + kChunk, n);
+        for (std::uint32_t k = list_.row_begin(first); k < list_.row_end(last - 1); ++k)
+            reach = std::max<std::size_t>(reach, partners[k] + 1);
+        reach = std::max(reach, last);
+        reach_[q] = static_cast<std::uint32_t>(reach);
+    }
+}
+
+namespace {
+std::array<double*, 9> grain_arrays(Particles& p) {
+    return {p.x.data(),  p.y.data(),  p.z.data(),  p.vx.data(), p.vy.data(),
+            p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data()};
+}
+} // namespace
+
+// What front 0 changes in grains [first, last) and their rows: kinematics, the rows' shear
+// histories, the wall histories (only where a wall bit is set: elsewhere they are zero).
+void Engine::save_chunk(std::size_t first, std::size_t last) {
+    const auto grain = grain_arrays(p_);
+    for (std::size_t a = 0; a < grain.size(); ++a)
+        std::copy(grain[a] + first, grain[a] + last, snapshot_.grain[a].data() + first);
+    const std::size_t k0 = list_.row_begin(first), k1 = list_.row_begin(last);
+    double* shear[3] = {list_.shear_x(), list_.shear_y(), list_.shear_z()};
+    for (int a = 0; a < 3; ++a)
+        std::copy(shear[a] + k0, shear[a] + k1, snapshot_.shear[a].data() + k0);
+    for (std::size_t i = first; i < last; ++i) {
+        const std::uint8_t bits = wall_shear_.touching[i];
+        snapshot_.touching[i] = bits;
+        if (bits == 0) continue;
+        for (int w = 0; w < WallShear::kWalls; ++w) {
+            snapshot_.wall[3 * w][i] = wall_shear_.x[w][i];
+            snapshot_.wall[3 * w + 1][i] = wall_shear_.y[w][i];
+            snapshot_.wall[3 * w + 2][i] = wall_shear_.z[w][i];
+        }
+    }
+}
+
+void Engine::restore_snapshot() {
+    const std::size_t n = p_.size();
+    const auto grain = grain_arrays(p_);
+    for (std::size_t a = 0; a < grain.size(); ++a)
+        std::copy(snapshot_.grain[a].begin(), snapshot_.grain[a].begin() + n, grain[a]);
+    double* shear[3] = {list_.shear_x(), list_.shear_y(), list_.shear_z()};
+    for (int a = 0; a < 3; ++a)
+        std::copy(snapshot_.shear[a].begin(), snapshot_.shear[a].begin() + list_.pairs(), shear[a]);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint8_t bits = snapshot_.touching[i];
+        wall_shear_.touching[i] = bits;
+        for (int w = 0; w < WallShear::kWalls; ++w) {
+            const bool set = (bits >> w) & 1u;
+            wall_shear_.x[w][i] = set ? snapshot_.wall[3 * w][i] : 0.0;
+            wall_shear_.y[w][i] = set ? snapshot_.wall[3 * w + 1][i] : 0.0;
+            wall_shear_.z[w][i] = set ? snapshot_.wall[3 * w + 2][i] : 0.0;
+        }
+    }
+    // A sweep starts on loads reset to gravity (the previous drift did it).
+    reset_loads(0);
+}
+
+bool Engine::multi_step(int fronts) {
+    const std::size_t n = p_.size(), chunks = reach_.size();
+    for (auto& a : snapshot_.grain) a.resize(n);
+    for (auto& a : snapshot_.shear) a.resize(list_.pairs());
+    for (auto& a : snapshot_.wall) a.resize(n);
+    snapshot_.touching.resize(n);
+    const Vec3 per_step = params_.dt * mean_velocity_;
+    for (int m = 0; m < fronts; ++m) {
+        Front& f = fronts_[m];
+        f.loads.boundary = {};
+        f.loads.max_overlap = 0.0;
+        f.total = {};
+        // Front 0's c is the single step's own; the others' a prediction.
+        f.reference = m == 0 ? drift_ : drift_ + static_cast<double>(m) * per_step;
+    }
+
+    std::array<std::size_t, kMaxFronts> done{}; // chunks each front has drifted
+    const auto sweep = [&](int m) {
+        const std::size_t q = done[m]++, first = q * kChunk, last = std::min(first + kChunk, n);
+        Front& f = fronts_[m];
+        if (m == 0) save_chunk(first, last);
+        contact_rows(first, last, n, f.loads);
+        fold(f.total, kick_drift<true>(first, last, f.reference));
+    };
+    while (done[fronts - 1] < chunks) {
+        if (done[0] < chunks) sweep(0);
+        for (int m = 1; m < fronts; ++m)
+            while (done[m] < done[m - 1] &&
+                   (done[m - 1] == chunks || reach_[done[m]] <= done[m - 1] * kChunk))
+                sweep(m);
+    }
+
+    // The single steps' decisions, where they can be told.
+    const double limit = 0.5 * params_.skin, inv_n = 1.0 / static_cast<double>(n);
+    constexpr double kRounding = 1e-9; // relative margin for the rounding of |d - c|
+    bool keep = true, stale = false;
+    for (int m = 0; m < fronts && keep; ++m) {
+        const Front& f = fronts_[m];
+        Vec3 sum{};
+        sum += f.total.sum; // as combine_drift rounds it
+        const Vec3 c = inv_n * sum;
+        const bool drifted_far = !(norm2(c) <= kMaxCommonDrift * kMaxCommonDrift);
+        const double error = std::sqrt(norm2(c - f.reference));
+        const double largest = std::sqrt(f.total.excursion);
+        const bool passed =
+            m == 0 ? !f.total.stale : !f.total.stale && (largest + error) * (1 + kRounding) < limit;
+        const bool failed = m == 0 ? f.total.stale : (largest - error) > limit * (1 + kRounding);
+        keep = f.loads.max_overlap <= params_.max_overlap_fraction &&
+               (m + 1 < fronts ? passed && !drifted_far : passed || failed || drifted_far);
+        stale = !passed || drifted_far;
+    }
+    if (!keep) {
+        restore_snapshot();
+        multi_from_ = step_ + static_cast<std::uint64_t>(fronts);
+        ++rollbacks_;
+        return false;
+    }
+    const Front& last = fronts_[fronts - 1];
+    drift_parts_[0].total = last.total;
+    combine_drift();
+    stale_ = stale;
+    boundary_ = last.loads.boundary;
+    max_overlap_ = last.loads.max_overlap;
+    multi_steps_ += static_cast<std::uint64_t>(fronts);
+    return true;
+}
+
+} // namespace chuteflow::core
