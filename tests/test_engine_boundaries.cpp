@@ -228,23 +228,34 @@ bool same_bits(const std::vector<core::Vec3>& a, const std::vector<core::Vec3>& 
 // due inside the sweep) undone. Over 3000 steps of a collapsing packing both happen; the
 // boundary forces of every step must be those of single steps too.
 TEST(Determinism, MultiStepSweepsGiveTheStepByStepTrajectory) {
-    core::Engine one = dense_flow(1), swept = dense_flow(1);
-    BoundaryLog single_log, swept_log;
-    for (std::uint64_t s = 0; s < 3000; ++s) {
-        core::Observer* observers[] = {&single_log};
-        one.advance(1, observers);
+    // At rest, and sliding down the channel at 20 sqrt(gD) (the mean drift then changes by
+    // 2e-3 D a step, so a sweep's fronts must predict the single steps' c to decide alike).
+    for (const double slide : {0.0, 20.0}) {
+        core::Engine one = dense_flow(1), swept = dense_flow(1);
+        if (slide != 0.0) {
+            core::EngineState a = one.state(), b = swept.state();
+            for (double& v : a.particles.vx) v += slide;
+            for (double& v : b.particles.vx) v += slide;
+            one = core::Engine(one.params(), std::move(a));
+            swept = core::Engine(swept.params(), std::move(b));
+        }
+        BoundaryLog single_log, swept_log;
+        for (std::uint64_t s = 0; s < 3000; ++s) {
+            core::Observer* observers[] = {&single_log};
+            one.advance(1, observers);
+        }
+        core::Observer* observers[] = {&swept_log};
+        swept.advance(3000, observers);
+        EXPECT_EQ(one.multi_steps(), 0u); // advance(1) has no step to fuse
+        EXPECT_GT(swept.multi_steps(), 2000u) << slide;
+        EXPECT_GT(swept.multi_step_rollbacks(), 0u) << slide;
+        EXPECT_EQ(one.rebuilds(), swept.rebuilds()) << slide;
+        EXPECT_GT(one.rebuilds(), 3u) << slide;
+        for (auto field : {&core::Particles::x, &core::Particles::z, &core::Particles::vx,
+                           &core::Particles::vz, &core::Particles::wy})
+            EXPECT_EQ(one.particles().*field, swept.particles().*field) << slide;
+        EXPECT_EQ(single_log.steps, swept_log.steps);
+        EXPECT_TRUE(same_bits(single_log.base, swept_log.base)) << slide;
+        EXPECT_TRUE(same_bits(single_log.left, swept_log.left)) << slide;
     }
-    core::Observer* observers[] = {&swept_log};
-    swept.advance(3000, observers);
-    EXPECT_EQ(one.multi_steps(), 0u); // advance(1) has no step to fuse
-    EXPECT_GT(swept.multi_steps(), 2000u);
-    EXPECT_GT(swept.multi_step_rollbacks(), 0u);
-    EXPECT_EQ(one.rebuilds(), swept.rebuilds());
-    EXPECT_GT(one.rebuilds(), 3u);
-    for (auto field : {&core::Particles::x, &core::Particles::z, &core::Particles::vx,
-                       &core::Particles::vz, &core::Particles::wy})
-        EXPECT_EQ(one.particles().*field, swept.particles().*field);
-    EXPECT_EQ(single_log.steps, swept_log.steps);
-    EXPECT_TRUE(same_bits(single_log.base, swept_log.base));
-    EXPECT_TRUE(same_bits(single_log.left, swept_log.left));
 }

@@ -123,7 +123,7 @@ void Engine::rebuild() {
     x0_ = p_.x;
     y0_ = p_.y;
     z0_ = p_.z;
-    drift_ = {};
+    drift_ = previous_drift_ = {}; // displacements now count from here
     balance_threads();
     ++rebuilds_;
 }
@@ -248,7 +248,7 @@ void Engine::step_once(bool finish) {
 // that moves as a whole does not wear the skin out. A NaN also marks the list stale (and is
 // reported at the rebuild). Not inlined: both passes run the same code on the same chunks,
 // so the displacement sums round alike.
-template <bool kPendingKick>
+template <bool kPendingKick, bool kExcursion>
 [[gnu::noinline]] Engine::DriftSum Engine::kick_drift(std::size_t first, std::size_t last, Vec3 c) {
     const double dt = params_.dt, half = 0.5 * dt;
     const double limit2 = 0.25 * params_.skin * params_.skin;
@@ -261,8 +261,8 @@ template <bool kPendingKick>
     const double* __restrict y0 = y0_.data();
     const double* __restrict z0 = z0_.data();
     int stale = 0;
-    double sx = 0.0, sy = 0.0, sz = 0.0, ux = 0.0, uy = 0.0, uz = 0.0, excursion = 0.0;
-#pragma omp simd reduction(| : stale) reduction(+ : sx, sy, sz, ux, uy, uz) reduction(max : excursion)
+    double sx = 0.0, sy = 0.0, sz = 0.0, excursion = 0.0;
+#pragma omp simd reduction(| : stale) reduction(+ : sx, sy, sz) reduction(max : excursion)
     for (std::size_t i = first; i < last; ++i) {
         if constexpr (kPendingKick) k.kick(i, half);
         k.kick(i, half);
@@ -275,15 +275,12 @@ template <bool kPendingKick>
         sx += dx;
         sy += dy;
         sz += dz;
-        ux += k.vx[i];
-        uy += k.vy[i];
-        uz += k.vz[i];
         const double ex = dx - c.x, ey = dy - c.y, ez = dz - c.z;
         const double e2 = ex * ex + ey * ey + ez * ez;
         stale |= !(e2 <= limit2);
-        excursion = std::max(excursion, e2);
+        if constexpr (kExcursion) excursion = std::max(excursion, e2);
     }
-    return {{sx, sy, sz}, {ux, uy, uz}, excursion, stale != 0};
+    return {{sx, sy, sz}, excursion, stale != 0};
 }
 
 // The kick-drift of the chunks of the thread's block that start in [from, to), each sum
@@ -310,22 +307,19 @@ void Engine::fold_drift(int thread) {
 
 void Engine::fold(DriftSum& total, const DriftSum& chunk) {
     total.sum += chunk.sum;
-    total.velocity += chunk.velocity;
     total.excursion = std::max(total.excursion, chunk.excursion);
     total.stale = total.stale || chunk.stale;
 }
 
 void Engine::combine_drift() {
-    Vec3 sum{}, velocity{};
+    Vec3 sum{};
     bool stale = false;
     for (const DriftPart& d : drift_parts_) {
         sum += d.total.sum;
-        velocity += d.total.velocity;
         stale = stale || d.total.stale;
     }
-    const double inv_n = 1.0 / static_cast<double>(p_.size());
-    drift_ = inv_n * sum;
-    mean_velocity_ = inv_n * velocity;
+    previous_drift_ = drift_;
+    drift_ = (1.0 / static_cast<double>(p_.size())) * sum;
     stale_ = stale || !(norm2(drift_) <= kMaxCommonDrift * kMaxCommonDrift);
 }
 
@@ -664,6 +658,6 @@ std::vector<std::uint32_t> Engine::contact_counts() const {
 }
 
 // Used by the multi-step sweep (engine_multi_step.cpp).
-template Engine::DriftSum Engine::kick_drift<true>(std::size_t, std::size_t, Vec3);
+template Engine::DriftSum Engine::kick_drift<true, true>(std::size_t, std::size_t, Vec3);
 
 } // namespace chuteflow::core

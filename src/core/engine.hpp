@@ -103,11 +103,10 @@ private:
     // A grain range's kick(s) and drift (see kick_drift_pass), with its displacement sum.
     struct DriftSum {
         Vec3 sum;             // of the displacements since the last rebuild
-        Vec3 velocity;        // of the velocities the grains drifted with
-        double excursion = 0; // largest |displacement - c|^2 (c: see kick_drift)
+        double excursion = 0; // largest |displacement - c|^2 (with kExcursion)
         bool stale = false;   // some |displacement - c| > skin / 2, or NaN
     };
-    template <bool kPendingKick>
+    template <bool kPendingKick, bool kExcursion = false>
     DriftSum kick_drift(std::size_t first, std::size_t last, Vec3 c);
     template <bool kPendingKick>
     void drift_chunks(int thread, std::size_t from, std::size_t to);
@@ -133,7 +132,7 @@ private:
     // What one thread accumulates besides its own block's loads: those on the grains
     // [first, first + fx.size()) past its block that its rows reach (an interface one cell
     // slab thick), and its share of the boundary forces.
-    struct ThreadLoads {
+    struct alignas(64) ThreadLoads { // a line of its own: threads update theirs side by side
         std::size_t first = 0;
         std::vector<double> fx, fy, fz, tx, ty, tz;
         BoundaryForces boundary;
@@ -168,7 +167,7 @@ private:
         GrainVector<std::uint8_t> touching;
     };
     Snapshot snapshot_;
-    Vec3 mean_velocity_{}; // of the last drift (predicts the next steps' c)
+    Vec3 previous_drift_{}; // drift_ one step earlier (predicts the next steps' c)
     std::uint64_t multi_steps_ = 0, rollbacks_ = 0;
     // After a discarded sweep, the steps it covered are taken one at a time (a performance
     // choice only: a kept sweep is bitwise the single steps).

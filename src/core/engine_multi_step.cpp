@@ -12,7 +12,7 @@
 // bitwise that of single steps as long as the list decisions are the same. They may not be:
 // step s + m's list test uses the mean displacement c after step s + m - 1, which is known
 // only once front m - 1 has swept all the grains. Front m tests against a prediction ĉ (c
-// carried forward by the mean velocity) and records max |d - ĉ|; with |c - ĉ| known at the
+// carried forward by its last step's change) and records max |d - ĉ|; with |c - ĉ| known at the
 // end, the triangle inequality tells whether every grain passed (or, for the last front,
 // failed) the test against c. When it cannot tell, when the list is stale before the last
 // step, or when an overlap passes the bound, the sweep is undone from a snapshot front 0
@@ -108,7 +108,7 @@ bool Engine::multi_step(int fronts) {
     for (auto& a : snapshot_.shear) a.resize(list_.pairs());
     for (auto& a : snapshot_.wall) a.resize(n);
     snapshot_.touching.resize(n);
-    const Vec3 per_step = params_.dt * mean_velocity_;
+    const Vec3 per_step = drift_ - previous_drift_;
     for (int m = 0; m < fronts; ++m) {
         Front& f = fronts_[m];
         f.loads.boundary = {};
@@ -124,7 +124,7 @@ bool Engine::multi_step(int fronts) {
         Front& f = fronts_[m];
         if (m == 0) save_chunk(first, last);
         contact_rows(first, last, n, f.loads);
-        fold(f.total, kick_drift<true>(first, last, f.reference));
+        fold(f.total, kick_drift<true, true>(first, last, f.reference));
     };
     while (done[fronts - 1] < chunks) {
         if (done[0] < chunks) sweep(0);
@@ -137,13 +137,19 @@ bool Engine::multi_step(int fronts) {
     // The single steps' decisions, where they can be told.
     const double limit = 0.5 * params_.skin, inv_n = 1.0 / static_cast<double>(n);
     constexpr double kRounding = 1e-9; // relative margin for the rounding of |d - c|
+    // The mean drift after each front's drift, rounded as combine_drift rounds it.
+    std::array<Vec3, kMaxFronts> after{};
+    for (int m = 0; m < fronts; ++m) {
+        Vec3 sum{};
+        sum += fronts_[m].total.sum;
+        after[m] = inv_n * sum;
+    }
     bool keep = true, stale = false;
     for (int m = 0; m < fronts && keep; ++m) {
         const Front& f = fronts_[m];
-        Vec3 sum{};
-        sum += f.total.sum; // as combine_drift rounds it
-        const Vec3 c = inv_n * sum;
-        const bool drifted_far = !(norm2(c) <= kMaxCommonDrift * kMaxCommonDrift);
+        // The single step tests front m's drift against the mean drift before it.
+        const Vec3 c = m == 0 ? drift_ : after[m - 1];
+        const bool drifted_far = !(norm2(after[m]) <= kMaxCommonDrift * kMaxCommonDrift);
         const double error = std::sqrt(norm2(c - f.reference));
         const double largest = std::sqrt(f.total.excursion);
         const bool passed =
@@ -161,7 +167,8 @@ bool Engine::multi_step(int fronts) {
     }
     const Front& last = fronts_[fronts - 1];
     drift_parts_[0].total = last.total;
-    combine_drift();
+    combine_drift(); // drift_ from the last front's sums
+    previous_drift_ = after[fronts - 2];
     stale_ = stale;
     boundary_ = last.loads.boundary;
     max_overlap_ = last.loads.max_overlap;
