@@ -67,15 +67,17 @@ core::Particles tiled_across(const core::Particles& p, int copies, double width)
     return tiled;
 }
 
+// `rebuilds` and `multi` (steps taken in multi-step sweeps) over the measured steps.
 void print(const BenchResult& r, const core::Engine& engine, std::uint64_t rebuilds,
-           std::ostream& out) {
+           std::uint64_t multi, std::ostream& out) {
     out << fmt::format("{:<9} {:<9} threads {}  N {:>8}  {:>7} steps  {:8.2f} s  {:6.2f} M "
                        "grain-steps/s  ({:.2f} M per thread)  {:.2f} listed pairs/grain, "
-                       "rebuild every {:.0f} steps\n",
+                       "rebuild every {:.0f} steps, {:.0f} % of steps in multi-step sweeps\n",
                        r.name, r.phase, r.threads, r.grains, r.steps, r.seconds,
                        r.grain_steps_per_s() / 1e6, r.grain_steps_per_s() / 1e6 / r.threads,
                        static_cast<double>(engine.neighbor_pairs()) / r.grains,
-                       rebuilds ? static_cast<double>(r.steps) / rebuilds : INFINITY)
+                       rebuilds ? static_cast<double>(r.steps) / rebuilds : INFINITY,
+                       100.0 * static_cast<double>(multi) / static_cast<double>(r.steps))
         << std::flush;
 }
 
@@ -95,10 +97,10 @@ double advance_seconds(core::Engine& engine, std::uint64_t steps) {
 BenchResult timed(const std::string& name, const char* phase, core::Engine& engine, double duration,
                   std::ostream& out) {
     const std::uint64_t steps = steps_of(duration, engine.params());
-    const std::uint64_t rebuilds_before = engine.rebuilds();
+    const std::uint64_t rebuilds_before = engine.rebuilds(), multi_before = engine.multi_steps();
     const double s = advance_seconds(engine, steps);
     BenchResult r{name, phase, engine.params().threads, engine.particles().size(), steps, s};
-    print(r, engine, engine.rebuilds() - rebuilds_before, out);
+    print(r, engine, engine.rebuilds() - rebuilds_before, engine.multi_steps() - multi_before, out);
     return r;
 }
 
@@ -120,7 +122,8 @@ BenchResult timed_repeats(const char* phase, const core::Engine& engine, double 
     }
     std::sort(seconds.begin(), seconds.end());
     BenchResult r{"scaling", phase, engine.params().threads, n, steps, seconds[seconds.size() / 2]};
-    print(r, *run, run->rebuilds() - engine.rebuilds(), out);
+    print(r, *run, run->rebuilds() - engine.rebuilds(), run->multi_steps() - engine.multi_steps(),
+          out);
     if (repeats > 1)
         out << fmt::format("          median of {} runs: {:.2f} to {:.2f} M grain-steps/s\n",
                            repeats, n * steps / seconds.back() / 1e6,
