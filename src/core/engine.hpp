@@ -140,6 +140,8 @@ private:
     };
     void contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l);
     bool near_walls(std::size_t i) const;
+    void wall_contacts(std::size_t i, ThreadLoads& loads, Vec3& force, Vec3& torque,
+                       double& max_overlap);
 
     // Several steps in one sweep over the grains (engine_multi_step.cpp): K fronts follow
     // each other through the rows, front m computing step s + m's forces and drifting to
@@ -172,8 +174,6 @@ private:
     // After a discarded sweep, the steps it covered are taken one at a time (a performance
     // choice only: a kept sweep is bitwise the single steps).
     std::uint64_t multi_from_ = 0;
-    void wall_contacts(std::size_t i, ThreadLoads& loads, Vec3& force, Vec3& torque,
-                       double& max_overlap);
 
     EngineParams params_;
     Particles p_;
