@@ -197,16 +197,25 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
     for (std::uint64_t s = 0; s < steps; ++s) {
         const BoundaryForces before = boundary_;
         // Steps nobody looks at, several to a sweep when they can (see multi_step).
-        if (const int fronts = fronts_for(s, steps, observers); fronts > 1 && multi_step(fronts)) {
-            BoundaryForces previous = before;
-            for (int m = 0; m < fronts; ++m) {
-                ++step_;
-                boundary_ = fronts_[m].loads.boundary;
-                notify(previous);
-                previous = boundary_;
+        if (const int fronts = fronts_for(s, steps, observers); fronts > 1) {
+            int taken = multi_step(fronts);
+            if (taken == 0 && good_fronts_ > 1) {
+                // The fronts before the first that failed make a sweep of their own; the
+                // step that failed is then taken alone.
+                taken = multi_step(good_fronts_);
+                multi_from_ = step_ + static_cast<std::uint64_t>(taken) + 1;
             }
-            s += fronts - 1;
-            continue;
+            if (taken > 0) {
+                BoundaryForces previous = before;
+                for (int m = 0; m < taken; ++m) {
+                    ++step_;
+                    boundary_ = fronts_[m].loads.boundary;
+                    notify(previous);
+                    previous = boundary_;
+                }
+                s += static_cast<std::uint64_t>(taken) - 1;
+                continue;
+            }
         }
         // A step ends on whole-step velocities when someone will look at them: the caller
         // after the last step, an observer that reads the grains. Otherwise its second half

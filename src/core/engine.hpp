@@ -151,7 +151,7 @@ private:
     static constexpr int kMaxFronts = 8;
     int fronts_for(std::uint64_t s, std::uint64_t steps,
                    std::span<Observer* const> observers) const;
-    bool multi_step(int fronts);
+    int multi_step(int fronts); // the steps taken: `fronts`, or 0 if the sweep was undone
     void save_chunk(std::size_t first, std::size_t last); // into snapshot_, before front 0
     void restore_snapshot();
     void update_reach();
@@ -174,6 +174,7 @@ private:
     // After a discarded sweep, the steps it covered are taken one at a time (a performance
     // choice only: a kept sweep is bitwise the single steps).
     std::uint64_t multi_from_ = 0;
+    int good_fronts_ = 0; // of an undone sweep: the fronts before the first that failed
 
     EngineParams params_;
     Particles p_;

@@ -16,7 +16,8 @@
 // end, the triangle inequality tells whether every grain passed (or, for the last front,
 // failed) the test against c. When it cannot tell, when the list is stale before the last
 // step, or when an overlap passes the bound, the sweep is undone from a snapshot front 0
-// takes chunk by chunk, and those steps are taken one at a time.
+// takes chunk by chunk, and the fronts before the first that failed are swept again on their own,
+// the failed step then taken alone (or, with fewer than two, the sweep's steps one at a time).
 #include "core/engine.hpp"
 
 #include <algorithm>
@@ -102,7 +103,7 @@ void Engine::restore_snapshot() {
     reset_loads(0);
 }
 
-bool Engine::multi_step(int fronts) {
+int Engine::multi_step(int fronts) {
     const std::size_t n = p_.size(), chunks = reach_.size();
     for (auto& a : snapshot_.grain) a.resize(n);
     for (auto& a : snapshot_.shear) a.resize(list_.pairs());
@@ -145,6 +146,7 @@ bool Engine::multi_step(int fronts) {
         after[m] = inv_n * sum;
     }
     bool keep = true, stale = false;
+    good_fronts_ = 0;
     for (int m = 0; m < fronts && keep; ++m) {
         const Front& f = fronts_[m];
         // The single step tests front m's drift against the mean drift before it.
@@ -158,12 +160,13 @@ bool Engine::multi_step(int fronts) {
         keep = f.loads.max_overlap <= params_.max_overlap_fraction &&
                (m + 1 < fronts ? passed && !drifted_far : passed || failed || drifted_far);
         stale = !passed || drifted_far;
+        if (keep) good_fronts_ = m + 1;
     }
     if (!keep) {
         restore_snapshot();
         multi_from_ = step_ + static_cast<std::uint64_t>(fronts);
         ++rollbacks_;
-        return false;
+        return 0;
     }
     const Front& last = fronts_[fronts - 1];
     drift_parts_[0].total = last.total;
@@ -173,7 +176,7 @@ bool Engine::multi_step(int fronts) {
     boundary_ = last.loads.boundary;
     max_overlap_ = last.loads.max_overlap;
     multi_steps_ += static_cast<std::uint64_t>(fronts);
-    return true;
+    return fronts;
 }
 
 } // namespace chuteflow::core
