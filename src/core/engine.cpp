@@ -256,8 +256,8 @@ void Engine::step_once(bool finish) {
 // last build and any common vector c; with c the mean displacement (one step old), a flow
 // that moves as a whole does not wear the skin out (a multi-step front passes its prediction
 // of it, and with kExcursion gets the largest |d - c|^2 back). A NaN also marks the list
-// stale (and is reported at the rebuild). Not inlined: both passes run the same code on the same chunks,
-// so the displacement sums round alike.
+// stale (and is reported at the rebuild). Not inlined: both passes run the same code on the same
+// chunks, so the displacement sums round alike.
 template <bool kPendingKick, bool kExcursion>
 [[gnu::noinline]] Engine::DriftSum Engine::kick_drift(std::size_t first, std::size_t last, Vec3 c) {
     const double dt = params_.dt, half = 0.5 * dt;
