@@ -171,18 +171,23 @@ void Engine::balance_threads() {
 
 void Engine::size_thread_buffers() {
     if (params_.threads == 1) update_reach();
-    const auto& partners = list_.partners();
     for (int u = 0; u < params_.threads; ++u) {
         drift_parts_[u].chunks.resize((block_[u + 1] - block_[u] + kChunk - 1) / kChunk);
         ThreadLoads& l = loads_[u];
-        std::size_t last = block_[u + 1];
-        if (block_[u + 1] > block_[u])
-            for (std::uint32_t k = list_.row_begin(block_[u]); k < list_.row_end(block_[u + 1] - 1);
-                 ++k)
-                last = std::max<std::size_t>(last, partners[k] + 1);
+        const std::size_t last = std::max(block_[u + 1], row_reach(block_[u], block_[u + 1]));
         l.first = block_[u + 1]; // the interface: grains past the block that its rows reach
         for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) a->resize(last - l.first);
     }
+}
+
+// 1 + the largest partner of rows [first, last) (0 for none).
+std::size_t Engine::row_reach(std::size_t first, std::size_t last) const {
+    std::size_t reach = 0;
+    if (first >= last) return reach;
+    const auto& partners = list_.partners();
+    for (std::uint32_t k = list_.row_begin(first); k < list_.row_end(last - 1); ++k)
+        reach = std::max<std::size_t>(reach, partners[k] + 1);
+    return reach;
 }
 
 void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) {
@@ -198,14 +203,7 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
         const BoundaryForces before = boundary_;
         // Steps nobody looks at, several to a sweep when they can (see multi_step).
         if (const int fronts = fronts_for(s, steps, observers); fronts > 1) {
-            int taken = multi_step(fronts);
-            if (taken == 0 && good_fronts_ > 1) {
-                // The fronts before the first that failed make a sweep of their own; the
-                // step that failed is then taken alone.
-                taken = multi_step(good_fronts_);
-                multi_from_ = step_ + static_cast<std::uint64_t>(taken) + 1;
-            }
-            if (taken > 0) {
+            if (const int taken = multi_step(fronts); taken > 0) {
                 BoundaryForces previous = before;
                 for (int m = 0; m < taken; ++m) {
                     ++step_;

@@ -139,6 +139,7 @@ private:
         double max_overlap = 0.0;
     };
     void contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l);
+    std::size_t row_reach(std::size_t first, std::size_t last) const;
     bool near_walls(std::size_t i) const;
     void wall_contacts(std::size_t i, ThreadLoads& loads, Vec3& force, Vec3& torque,
                        double& max_overlap);
@@ -151,7 +152,7 @@ private:
     static constexpr int kMaxFronts = 8;
     int fronts_for(std::uint64_t s, std::uint64_t steps,
                    std::span<Observer* const> observers) const;
-    int multi_step(int fronts); // the steps taken: `fronts`, or 0 if the sweep was undone
+    int multi_step(int fronts); // the steps taken (fewer than `fronts` if it was undone)
     void save_chunk(std::size_t first, std::size_t last); // into snapshot_, before front 0
     void restore_snapshot();
     void update_reach();
@@ -171,10 +172,9 @@ private:
     Snapshot snapshot_;
     Vec3 previous_drift_{}; // drift_ one step earlier (predicts the next steps' c)
     std::uint64_t multi_steps_ = 0, rollbacks_ = 0;
-    // After a discarded sweep, the steps it covered are taken one at a time (a performance
-    // choice only: a kept sweep is bitwise the single steps).
+    // No sweep before this step: after an undone one, the steps it could not take are taken
+    // one at a time (a performance choice only: a kept sweep is bitwise the single steps).
     std::uint64_t multi_from_ = 0;
-    int good_fronts_ = 0; // of an undone sweep: the fronts before the first that failed
 
     EngineParams params_;
     Particles p_;

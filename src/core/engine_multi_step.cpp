@@ -16,8 +16,8 @@
 // end, the triangle inequality tells whether every grain passed (or, for the last front,
 // failed) the test against c. When it cannot tell, when the list is stale before the last
 // step, or when an overlap passes the bound, the sweep is undone from a snapshot front 0
-// takes chunk by chunk, and the fronts before the first that failed are swept again on their own,
-// the failed step then taken alone (or, with fewer than two, the sweep's steps one at a time).
+// takes chunk by chunk; the fronts before the first that failed are swept again on their
+// own and the failed step taken alone (with fewer than two, the steps one at a time).
 #include "core/engine.hpp"
 
 #include <algorithm>
@@ -40,14 +40,11 @@ int Engine::fronts_for(std::uint64_t s, std::uint64_t steps,
 
 void Engine::update_reach() {
     const std::size_t n = p_.size(), chunks = (n + kChunk - 1) / kChunk;
-    const auto& partners = list_.partners();
     reach_.assign(chunks, 0);
     std::size_t reach = 0;
     for (std::size_t q = 0; q < chunks; ++q) {
         const std::size_t first = q * kChunk, last = std::min(first + kChunk, n);
-        for (std::uint32_t k = list_.row_begin(first); k < list_.row_end(last - 1); ++k)
-            reach = std::max<std::size_t>(reach, partners[k] + 1);
-        reach = std::max(reach, last);
+        reach = std::max({reach, row_reach(first, last), last});
         reach_[q] = static_cast<std::uint32_t>(reach);
     }
 }
@@ -146,7 +143,7 @@ int Engine::multi_step(int fronts) {
         after[m] = inv_n * sum;
     }
     bool keep = true, stale = false;
-    good_fronts_ = 0;
+    int good = 0; // fronts before the first that failed
     for (int m = 0; m < fronts && keep; ++m) {
         const Front& f = fronts_[m];
         // The single step tests front m's drift against the mean drift before it.
@@ -160,13 +157,19 @@ int Engine::multi_step(int fronts) {
         keep = f.loads.max_overlap <= params_.max_overlap_fraction &&
                (m + 1 < fronts ? passed && !drifted_far : passed || failed || drifted_far);
         stale = !passed || drifted_far;
-        if (keep) good_fronts_ = m + 1;
+        if (keep) good = m + 1;
     }
     if (!keep) {
         restore_snapshot();
-        multi_from_ = step_ + static_cast<std::uint64_t>(fronts);
         ++rollbacks_;
-        return 0;
+        if (good < 2) {
+            multi_from_ = step_ + static_cast<std::uint64_t>(fronts);
+            return 0;
+        }
+        // The good fronts make a sweep of their own; the step that failed is taken alone.
+        const int taken = multi_step(good);
+        multi_from_ = step_ + static_cast<std::uint64_t>(taken) + 1;
+        return taken;
     }
     const Front& last = fronts_[fronts - 1];
     drift_parts_[0].total = last.total;
