@@ -178,6 +178,10 @@ void Engine::size_thread_buffers() {
         l.first = block_[u + 1]; // the interface: grains past the block that its rows reach
         for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) a->resize(last - l.first);
     }
+    shared_chunks_.clear();
+    for (int u = 1; u < params_.threads; ++u)
+        for (std::size_t c = block_[u]; c < shared_end(u); c += kChunk)
+            shared_chunks_.push_back({u, c});
 }
 
 // 1 + the largest partner of rows [first, last) (0 for none).
@@ -245,7 +249,10 @@ void Engine::step_once(bool finish) {
     force_pass(omp_get_thread_num(), kick, !finish);
     gather_forces();
     drifted_ = !finish;
-    if (drifted_) combine_drift();
+    if (!drifted_) return;
+    // After the region: a block's shared chunks may have been drifted by another thread.
+    for (int t = 0; t < params_.threads; ++t) fold_drift(t);
+    combine_drift();
 }
 
 // Kicks (with kPendingKick, the previous step's second half kick first), drift, loads
@@ -405,9 +412,9 @@ void Engine::reset_loads(int thread) {
 }
 
 // The loads of one thread's rows (its block's own loads start from gravity, see
-// reset_loads), then (after a barrier of the enclosing parallel region) the reduction into
-// its block, the kick-drift of the chunks other threads' rows reach (with `drift`) and the
-// second half kick.
+// reset_loads), then (after a barrier of the enclosing parallel region) its share of the
+// chunks earlier threads' rows reach (their interface loads added, then their kick-drift
+// with `drift`) and the second half kick of its block's other grains.
 void Engine::force_pass(int t, double kick, bool drift) {
     ThreadLoads& l = loads_[t];
     // A thread writes the loads of its own block directly, and those it puts on grains past
@@ -417,10 +424,25 @@ void Engine::force_pass(int t, double kick, bool drift) {
     l.max_overlap = 0.0;
     contact_forces(t, drift);
 #pragma omp barrier
-    const std::size_t first = block_[t], last = block_[t + 1];
-    // Add what earlier threads' rows put on this block, always in thread order (bitwise
-    // reproducible); an interface is a few cells, so this touches few grains.
-    for (int u = 0; u < t; ++u) {
+    // The chunks earlier threads' rows reach are complete only now: each thread finishes an
+    // equal share of them, whichever block they are in (the operations on a grain are the
+    // same whoever does them; left to their owner, they kept the others waiting: measured
+    // 0.2 s of 3 s on the second of two threads).
+    const std::size_t shared = shared_chunks_.size();
+    const auto threads = static_cast<std::size_t>(params_.threads);
+    const auto share = static_cast<std::size_t>(t);
+    for (std::size_t s = shared * share / threads; s < shared * (share + 1) / threads; ++s)
+        finish_shared_chunk(shared_chunks_[s], kick, drift);
+    if (kick == 0.0) return; // no second half kick (see step_once)
+    kick_grains(shared_end(t), block_[t + 1], kick);
+}
+
+// What earlier threads' rows put on the chunk (always in thread order: bitwise
+// reproducible), then its kick-drift (`drift`) or its second half kick.
+void Engine::finish_shared_chunk(SharedChunk chunk, double kick, bool drift) {
+    const std::size_t first = chunk.first,
+                      last = std::min(first + kChunk, block_[chunk.thread + 1]);
+    for (int u = 0; u < chunk.thread; ++u) {
         const ThreadLoads& o = loads_[u];
         const std::size_t begin = std::max(first, o.first);
         const std::size_t end = std::min(last, o.first + o.fx.size());
@@ -434,12 +456,11 @@ void Engine::force_pass(int t, double kick, bool drift) {
             p_.tz[i] += o.tz[q];
         }
     }
-    if (drift) {
-        // The chunks earlier threads' rows reach: complete only now, and no longer read.
-        drift_chunks<true>(t, first, unshared_begin(t));
-        fold_drift(t);
-    }
-    if (kick == 0.0) return; // no second half kick (see step_once)
+    if (drift) drift_chunks<true>(chunk.thread, first, last);
+    if (kick != 0.0) kick_grains(first, last, kick);
+}
+
+void Engine::kick_grains(std::size_t first, std::size_t last, double kick) {
     const KickArrays k(p_);
 #pragma omp simd
     for (std::size_t i = first; i < last; ++i) k.kick(i, kick);
@@ -474,6 +495,14 @@ std::size_t Engine::unshared_begin(int thread) const {
     return std::min(end, block_[thread + 1]);
 }
 
+// The start of the thread's first chunk that no earlier thread's rows reach (chunks count
+// from the block's start).
+std::size_t Engine::shared_end(int thread) const {
+    const std::size_t first = block_[thread];
+    const std::size_t chunks = (unshared_begin(thread) - first + kChunk - 1) / kChunk;
+    return std::min(first + chunks * kChunk, block_[thread + 1]);
+}
+
 // Grain-grain contacts row by row, each row followed by its grain's wall contacts: the
 // grain's loads are complete for this thread once its row is done (a half list: later rows
 // never reach it), so the walls add theirs in the same order as a separate pass would, while
@@ -484,11 +513,11 @@ std::size_t Engine::unshared_begin(int thread) const {
 void Engine::contact_forces(int thread, bool drift) {
     ThreadLoads& l = loads_[thread];
     const std::size_t end = block_[thread + 1];
-    const std::size_t shared_end = unshared_begin(thread);
+    const std::size_t unshared = shared_end(thread);
     for (std::size_t c = block_[thread]; c < end; c += kChunk) {
         const std::size_t c_end = std::min(c + kChunk, end);
         contact_rows(c, c_end, end, l);
-        if (drift && c >= shared_end) drift_chunks<true>(thread, c, c_end);
+        if (drift && c >= unshared) drift_chunks<true>(thread, c, c_end);
     }
 }
 

@@ -125,8 +125,18 @@ private:
     // Grain-grain and wall contacts of the thread's rows (and, with `drift`, the kick-drift
     // of each chunk whose loads are complete).
     void contact_forces(int thread, bool drift);
-    // First grain of the thread's block that no earlier thread's rows reach.
+    // First grain of the thread's block that no earlier thread's rows reach, and the start of
+    // its first chunk that they do not reach.
     std::size_t unshared_begin(int thread) const;
+    std::size_t shared_end(int thread) const;
+    // A chunk of a block that earlier threads' rows reach: its loads are complete only after
+    // the barrier that ends the rows (see force_pass).
+    struct SharedChunk {
+        int thread;        // the block's
+        std::size_t first; // its first grain
+    };
+    void finish_shared_chunk(SharedChunk chunk, double kick, bool drift);
+    void kick_grains(std::size_t first, std::size_t last, double kick);
     void check_positions() const;
 
     // What one thread accumulates besides its own block's loads: those on the grains
@@ -192,10 +202,11 @@ private:
         std::vector<DriftSum> chunks;
     };
     std::vector<DriftPart> drift_parts_;
-    std::vector<std::size_t> block_;   // thread t owns rows [block_[t], block_[t + 1])
-    std::vector<double> work_;         // cumulative work estimate (balance_threads)
-    GrainVector<double> x0_, y0_, z0_; // positions at the last rebuild
-    Vec3 drift_{};                     // mean displacement since then (see kick_drift)
+    std::vector<std::size_t> block_;         // thread t owns rows [block_[t], block_[t + 1])
+    std::vector<SharedChunk> shared_chunks_; // every block's, in block order
+    std::vector<double> work_;               // cumulative work estimate (balance_threads)
+    GrainVector<double> x0_, y0_, z0_;       // positions at the last rebuild
+    Vec3 drift_{};                           // mean displacement since then (see kick_drift)
     bool stale_ = false;
     // Within `advance`: the grains were already kicked and drifted past the last force
     // evaluation (by the fused pass), so the next step starts with its forces.
