@@ -93,43 +93,87 @@ double advance_seconds(core::Engine& engine, std::uint64_t steps) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Times `engine.advance` over `duration`; returns the measurement.
-BenchResult timed(const std::string& name, const char* phase, core::Engine& engine, double duration,
-                  std::ostream& out) {
-    const std::uint64_t steps = steps_of(duration, engine.params());
-    const std::uint64_t rebuilds_before = engine.rebuilds(), multi_before = engine.multi_steps();
-    const double s = advance_seconds(engine, steps);
-    BenchResult r{name, phase, engine.params().threads, engine.particles().size(), steps, s};
-    print(r, engine, engine.rebuilds() - rebuilds_before, engine.multi_steps() - multi_before, out);
-    return r;
+// Timed runs of `steps` steps each from copies of `start`, taken `piece` steps a turn (see
+// in_turns). The median time is kept, the spread printed.
+class Repeats {
+public:
+    Repeats(const core::Engine& start, int runs, std::uint64_t steps, std::uint64_t piece)
+        : start_(&start), runs_(runs), steps_(steps), piece_(piece) {}
+
+    // The next piece; false once every run is done.
+    bool turn() {
+        if (static_cast<int>(seconds_.size()) == runs_) return false;
+        if (done_ == 0) run_.emplace(*start_);
+        const std::uint64_t s = std::min(piece_, steps_ - done_);
+        time_ += advance_seconds(*run_, s);
+        done_ += s;
+        if (done_ == steps_) {
+            seconds_.push_back(time_);
+            time_ = 0.0;
+            done_ = 0;
+        }
+        return true;
+    }
+
+    BenchResult report(const std::string& name, const char* phase, std::ostream& out) const {
+        std::vector<double> sorted = seconds_;
+        std::sort(sorted.begin(), sorted.end());
+        const core::Engine& e = *run_;
+        BenchResult r{name,
+                      phase,
+                      e.params().threads,
+                      e.particles().size(),
+                      steps_,
+                      sorted[sorted.size() / 2]};
+        print(r, e, e.rebuilds() - start_->rebuilds(), e.multi_steps() - start_->multi_steps(),
+              out);
+        if (runs_ > 1)
+            out << fmt::format("          median of {} runs: {:.2f} to {:.2f} M grain-steps/s\n",
+                               runs_, r.grains * steps_ / sorted.back() / 1e6,
+                               r.grains * steps_ / sorted.front() / 1e6)
+                << std::flush;
+        return r;
+    }
+
+    core::Engine& run() { return *run_; } // the last run
+
+private:
+    const core::Engine* start_;
+    int runs_;
+    std::uint64_t steps_, piece_, done_ = 0;
+    double time_ = 0.0;
+    std::vector<double> seconds_;
+    std::optional<core::Engine> run_;
+};
+
+// Advances the measurements a piece each in turn until all are done. The machines this is
+// measured on drift in speed by tens of percent over minutes (docs/performance.md); taken
+// in turns, the measurements compared with each other (thread counts, sizes) see the same
+// slow spells instead of each its own.
+void in_turns(std::vector<Repeats>& measurements) {
+    for (bool more = true; more;) {
+        more = false;
+        for (Repeats& m : measurements) more = m.turn() || more;
+    }
 }
 
-// The scaling sizes' measurement: the same `duration` from the same state, on copies of
-// `engine`, 3e5 / N times (at most 5: 5, 3 and 1 at the bench's sizes); the median time is
-// kept, the spread printed. The small sizes run a fraction of a second each, where a shared
-// machine's noise is largest (one 0.4 s run at 12,987 grains varied 1.5x on the VM of
+// The scaling sizes' measurement: the same `duration` from the same state, 3e5 / N times
+// (at most 5: 5, 3 and 1 at the bench's sizes), the sizes in turns: the largest in 5 pieces,
+// the others a run a turn (one 0.4 s run at 12,987 grains varied 1.5x on the VM of
 // docs/performance.md, two at 103,896 gave 12.1 and 19.1 M grain-steps/s).
-BenchResult timed_repeats(const char* phase, const core::Engine& engine, double duration,
-                          std::ostream& out) {
-    const std::size_t n = engine.particles().size();
-    const int repeats = static_cast<int>(std::clamp(std::llround(3e5 / n), 1LL, 5LL));
-    const std::uint64_t steps = steps_of(duration, engine.params());
-    std::vector<double> seconds;
-    std::optional<core::Engine> run;
-    for (int k = 0; k < repeats; ++k) {
-        run.emplace(engine);
-        seconds.push_back(advance_seconds(*run, steps));
+void time_sizes(const char* phase, const std::vector<core::Engine>& engines, double duration,
+                std::vector<BenchResult>& results, std::ostream& out) {
+    constexpr int kTurns = 5;
+    std::vector<Repeats> sizes;
+    for (const core::Engine& e : engines) {
+        const auto n = static_cast<long long>(e.particles().size());
+        const int runs = static_cast<int>(std::clamp(std::llround(3e5 / n), 1LL, 5LL));
+        const std::uint64_t steps = steps_of(duration, e.params());
+        const std::uint64_t pieces = (kTurns + runs - 1) / runs; // per run
+        sizes.emplace_back(e, runs, steps, (steps + pieces - 1) / pieces);
     }
-    std::sort(seconds.begin(), seconds.end());
-    BenchResult r{"scaling", phase, engine.params().threads, n, steps, seconds[seconds.size() / 2]};
-    print(r, *run, run->rebuilds() - engine.rebuilds(), run->multi_steps() - engine.multi_steps(),
-          out);
-    if (repeats > 1)
-        out << fmt::format("          median of {} runs: {:.2f} to {:.2f} M grain-steps/s\n",
-                           repeats, n * steps / seconds.back() / 1e6,
-                           n * steps / seconds.front() / 1e6)
-            << std::flush;
-    return r;
+    in_turns(sizes);
+    for (const Repeats& m : sizes) results.push_back(m.report("scaling", phase, out));
 }
 
 // The protocol's flow after its 10 time units of collapse, tiled across the channel 1, 8 and
@@ -140,31 +184,53 @@ void run_flowing_scaling(int threads, double scale, std::vector<BenchResult>& re
     params.gravity = gravity(35.0);
     core::Engine collapse(params, protocol_lattice(1.0));
     collapse.advance(steps_of(10.0, params));
+    std::vector<core::Engine> engines;
     for (int copies : {1, 8, 77}) {
         core::EngineParams tiled = params;
         tiled.channel.width = params.channel.width * copies;
-        const core::Engine engine(tiled,
-                                  tiled_across(collapse.particles(), copies, params.channel.width));
-        results.push_back(timed_repeats("flowing", engine, 0.5 * scale, out));
+        engines.emplace_back(tiled,
+                             tiled_across(collapse.particles(), copies, params.channel.width));
     }
+    time_sizes("flowing", engines, 0.5 * scale, results, out);
 }
 
-void run_phases(const std::string& name, const std::vector<Phase>& phases, int threads,
-                double scale, std::vector<BenchResult>& results, std::ostream& out) {
-    core::EngineParams params = protocol_params(68.0, threads);
+// The phases, one engine per thread count; a timed phase's thread counts in turns of 0.5
+// time units.
+void run_phases(const std::string& name, const std::vector<Phase>& phases,
+                const std::vector<int>& threads, double scale, std::vector<BenchResult>& results,
+                std::ostream& out) {
+    constexpr double kTurn = 0.5;
     double angle = phases.front().angle_deg;
-    params.gravity = gravity(angle);
-    core::Engine engine(params, protocol_lattice(1.0));
+    std::vector<core::Engine> engines;
+    for (int t : threads) {
+        if (t < 1) throw std::invalid_argument("bench: thread counts must be at least 1");
+        core::EngineParams params = protocol_params(68.0, t);
+        params.gravity = gravity(angle);
+        engines.emplace_back(params, protocol_lattice(1.0));
+    }
     for (const Phase& ph : phases) {
-        if (ph.angle_deg != angle) { // a change of inclination: a fresh engine
+        if (ph.angle_deg != angle) { // a change of inclination: fresh engines
             angle = ph.angle_deg;
-            params.gravity = gravity(angle);
-            engine = core::Engine(params, engine.particles());
+            for (core::Engine& e : engines) {
+                core::EngineParams params = e.params();
+                params.gravity = gravity(angle);
+                e = core::Engine(params, e.particles());
+            }
         }
-        if (ph.timed)
-            results.push_back(timed(name, ph.name, engine, ph.duration * scale, out));
-        else
-            engine.advance(steps_of(ph.duration * scale, params));
+        const core::EngineParams& params = engines.front().params();
+        const std::uint64_t steps = steps_of(ph.duration * scale, params);
+        if (!ph.timed) {
+            for (core::Engine& e : engines) e.advance(steps);
+            continue;
+        }
+        std::vector<Repeats> counts;
+        for (const core::Engine& e : engines)
+            counts.emplace_back(e, 1, steps, steps_of(kTurn, params));
+        in_turns(counts);
+        for (std::size_t k = 0; k < engines.size(); ++k) {
+            results.push_back(counts[k].report(name, ph.name, out));
+            engines[k] = std::move(counts[k].run());
+        }
     }
 }
 
@@ -172,26 +238,28 @@ void run_phases(const std::string& name, const std::vector<Phase>& phases, int t
 
 std::vector<BenchResult> run_benchmark(const BenchOptions& o, std::ostream& out) {
     std::vector<BenchResult> results;
-    for (int threads : o.threads) {
-        if (threads < 1) throw std::invalid_argument("bench: thread counts must be at least 1");
-        if (o.name == "protocol") {
-            run_phases(o.name, {{"collapse", 10.0, true, 35.0}, {"flowing", 5.0, true, 35.0}},
-                       threads, o.time_scale, results, out);
-        } else if (o.name == "dense") {
-            run_phases(o.name, {{"settle", 5.0, false, 0.0}, {"settled", 2.0, true, 0.0}}, threads,
-                       o.time_scale, results, out);
-        } else if (o.name == "scaling") {
+    if (o.name == "protocol") {
+        run_phases(o.name, {{"collapse", 10.0, true, 35.0}, {"flowing", 5.0, true, 35.0}},
+                   o.threads, o.time_scale, results, out);
+    } else if (o.name == "dense") {
+        run_phases(o.name, {{"settle", 5.0, false, 0.0}, {"settled", 2.0, true, 0.0}}, o.threads,
+                   o.time_scale, results, out);
+    } else if (o.name == "scaling") {
+        for (int threads : o.threads) {
+            if (threads < 1) throw std::invalid_argument("bench: thread counts must be at least 1");
+            std::vector<core::Engine> engines;
             for (double widen : {1.0, 8.0, 77.0}) {
                 core::EngineParams params = protocol_params(widened_width(widen), threads);
                 params.gravity = gravity(35.0);
-                const core::Engine engine(params, protocol_lattice(widen));
-                results.push_back(timed_repeats("collapse", engine, 0.5 * o.time_scale, out));
+                engines.emplace_back(params, protocol_lattice(widen));
             }
+            time_sizes("collapse", engines, 0.5 * o.time_scale, results, out);
+            engines.clear();
             run_flowing_scaling(threads, o.time_scale, results, out);
-        } else {
-            throw std::invalid_argument("bench: unknown benchmark '" + o.name +
-                                        "' (protocol, dense or scaling)");
         }
+    } else {
+        throw std::invalid_argument("bench: unknown benchmark '" + o.name +
+                                    "' (protocol, dense or scaling)");
     }
     return results;
 }

@@ -12,6 +12,9 @@
 //   flow after its 10 time units of collapse (not timed, nor scaled by time_scale), tiled
 //   f times across the channel (W = 68 f, inner walls removed), 0.5 time units timed. Each
 //   size's measurement is repeated from the same state (5, 3 and 1 times) and the median kept.
+// Measurements compared with each other run in turns, so that a shared machine's slow spells
+// fall on all of them alike: the thread counts of a phase 0.5 time units a turn, the sizes of
+// a scaling phase a run a turn (the largest in 5 pieces).
 #include <ostream>
 #include <string>
 #include <vector>
