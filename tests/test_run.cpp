@@ -1,5 +1,6 @@
 // Whole runs through the application layer: what timeseries.csv says must balance.
 #include "app/prepared_run.hpp"
+#include "app/progress.hpp"
 #include "app/run_simulation.hpp"
 #include "io/config.hpp"
 
@@ -113,4 +114,14 @@ TEST(Run, RefusesToOverwriteAnExistingRun) {
         "", "test", "/tmp", {"geometry.length=8", "run.duration=0.1", "flow.particles=10"}));
     EXPECT_THROW(app::run_simulation(run, {dir.string(), false, nullptr, false}), io::ConfigError);
     EXPECT_TRUE(fs::exists(dir / "timeseries.csv"));
+}
+
+// The progress line's pieces: the bar fills by whole cells and stays inside its width.
+TEST(Progress, BarAndDurations) {
+    EXPECT_EQ(app::progress_bar(0.3, 10), "[###-------]");
+    EXPECT_EQ(app::progress_bar(-0.5, 4), "[----]");
+    EXPECT_EQ(app::progress_bar(2.0, 4), "[####]");
+    EXPECT_EQ(app::duration_text(42.2), "42s");
+    EXPECT_EQ(app::duration_text(185.0), "3m05s");
+    EXPECT_EQ(app::duration_text(4800.0), "1h20m");
 }

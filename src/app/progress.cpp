@@ -16,7 +16,10 @@ std::string duration_text(double s) {
 
 std::string progress_bar(double fraction, int width) {
     const int filled = std::clamp(static_cast<int>(fraction * width), 0, width);
-    return "[" + std::string(filled, '#') + std::string(width - filled, '-') + "]";
+    // Appended in place: GCC 12 warns (-Wrestrict, a false positive) on the concatenation.
+    std::string bar(1, '[');
+    bar.append(filled, '#').append(width - filled, '-').push_back(']');
+    return bar;
 }
 
 ProgressReporter::ProgressReporter(std::ostream& out, bool terminal, std::uint64_t total_steps,
