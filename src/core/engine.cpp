@@ -513,11 +513,11 @@ std::size_t Engine::shared_end(int thread) const {
 void Engine::contact_forces(int thread, bool drift) {
     ThreadLoads& l = loads_[thread];
     const std::size_t end = block_[thread + 1];
-    const std::size_t unshared = shared_end(thread);
+    const std::size_t first_unshared = shared_end(thread);
     for (std::size_t c = block_[thread]; c < end; c += kChunk) {
         const std::size_t c_end = std::min(c + kChunk, end);
         contact_rows(c, c_end, end, l);
-        if (drift && c >= unshared) drift_chunks<true>(thread, c, c_end);
+        if (drift && c >= first_unshared) drift_chunks<true>(thread, c, c_end);
     }
 }
 
