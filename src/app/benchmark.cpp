@@ -203,7 +203,6 @@ void run_phases(const std::string& name, const std::vector<Phase>& phases,
     double angle = phases.front().angle_deg;
     std::vector<core::Engine> engines;
     for (int t : threads) {
-        if (t < 1) throw std::invalid_argument("bench: thread counts must be at least 1");
         core::EngineParams params = protocol_params(68.0, t);
         params.gravity = gravity(angle);
         engines.emplace_back(params, protocol_lattice(1.0));
@@ -238,6 +237,8 @@ void run_phases(const std::string& name, const std::vector<Phase>& phases,
 
 std::vector<BenchResult> run_benchmark(const BenchOptions& o, std::ostream& out) {
     std::vector<BenchResult> results;
+    for (int threads : o.threads)
+        if (threads < 1) throw std::invalid_argument("bench: thread counts must be at least 1");
     if (o.name == "protocol") {
         run_phases(o.name, {{"collapse", 10.0, true, 35.0}, {"flowing", 5.0, true, 35.0}},
                    o.threads, o.time_scale, results, out);
@@ -246,7 +247,6 @@ std::vector<BenchResult> run_benchmark(const BenchOptions& o, std::ostream& out)
                    o.time_scale, results, out);
     } else if (o.name == "scaling") {
         for (int threads : o.threads) {
-            if (threads < 1) throw std::invalid_argument("bench: thread counts must be at least 1");
             std::vector<core::Engine> engines;
             for (double widen : {1.0, 8.0, 77.0}) {
                 core::EngineParams params = protocol_params(widened_width(widen), threads);

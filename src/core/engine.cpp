@@ -180,7 +180,7 @@ void Engine::size_thread_buffers() {
     }
     shared_chunks_.clear();
     for (int u = 1; u < params_.threads; ++u)
-        for (std::size_t c = block_[u]; c < shared_end(u); c += kChunk)
+        for (std::size_t c = block_[u], end = shared_end(u); c < end; c += kChunk)
             shared_chunks_.push_back({u, c});
 }
 
@@ -326,6 +326,11 @@ void Engine::fold(DriftSum& total, const DriftSum& chunk) {
     total.stale = total.stale || chunk.stale;
 }
 
+// The grains' mean displacement from their sum (one rounding, wherever it is taken).
+Vec3 Engine::mean_drift(Vec3 sum) const {
+    return (1.0 / static_cast<double>(p_.size())) * sum;
+}
+
 void Engine::combine_drift() {
     Vec3 sum{};
     bool stale = false;
@@ -334,7 +339,7 @@ void Engine::combine_drift() {
         stale = stale || d.total.stale;
     }
     previous_drift_ = drift_;
-    drift_ = (1.0 / static_cast<double>(p_.size())) * sum;
+    drift_ = mean_drift(sum);
     stale_ = stale || !(norm2(drift_) <= kMaxCommonDrift * kMaxCommonDrift);
 }
 

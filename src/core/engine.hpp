@@ -113,6 +113,7 @@ private:
     void kick_drift_pass(int thread); // first half kick and drift of the thread's block
     void fold_drift(int thread);      // the block's chunk sums, in chunk order
     static void fold(DriftSum& total, const DriftSum& chunk);
+    Vec3 mean_drift(Vec3 sum) const;
     void combine_drift();  // the threads' sums, in thread order
     void compute_forces(); // loads at the current positions (construction)
     void reset_loads(int thread);

@@ -133,14 +133,14 @@ int Engine::multi_step(int fronts) {
     }
 
     // The single steps' decisions, where they can be told.
-    const double limit = 0.5 * params_.skin, inv_n = 1.0 / static_cast<double>(n);
+    const double limit = 0.5 * params_.skin;
     constexpr double kRounding = 1e-9; // relative margin for the rounding of |d - c|
-    // The mean drift after each front's drift, rounded as combine_drift rounds it.
+    // The mean drift after each front's drift, summed and rounded as combine_drift does.
     std::array<Vec3, kMaxFronts> after{};
     for (int m = 0; m < fronts; ++m) {
         Vec3 sum{};
         sum += fronts_[m].total.sum;
-        after[m] = inv_n * sum;
+        after[m] = mean_drift(sum);
     }
     bool keep = true, stale = false;
     int good = 0; // fronts before the first that failed
