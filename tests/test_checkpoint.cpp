@@ -73,7 +73,8 @@ void expect_same_results(const fs::path& dir) {
 // (so that slow builds, sanitizers, are interrupted mid-run too).
 Result interrupted(const fs::path& out, const char* signal, double delay_s) {
     const std::string rows = (out / "timeseries.csv").string();
-    return shell("(" + run_cmd(out) + " & pid=$!; while [ \"$(wc -l < " + rows +
+    // Built from a std::string: GCC 12 warns (-Wrestrict, a false positive) on "(" + string.
+    return shell(std::string("(") + run_cmd(out) + " & pid=$!; while [ \"$(wc -l < " + rows +
                  " 2>/dev/null || echo 0)\" -lt 3 ]; do sleep 0.02; done; sleep " +
                  std::to_string(delay_s) + "; kill -" + signal + " $pid; wait $pid)");
 }

@@ -150,7 +150,8 @@ TEST(Sweep, InterruptedSweepResumesItsPoints) {
     const fs::path dir = make_sweep("interrupt", 6.0);
     const std::string pid_file = (dir / "pid").string();
     // Started in the background, sent SIGTERM once the first points wrote a checkpoint.
-    const Result started = sh("(" + sweep_cmd(dir, "out", "--jobs 2") + " > " +
+    // Built from a std::string: GCC 12 warns (-Wrestrict, a false positive) on "(" + string.
+    const Result started = sh(std::string("(") + sweep_cmd(dir, "out", "--jobs 2") + " > " +
                               (dir / "log").string() + " 2>&1 & echo $! > " + pid_file + ")");
     ASSERT_EQ(started.status, 0);
     for (int k = 0; k < 3000 && !fs::exists(dir / "out" / "theta25_H4" / "checkpoint.bin"); ++k)
