@@ -16,6 +16,7 @@ add_library(chuteflow_analysis
   analysis/atmosphere.cpp
   analysis/blocking.cpp
   analysis/least_squares.cpp
+  analysis/oscillation.cpp
   analysis/regime.cpp
   analysis/saturation_fit.cpp
   analysis/scaling.cpp

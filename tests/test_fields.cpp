@@ -88,9 +88,10 @@ TEST(Fields, GrainVolumeIsConservedIncludingAtWallsAndBase) {
     EXPECT_NEAR(volume, expected, 1e-9 * expected);
 }
 
-TEST(Fields, TemperatureAndVelocityOfPrescribedVelocities) {
+TEST(Fields, VelocityAndDensityOfPrescribedVelocities) {
     // Grains centred in bins (each wholly inside one bin) moving at v0 +- u along x,
-    // v0 +- w along z: mean (v0, 0, 0), T = (u^2 + w^2) / 3.
+    // v0 +- w along z: mean (v0, 0, 0). Eight grains a bin at one position: the fit is
+    // their mean, and T the unbiased variance 8/7 (u^2 + w^2) / 3.
     core::Channel ch{8.0, 4.0, true};
     core::Particles p;
     const double v0 = 2.0, u = 0.3, w = 0.1;
@@ -105,11 +106,12 @@ TEST(Fields, TemperatureAndVelocityOfPrescribedVelocities) {
     const std::size_t b = 2 * m.ny + 1;
     EXPECT_NEAR(m.bins.vx[b], v0, 1e-14);
     EXPECT_NEAR(m.bins.vz[b], 0.0, 1e-14);
-    EXPECT_NEAR(m.bins.T[b], (u * u + w * w) / 3, 1e-14);
+    EXPECT_NEAR(m.bins.T[b], 8.0 / 7.0 * (u * u + w * w) / 3, 1e-14);
     EXPECT_EQ(m.bins.T[0], 0.0); // an empty bin
-    // The profile band |y - W/2| <= 5 covers this narrow channel whole.
+    // The profile band |y - W/2| <= 5 covers this narrow channel whole: 32 grains a bin,
+    // at four y offsets (fitted with a y gradient, which is zero here).
     const auto pr = f.profile();
-    EXPECT_NEAR(pr.bins.T[2], (u * u + w * w) / 3, 1e-14);
+    EXPECT_NEAR(pr.bins.T[2], 32.0 / 30.0 * (u * u + w * w) / 3, 1e-13);
     EXPECT_NEAR(pr.bins.nu[2], 32 * std::numbers::pi / 6 / (8.0 * 4.0), 1e-14);
 }
 
@@ -118,12 +120,121 @@ TEST(Fields, TimeAverageOfTwoSamples) {
     core::Particles a, b;
     a.add(1.5, 1.5, 1.5, 1.0, 0, 0, 0, 0, 0, 1.0);
     b.add(1.5, 1.5, 1.5, 3.0, 0, 0, 0, 0, 0, 1.0);
-    measure::FieldAccumulator f(ch, 1.0, 1);
+    // Both samples in one temperature block: the spread of 1 and 3 (unbiased: 2) counts.
+    measure::FieldAccumulator f(ch, 1.0, 1, 2);
     f.add_sample(a);
     f.add_sample(b);
     const auto m = f.maps();
     const std::size_t bin = 1 * m.ny + 1;
     EXPECT_NEAR(m.bins.vx[bin], 2.0, 1e-15);
-    EXPECT_NEAR(m.bins.T[bin], 1.0 / 3.0, 1e-15); // <(v - 2)^2> / 3 over time
+    EXPECT_NEAR(m.bins.T[bin], 2.0 / 3.0, 1e-15);
     EXPECT_NEAR(m.bins.nu[bin], std::numbers::pi / 6 / 4.0, 1e-15);
+    // In blocks of one sample each, a lone grain tells nothing of a spread: T = 0, not the
+    // swing of its velocity from one block to the next.
+    measure::FieldAccumulator g(ch, 1.0, 1, 1);
+    g.add_sample(a);
+    g.add_sample(b);
+    EXPECT_EQ(g.maps().bins.T[bin], 0.0);
+    EXPECT_NEAR(g.maps().bins.vx[bin], 2.0, 1e-15);
+}
+
+namespace {
+// Grains at uniform random positions in the channel's lower `height`.
+core::Particles random_grains(const core::Channel& ch, int n, double height, setup::Random& rng) {
+    core::Particles p;
+    for (int i = 0; i < n; ++i)
+        p.add(ch.length * rng.uniform(), 0.5 + (ch.width - 1.0) * rng.uniform(),
+              0.5 + (height - 1.0) * rng.uniform(), 0, 0, 0, 0, 0, 0, 1.0);
+    return p;
+}
+} // namespace
+
+TEST(Fields, ShearedPackingWithoutAgitationHasNoTemperature) {
+    // v_x = g_z z + g_y y, v_z = g_y' y: a mean flow sheared across every bin, no agitation.
+    // T about each bin's mean alone would be (g_z^2 + g_y^2 + g_y'^2) / 36 = 0.36 here; the
+    // local fit removes it to round-off, in the maps and in the centre profile.
+    core::Channel ch{10.0, 12.0, false};
+    setup::Random rng(3);
+    measure::FieldAccumulator f(ch, 1.0, 2, 4);
+    const double gz = 3.0, gy = 1.5, gyz = 1.0;
+    for (int sample = 0; sample < 6; ++sample) {
+        core::Particles p = random_grains(ch, 6000, 6.0, rng);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            p.vx[i] = 10.0 + gz * p.z[i] + gy * p.y[i];
+            p.vz[i] = gyz * p.y[i];
+        }
+        f.add_sample(p);
+    }
+    const auto m = f.maps();
+    double t_max = 0, nu_min = 1;
+    for (std::size_t iz = 1; iz < 5; ++iz)
+        for (std::size_t iy = 0; iy < m.ny; ++iy) {
+            t_max = std::max(t_max, m.bins.T[iz * m.ny + iy]);
+            nu_min = std::min(nu_min, nu_at(m, iy, iz));
+        }
+    EXPECT_GT(nu_min, 0.2); // dense enough for the gradient fit everywhere
+    EXPECT_LT(t_max, 1e-9);
+    const auto pr = f.profile();
+    for (std::size_t iz = 1; iz < 5; ++iz) EXPECT_LT(pr.bins.T[iz], 1e-9) << iz;
+}
+
+TEST(Fields, SwingingBlockGivesItsAgitationNotItsSwing) {
+    // A packing whose mean velocity swings sideways, v_y = A sin(2 pi t / P), with Gaussian
+    // agitation of T0 per component, sampled every 0.5 in blocks of 10 samples (5 time
+    // units). About the window's mean the swing would add A^2 / 6 = 0.167; within a block it
+    // varies by at most 2 pi 5 A / P, adding at most (2 pi 5 A / P)^2 / 36 = 2.7e-3 to T
+    // (its mean over the blocks is half that).
+    core::Channel ch{10.0, 8.0, true};
+    setup::Random rng(5);
+    const double T0 = 0.01, A = 1.0, P = 100.0;
+    measure::FieldAccumulator f(ch, 1.0, 1, 10);
+    const core::Particles base = random_grains(ch, 2000, 5.0, rng);
+    for (int sample = 0; sample < 400; ++sample) {
+        core::Particles p = base;
+        const double swing = A * std::sin(2 * std::numbers::pi * 0.5 * sample / P);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            p.vx[i] = 5.0 + std::sqrt(T0) * rng.normal();
+            p.vy[i] = swing + std::sqrt(T0) * rng.normal();
+            p.vz[i] = std::sqrt(T0) * rng.normal();
+        }
+        f.add_sample(p);
+    }
+    const auto m = f.maps();
+    for (std::size_t iz = 1; iz < 4; ++iz)
+        for (std::size_t iy = 0; iy < m.ny; ++iy) {
+            const double T = m.bins.T[iz * m.ny + iy];
+            // Statistical error of T over ~2e4 grain-samples a bin: T0 sqrt(2/3/2e4) = 6e-5.
+            EXPECT_GT(T, T0 - 5e-4) << iy << " " << iz;
+            EXPECT_LT(T, T0 + 2.7e-3) << iy << " " << iz;
+        }
+}
+
+TEST(Fields, DiluteBinsAreNotBiasedByHoldingFewGrains) {
+    // A gas of ~0.5 grains a bin a sample, at rest on average with T0 per component, in
+    // blocks of 4 samples (2 grains' worth a bin: the mean is fitted from the grains
+    // themselves). The unbiased estimate keeps T0 on average over the bins; the plain
+    // variance about the block's mean would give T0 (1 - 1/n) ~ T0 / 2.
+    core::Channel ch{4.0, 20.0, true};
+    setup::Random rng(9);
+    const double T0 = 2.0;
+    measure::FieldAccumulator f(ch, 1.0, 1, 4);
+    for (int sample = 0; sample < 4000; ++sample) {
+        core::Particles p = random_grains(ch, 60, 6.0, rng);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            p.vx[i] = 3.0 + std::sqrt(T0) * rng.normal();
+            p.vy[i] = std::sqrt(T0) * rng.normal();
+            p.vz[i] = std::sqrt(T0) * rng.normal();
+        }
+        f.add_sample(p);
+    }
+    const auto m = f.maps();
+    double sum = 0;
+    int bins = 0;
+    for (std::size_t iz = 1; iz < 4; ++iz)
+        for (std::size_t iy = 0; iy < m.ny; ++iy) {
+            sum += m.bins.T[iz * m.ny + iy];
+            ++bins;
+        }
+    // ~2000 grain-samples a bin, 60 bins: the mean's error is about T0 sqrt(2/3/1.2e5) = 5e-3.
+    EXPECT_NEAR(sum / bins, T0, 0.03);
 }

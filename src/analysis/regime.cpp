@@ -11,10 +11,6 @@ namespace chuteflow::analysis {
 
 namespace {
 
-struct Roll {
-    std::size_t z_lo, z_hi, y_lo, y_hi;
-};
-
 // psi at the top of each bin: int_0^{z} nu v_y dz'.
 std::vector<double> stream_function(const FieldMaps& m) {
     std::vector<double> psi(m.ny * m.nz);
@@ -29,29 +25,32 @@ std::vector<double> stream_function(const FieldMaps& m) {
     return psi;
 }
 
-// Connected same-sign regions of |psi| >= level.
-std::vector<Roll> find_rolls(const std::vector<double>& psi, const FieldMaps& m, double level) {
-    std::vector<int> seen(psi.size(), 0);
-    std::vector<Roll> rolls;
+// A connected region (4-neighbour bins) of a mask on the map, with its bounding box.
+struct Region {
+    std::vector<std::size_t> bins;
+    std::size_t z_lo, z_hi, y_lo, y_hi;
+};
+
+std::vector<Region> connected_regions(const std::vector<char>& mask, const FieldMaps& m) {
+    std::vector<char> seen(mask.size(), 0);
+    std::vector<Region> regions;
     std::vector<std::size_t> stack;
-    for (std::size_t start = 0; start < psi.size(); ++start) {
-        if (seen[start] || std::abs(psi[start]) < level) continue;
-        const bool positive = psi[start] > 0;
-        Roll r{m.nz, 0, m.ny, 0};
-        int bins = 0;
+    for (std::size_t start = 0; start < mask.size(); ++start) {
+        if (seen[start] || !mask[start]) continue;
+        Region r{{}, m.nz, 0, m.ny, 0};
         stack.assign(1, start);
         seen[start] = 1;
         while (!stack.empty()) {
             const std::size_t k = stack.back();
             stack.pop_back();
             const std::size_t iy = k % m.ny, iz = k / m.ny;
-            ++bins;
+            r.bins.push_back(k);
             r.z_lo = std::min(r.z_lo, iz);
             r.z_hi = std::max(r.z_hi, iz);
             r.y_lo = std::min(r.y_lo, iy);
             r.y_hi = std::max(r.y_hi, iy);
             const auto visit = [&](std::size_t n) {
-                if (!seen[n] && std::abs(psi[n]) >= level && (psi[n] > 0) == positive) {
+                if (!seen[n] && mask[n]) {
                     seen[n] = 1;
                     stack.push_back(n);
                 }
@@ -61,7 +60,22 @@ std::vector<Roll> find_rolls(const std::vector<double>& psi, const FieldMaps& m,
             if (iz > 0) visit(k - m.ny);
             if (iz + 1 < m.nz) visit(k + m.ny);
         }
-        if (bins >= kRollMinBins) rolls.push_back(r);
+        regions.push_back(std::move(r));
+    }
+    return regions;
+}
+
+using Roll = Region;
+
+// Rolls: connected same-sign regions of |psi| >= level, of at least kRollMinBins bins.
+std::vector<Roll> find_rolls(const std::vector<double>& psi, const FieldMaps& m, double level) {
+    std::vector<Roll> rolls;
+    for (const double sign : {1.0, -1.0}) {
+        std::vector<char> mask(psi.size());
+        for (std::size_t k = 0; k < psi.size(); ++k)
+            mask[k] = sign * psi[k] > 0 && std::abs(psi[k]) >= level;
+        for (Region& r : connected_regions(mask, m))
+            if (static_cast<int>(r.bins.size()) >= kRollMinBins) rolls.push_back(std::move(r));
     }
     return rolls;
 }
@@ -130,27 +144,38 @@ std::vector<double> running_mean(const std::vector<double>& v, std::size_t width
 }
 
 void dense_core(const FieldMaps& m, RegimeFeatures& f) {
-    // The densest region, 3x3 smoothed so that one noisy bin does not decide: the bins
-    // within 10 % of the maximum, their centroid in y.
+    // nu averaged over 3x3 bins, so that one noisy bin does not decide.
     std::vector<double> smooth(m.ny * m.nz, 0.0);
-    double best = 0.0;
+    std::size_t densest = 0;
     for (std::size_t iz = 0; iz < m.nz; ++iz)
         for (std::size_t iy = 0; iy < m.ny; ++iy) {
             double s = 0.0;
             for (long dz = -1; dz <= 1; ++dz)
                 for (long dy = -1; dy <= 1; ++dy)
                     s += at(m, static_cast<long>(iy) + dy, static_cast<long>(iz) + dz);
-            smooth[iz * m.ny + iy] = s;
-            best = std::max(best, s);
+            const std::size_t k = iz * m.ny + iy;
+            smooth[k] = s / 9.0;
+            if (smooth[k] > smooth[densest]) densest = k;
         }
+    const double best = smooth[densest];
+    f.dense_region = best >= kDenseCore;
+    std::vector<char> dense(smooth.size());
+    for (std::size_t k = 0; k < smooth.size(); ++k) dense[k] = smooth[k] >= kDenseCore;
+    f.dense_regions = static_cast<int>(connected_regions(dense, m).size());
+    // The core: the connected region within 10 % of the maximum that holds the maximum (not
+    // the centroid of several dense zones), its centroid in y.
+    std::vector<char> top(smooth.size());
+    for (std::size_t k = 0; k < smooth.size(); ++k) top[k] = smooth[k] >= 0.9 * best;
     double sum_y = 0.0;
     int count_y = 0;
-    for (std::size_t k = 0; k < smooth.size(); ++k)
-        if (smooth[k] >= 0.9 * best) {
+    for (const Region& r : connected_regions(top, m)) {
+        if (std::find(r.bins.begin(), r.bins.end(), densest) == r.bins.end()) continue;
+        for (std::size_t k : r.bins) {
             sum_y += m.y(k % m.ny);
             ++count_y;
         }
-    f.core_y = count_y ? sum_y / count_y : 0.5 * m.y(m.ny - 1);
+    }
+    f.core_y = count_y && best > 0 ? sum_y / count_y : 0.5 * m.y(m.ny - 1);
     const auto by = static_cast<std::size_t>(
         std::clamp(std::lround(f.core_y / m.bin_y - 0.5), 0L, static_cast<long>(m.ny) - 1));
     // The column through the core, 2 D wide: is the core lifted over a dilute layer?
@@ -184,6 +209,7 @@ void dense_core(const FieldMaps& m, RegimeFeatures& f) {
         right += at(m, static_cast<long>(m.ny - 1 - k), static_cast<long>(iz_core));
         ++count;
     }
+    // Gas at both walls: the denser side decides.
     f.wall_nu = std::max(left, right) / std::max(count, 1);
     f.core_off_walls = f.wall_nu < 0.5 * f.core_nu;
 }
@@ -198,6 +224,9 @@ void asymmetry(const FieldMaps& m, const RegimeInputs& in, RegimeFeatures& f) {
         f.com_y_offset = mean - 0.5 * in.width;
         f.com_y_std = std::sqrt(var / static_cast<double>(in.com_y.size()));
     }
+    f.lateral = measure_oscillation(in.com_y, in.sample_interval);
+    f.energy = measure_oscillation(in.kinetic_energy, in.sample_interval);
+    f.energy_oscillates = f.energy.relative >= kEnergyOscillation;
     // The lateral mass distribution (column holdups), smoothed over kAsymmetryScale: the
     // core's position, not the lattice-scale columns of an ordered packing.
     std::vector<double> column(m.ny, 0.0);
@@ -257,20 +286,29 @@ Regime classify_regime(const RegimeInputs& in) {
     basal_layers(m, f);
 
     const bool ordered = f.basal_layers >= kOrderedLayers;
+    // Supported: a dense core lifted over basal gas, with gas between it and both walls.
+    const bool supported = f.core_lifted && f.core_off_walls;
     std::vector<std::string> conflicts;
-    if (f.core_lifted) {
+    if (!f.dense_region) {
+        r.label = 'G';
+    } else if (supported) {
         r.label = f.asymmetric ? 'A' : 'C';
-        if (!f.core_off_walls) conflicts.push_back("the dense core touches a side wall");
         if (ordered) conflicts.push_back("an ordered base under a dense core");
-    } else if (ordered) {
-        r.label = 'B';
-        if (f.rolls == 0) conflicts.push_back("an ordered base without rolls");
-    } else if (f.rolls > 0) {
-        r.label = f.roll_rows >= 2 ? 'S' : 'R';
+        if (f.energy_oscillates && !f.asymmetric)
+            conflicts.push_back("the kinetic energy oscillates without a lateral asymmetry");
     } else {
-        r.label = 'U';
+        if (f.core_lifted) conflicts.push_back("a lifted dense core touches a side wall");
+        if (ordered) {
+            r.label = 'B';
+            if (f.rolls == 0) conflicts.push_back("an ordered base without rolls");
+        } else if (f.rolls > 0) {
+            r.label = f.roll_rows >= 2 ? 'S' : 'R';
+        } else {
+            r.label = 'U';
+        }
     }
-    if (f.asymmetric && !f.core_lifted) conflicts.push_back("asymmetric without a dense core");
+    if (f.asymmetric && !supported && f.dense_region)
+        conflicts.push_back("asymmetric without a supported core");
     r.ambiguous = !conflicts.empty();
     for (std::size_t i = 0; i < conflicts.size(); ++i) r.note += (i ? "; " : "") + conflicts[i];
     return r;

@@ -59,8 +59,12 @@ Summary summarize(const SummaryInputs& in) {
         s.has_profile = true;
         s.profile = analyse_profile(in.profile->first, in.profile->second);
     }
+    // The rows' spacing (the sample interval).
+    const double interval =
+        t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 0.0;
     if (in.maps && in.maps->ny > 0 && in.maps->nz > 0)
-        s.regime = classify_regime({in.maps, in.width, s.vx_mean.value, win("com_y")});
+        s.regime = classify_regime(
+            {in.maps, in.width, s.vx_mean.value, win("com_y"), win("kinetic_energy"), interval});
     return s;
 }
 

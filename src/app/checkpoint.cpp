@@ -28,12 +28,18 @@ core::Vec3 get_vec3(io::BinaryReader& r) {
 }
 
 void put(io::BinaryWriter& w, const measure::BinSums& s) {
-    for (const auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz, &s.mv2}) w.vector(*v);
+    for (const auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz, &s.thermal, &s.dof})
+        w.vector(*v);
 }
 measure::BinSums get_sums(io::BinaryReader& r) {
     measure::BinSums s;
-    for (auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz, &s.mv2}) *v = r.vector<double>();
+    for (auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz, &s.thermal, &s.dof})
+        *v = r.vector<double>();
     return s;
+}
+// Version 1's sums (volume, mass, momentum, m v^2): read past, not kept.
+void skip_version1_sums(io::BinaryReader& r) {
+    for (int k = 0; k < 6; ++k) r.vector<double>();
 }
 
 // Calls `f` on every array of the engine state, in the checkpoint's order (one list for the
@@ -74,6 +80,9 @@ std::string encode_checkpoint(const RunCheckpoint& c) {
     w.value<std::uint64_t>(c.fields.samples);
     put(w, c.fields.grid);
     put(w, c.fields.centre);
+    w.value<std::uint64_t>(c.fields.block_samples_seen);
+    w.vector(c.fields.grid_block.m);
+    w.vector(c.fields.centre_block.m);
     w.value(c.field_start);
     w.value(c.field_stop);
     w.value<std::uint8_t>(c.steady_seen ? 1 : 0);
@@ -94,7 +103,7 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         throw CheckpointError("checksum mismatch (corrupted or truncated)");
     io::BinaryReader r(bytes, 8, bytes.size() - 8);
     const auto version = r.value<std::uint32_t>();
-    if (version != kCheckpointVersion)
+    if (version != kCheckpointVersion && version != 1)
         throw CheckpointError("version " + std::to_string(version) + ", this build reads " +
                               std::to_string(kCheckpointVersion));
     RunCheckpoint c;
@@ -111,8 +120,19 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         const auto block = r.vector<std::uint64_t>();
         e.block.assign(block.begin(), block.end());
         c.fields.samples = r.value<std::uint64_t>();
-        c.fields.grid = get_sums(r);
-        c.fields.centre = get_sums(r);
+        if (version == 1) {
+            skip_version1_sums(r);
+            skip_version1_sums(r);
+            // No samples yet: empty sums of either kind are the same.
+            c.fields_usable = c.fields.samples == 0;
+            c.fields = {};
+        } else {
+            c.fields.grid = get_sums(r);
+            c.fields.centre = get_sums(r);
+            c.fields.block_samples_seen = r.value<std::uint64_t>();
+            c.fields.grid_block.m = r.vector<double>();
+            c.fields.centre_block.m = r.vector<double>();
+        }
         c.field_start = r.value<double>();
         c.field_stop = r.value<double>();
         c.steady_seen = r.value<std::uint8_t>() != 0;

@@ -84,6 +84,8 @@ PreparedRun prepare_run(const io::Config& config) {
     if (r.total_steps == 0) throw io::ConfigError("run.duration: shorter than one time step");
     r.sample_every = std::max<std::uint64_t>(
         1, static_cast<std::uint64_t>(std::llround(c.output.sample_interval / p.dt)));
+    r.temperature_block_samples = static_cast<std::size_t>(
+        std::max(1LL, std::llround(c.output.temperature_window / c.output.sample_interval)));
     if (c.output.snapshot_interval > 0) {
         // Snapshots are taken between samples, where the loop stops anyway.
         const double samples = c.output.snapshot_interval / c.output.sample_interval;

@@ -19,7 +19,9 @@ struct PreparedRun {
     std::uint64_t total_steps = 0;
     std::uint64_t sample_every = 0;   // steps between timeseries rows
     std::uint64_t snapshot_every = 0; // steps between snapshots (0: none)
-    std::string derived_comment;      // the flow quantity that was not given
+    // Samples in a temperature block (output.temperature_window, at least one sample).
+    std::size_t temperature_block_samples = 1;
+    std::string derived_comment; // the flow quantity that was not given
 };
 
 // Throws io::ConfigError or setup::InitFileError with one line naming the culprit.

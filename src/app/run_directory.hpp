@@ -15,12 +15,16 @@ inline constexpr const char* kTimeseriesFile = "timeseries.csv";
 inline constexpr const char* kFieldsFile = "fields.csv";
 inline constexpr const char* kFieldsHdf5File = "fields.h5";
 inline constexpr const char* kProfileFile = "profile.csv";
+// The x-averaged maps of the run's last sample alone (fields.csv's columns): the paper's
+// single-time panels (Fig. 5, right).
+inline constexpr const char* kFinalMapFile = "fields_final.csv";
 inline constexpr const char* kSummaryFile = "summary.json";
 inline constexpr const char* kPerformanceFile = "performance.json";
 
 // The first key (as "section.key") in which `requested` differs from the configuration
 // `stored` in a run directory, ignoring what a continuation may change (run.duration,
-// run.threads, output.checkpoint_interval); empty when `requested` continues that run.
+// run.threads, output.checkpoint_interval, and output.field_window when run.duration grows);
+// empty when `requested` continues that run.
 std::string continuation_difference(io::Config stored, const io::Config& requested);
 
 // Whether `dir` holds a finished run of the resolved configuration `requested` (its

@@ -9,6 +9,7 @@
 #include "io/csv_reader.hpp"
 #include "io/csv_writer.hpp"
 #include "io/json_writer.hpp"
+#include "io/run_files.hpp"
 #include "measure/field_accumulator.hpp"
 #include "measure/field_observer.hpp"
 #include "measure/timeseries_observer.hpp"
@@ -43,10 +44,9 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
                                             std::string& notice) {
     const fs::path dir(o.out_dir);
     const std::vector<const char*> files = {
-        kConfigFile,       kTimeseriesFile, kFieldsFile,
-        kFieldsHdf5File,   kProfileFile,    kSummaryFile,
-        kPerformanceFile,  kCheckpointFile, kPreviousCheckpointFile,
-        kNewCheckpointFile};
+        kConfigFile,     kTimeseriesFile,         kFieldsFile,       kFieldsHdf5File,
+        kProfileFile,    kFinalMapFile,           kSummaryFile,      kPerformanceFile,
+        kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {
         const std::string diff =
             continuation_difference(io::load_config((dir / kConfigFile).string()), run.config);
@@ -154,26 +154,43 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     const io::Config& c = run.config;
     const double dt = run.params.dt;
     const double duration = static_cast<double>(run.total_steps) * dt;
-    measure::FieldAccumulator fields(run.params.channel, c.output.field_bin, run.params.threads);
+    measure::FieldAccumulator fields(run.params.channel, c.output.field_bin, run.params.threads,
+                                     run.temperature_block_samples);
     measure::FieldObserver field_observer(fields, run.sample_every,
                                           duration - c.output.field_window, duration);
     std::uint64_t end_step = run.total_steps;
     bool steady_seen = false;
     if (resume) {
         steady_seen = resume->steady_seen;
+        const bool window_kept =
+            steady_seen || (resume->field_stop == duration &&
+                            resume->field_start == duration - c.output.field_window);
+        if (window_kept && !resume->fields_usable)
+            throw CheckpointError(fmt::format(
+                "{}: the checkpoint comes from an older build whose field sums this one "
+                "cannot continue; extend run.duration (the averaging window then starts "
+                "over) or pass --fresh",
+                dir));
         if (steady_seen) {
             end_step = std::min(end_step, resume->end_step);
             field_observer.set_window(resume->field_start, resume->field_stop);
             fields.restore(std::move(resume->fields));
-        } else if (resume->field_stop == duration) {
+        } else if (window_kept) {
             fields.restore(std::move(resume->fields));
         } // else the duration changed: the averaging window moved, its sums start over
     }
     auto checkpoint = [&] {
         write_fields(dir, fields.maps(), fields.profile());
-        RunCheckpoint ck{engine.state(),        fields.state(), field_observer.start(),
-                         field_observer.stop(), steady_seen,    end_step,
-                         sink.bytes()};
+        measure::FieldAccumulator now(run.params.channel, c.output.field_bin, run.params.threads);
+        now.add_sample(engine.view().particles);
+        io::write_file_atomically((d / kFinalMapFile).string(), io::fields_csv(now.maps()));
+        RunCheckpoint ck{.engine = engine.state(),
+                         .fields = fields.state(),
+                         .field_start = field_observer.start(),
+                         .field_stop = field_observer.stop(),
+                         .steady_seen = steady_seen,
+                         .end_step = end_step,
+                         .timeseries_bytes = sink.bytes()};
         write_checkpoint(dir, ck);
     };
 

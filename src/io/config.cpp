@@ -90,6 +90,7 @@ std::vector<Binding> bindings(Config& c) {
         {"output", "sample_interval", &c.output.sample_interval, positive()},
         {"output", "field_window", &c.output.field_window, non_negative()},
         {"output", "field_bin", &c.output.field_bin, positive()},
+        {"output", "temperature_window", &c.output.temperature_window, non_negative()},
         {"output", "snapshot_interval", &c.output.snapshot_interval, non_negative()},
         {"output", "checkpoint_interval", &c.output.checkpoint_interval, non_negative()},
     };

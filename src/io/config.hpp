@@ -57,6 +57,9 @@ struct Config {
         double sample_interval = 0.1;
         double field_window = 500.0;
         double field_bin = 1.0;
+        // ext: the temperature's block (see measure/field_accumulator.hpp): motions of the
+        // mean slower than this are mean flow, not agitation.
+        double temperature_window = 5.0;
         double snapshot_interval = 0.0;
         double checkpoint_interval = 100.0;
     } output;

@@ -87,6 +87,15 @@ std::string summary_json(const analysis::Summary& s) {
         j.boolean("regime_asymmetric", f.asymmetric);
         j.number("regime_com_y_std", f.com_y_std);
         j.number("regime_mirror_asymmetry", f.mirror_asymmetry);
+        j.boolean("regime_dense_region", f.dense_region);
+        j.integer("regime_dense_regions", static_cast<std::size_t>(f.dense_regions));
+        j.number("regime_wall_nu", f.wall_nu);
+        j.number("regime_energy_oscillation", f.energy.relative);
+        j.number("regime_energy_period", f.energy.period);
+        j.number("regime_energy_coherence", f.energy.coherence);
+        j.boolean("regime_energy_oscillates", f.energy_oscillates);
+        j.number("regime_com_y_period", f.lateral.period);
+        j.number("regime_com_y_coherence", f.lateral.coherence);
         j.integer("regime_basal_layers", static_cast<std::size_t>(f.basal_layers));
         j.boolean("regime_layering_resolved", f.layering_resolved);
     } else {

@@ -5,25 +5,91 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
 namespace chuteflow::measure {
 
-void BinSums::resize(std::size_t bins) {
-    for (auto* v : {&volume, &mass, &px, &py, &pz, &mv2}) v->resize(bins, 0.0);
+namespace {
+
+// A block's bin is fitted with its velocity gradient only when it holds at least this many
+// grains' worth of samples (n_eff = (sum w)^2 / sum w^2): a 3-parameter fit of fewer is
+// mostly noise.
+constexpr double kMinGrainsForGradient = 6.0;
+// ... and when the grains' offsets spread over at least this fraction of the bin (standard
+// deviation): grains all at one height (a layer against the base) cannot show a gradient.
+constexpr double kMinSpreadFraction = 0.05;
+
+// Weighted least squares of v on the selected columns of x = (1, dy, dz), at most 3.
+// Returns the residual sum of squares over the three components and the degrees of freedom
+// sum w - tr(A^-1 B) (A = X^T W X, B = X^T W^2 X), which make the estimate unbiased.
+struct Residual {
+    double rss = 0, dof = 0;
+};
+
+Residual fit_bin(const double* m, double min_var_y, double min_var_z) {
+    const double s = m[0], s2 = m[1];
+    if (s <= 0.0 || s2 <= 0.0) return {};
+    const double n_eff = s * s / s2;
+    const double my = m[2] / s, mz = m[3] / s;
+    const double cyy = m[4] / s - my * my, czz = m[6] / s - mz * mz, cyz = m[5] / s - my * mz;
+    std::array<int, 3> col{0, 0, 0};
+    int p = 1;
+    if (n_eff >= kMinGrainsForGradient) {
+        const bool use_y = cyy > min_var_y, use_z = czz > min_var_z;
+        if (use_y) col[p++] = 1;
+        // Both offsets but nearly collinear (grains along one line): the y term alone.
+        if (use_z && !(use_y && cyy * czz - cyz * cyz <= 1e-6 * cyy * czz)) col[p++] = 2;
+    }
+    // The full matrices in x = (1, dy, dz) from the moments.
+    const double A[3][3] = {{m[0], m[2], m[3]}, {m[2], m[4], m[5]}, {m[3], m[5], m[6]}};
+    const double B[3][3] = {{m[1], m[7], m[8]}, {m[7], m[9], m[10]}, {m[8], m[10], m[11]}};
+    // Inverse of the selected block of A (Gauss-Jordan, p <= 3, symmetric positive).
+    double inv[3][3] = {}, a[3][3] = {};
+    for (int i = 0; i < p; ++i)
+        for (int j = 0; j < p; ++j) {
+            a[i][j] = A[col[i]][col[j]];
+            inv[i][j] = i == j ? 1.0 : 0.0;
+        }
+    for (int k = 0; k < p; ++k) {
+        const double pivot = a[k][k];
+        if (!(pivot > 0.0)) return {};
+        for (int j = 0; j < p; ++j) {
+            a[k][j] /= pivot;
+            inv[k][j] /= pivot;
+        }
+        for (int i = 0; i < p; ++i) {
+            if (i == k) continue;
+            const double f = a[i][k];
+            for (int j = 0; j < p; ++j) {
+                a[i][j] -= f * a[k][j];
+                inv[i][j] -= f * inv[k][j];
+            }
+        }
+    }
+    Residual r;
+    double trace = 0.0;
+    for (int i = 0; i < p; ++i)
+        for (int j = 0; j < p; ++j) trace += inv[i][j] * B[col[j]][col[i]];
+    r.dof = s - trace;
+    if (r.dof <= 1e-12 * s) return {};
+    for (int c = 0; c < 3; ++c) {
+        const double* v = m + 12 + 4 * c;
+        const double b[3] = {v[0], v[1], v[2]};
+        double explained = 0.0;
+        for (int i = 0; i < p; ++i)
+            for (int j = 0; j < p; ++j) explained += b[col[i]] * inv[i][j] * b[col[j]];
+        r.rss += std::max(0.0, v[3] - explained);
+    }
+    return r;
 }
 
-void BinSums::add(std::size_t bin, double share, double vol, double m, double vx, double vy,
-                  double vz) {
-    const double sm = share * m;
-    volume[bin] += share * vol;
-    mass[bin] += sm;
-    px[bin] += sm * vx;
-    py[bin] += sm * vy;
-    pz[bin] += sm * vz;
-    mv2[bin] += sm * (vx * vx + vy * vy + vz * vz);
+} // namespace
+
+void BinSums::resize(std::size_t bins) {
+    for (auto* v : {&volume, &mass, &px, &py, &pz, &thermal, &dof}) v->resize(bins, 0.0);
 }
 
 void BinSums::add(const BinSums& o) {
@@ -33,17 +99,65 @@ void BinSums::add(const BinSums& o) {
         px[b] += o.px[b];
         py[b] += o.py[b];
         pz[b] += o.pz[b];
-        mv2[b] += o.mv2[b];
+        thermal[b] += o.thermal[b];
+        dof[b] += o.dof[b];
     }
 }
 
-FieldAccumulator::FieldAccumulator(const core::Channel& channel, double bin, int threads)
-    : channel_(channel), bin_z_(bin), threads_(std::max(1, threads)) {
+void BlockMoments::add(std::size_t bin, double w, double dy, double dz, double vx, double vy,
+                       double vz) {
+    double* q = m.data() + bin * kPerBin;
+    const double w2 = w * w;
+    q[0] += w;
+    q[1] += w2;
+    q[2] += w * dy;
+    q[3] += w * dz;
+    q[4] += w * dy * dy;
+    q[5] += w * dy * dz;
+    q[6] += w * dz * dz;
+    q[7] += w2 * dy;
+    q[8] += w2 * dz;
+    q[9] += w2 * dy * dy;
+    q[10] += w2 * dy * dz;
+    q[11] += w2 * dz * dz;
+    const double v[3] = {vx, vy, vz};
+    for (int c = 0; c < 3; ++c) {
+        double* s = q + 12 + 4 * c;
+        s[0] += w * v[c];
+        s[1] += w * v[c] * dy;
+        s[2] += w * v[c] * dz;
+        s[3] += w * v[c] * v[c];
+    }
+}
+
+void BlockMoments::add(const BlockMoments& o) {
+    for (std::size_t k = 0; k < o.m.size(); ++k) m[k] += o.m[k];
+}
+
+FieldAccumulator::FieldAccumulator(const core::Channel& channel, double bin, int threads,
+                                   std::size_t block_samples)
+    : channel_(channel), bin_z_(bin), threads_(std::max(1, threads)),
+      block_samples_(std::max<std::size_t>(1, block_samples)) {
     ny_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(channel.width / bin)));
     bin_y_ = channel.width / static_cast<double>(ny_);
     thread_grid_.resize(threads_);
     thread_centre_.resize(threads_);
+    thread_grid_block_.resize(threads_);
+    thread_centre_block_.resize(threads_);
 }
+
+namespace {
+// Adds a block's residuals to the window's sums (the spread thresholds in units of the
+// bins' sizes; the profile band's y offsets are from the channel's centre line).
+void fold(const BlockMoments& block, BinSums& sums, double span_y, double span_z) {
+    const double vy = kMinSpreadFraction * span_y, vz = kMinSpreadFraction * span_z;
+    for (std::size_t b = 0; b < block.size(); ++b) {
+        const Residual r = fit_bin(block.m.data() + b * BlockMoments::kPerBin, vy * vy, vz * vz);
+        sums.thermal[b] += r.rss;
+        sums.dof[b] += r.dof;
+    }
+}
+} // namespace
 
 void FieldAccumulator::add_sample(const core::Particles& p) {
     const std::size_t n = p.size();
@@ -53,6 +167,8 @@ void FieldAccumulator::add_sample(const core::Particles& p) {
     if (nz * ny_ > grid_.size()) {
         grid_.resize(nz * ny_);
         centre_.resize(nz);
+        grid_block_.resize(nz * ny_);
+        centre_block_.resize(nz);
     }
     const double mid = 0.5 * channel_.width;
     const double lo = std::max(0.0, mid - kProfileHalfBand),
@@ -65,51 +181,95 @@ void FieldAccumulator::add_sample(const core::Particles& p) {
         const int t = omp_get_thread_num(), nt = omp_get_num_threads();
         BinSums& g = thread_grid_[t];
         BinSums& c = thread_centre_[t];
+        BlockMoments& gb = thread_grid_block_[t];
+        BlockMoments& cb = thread_centre_block_[t];
         g.resize(0);
         c.resize(0);
+        gb.m.clear();
+        cb.m.clear();
         g.resize(nz * ny_);
         c.resize(nz);
+        gb.resize(nz * ny_);
+        cb.resize(nz);
         for (std::size_t i = n * t / nt; i < n * (t + 1) / nt; ++i) {
             const double r = p.radius[i], m = p.mass[i];
             const double vol = m * std::numbers::pi / 6.0; // density 6/pi
             const double vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
             const double in_band = sphere_slab_fraction(p.y[i], r, lo, hi);
             for_each_slab_share(p.z[i], r, bin_z_, nz, false, [&](std::size_t iz, double fz) {
-                if (in_band > 0.0) c.add(iz, fz * in_band, vol, m, vx, vy, vz);
-                for_each_slab_share(p.y[i], r, bin_y_, ny_, periodic_y,
-                                    [&](std::size_t iy, double fy) {
-                                        g.add(iz * ny_ + iy, fz * fy, vol, m, vx, vy, vz);
-                                    });
+                const double dz = p.z[i] - (static_cast<double>(iz) + 0.5) * bin_z_;
+                const auto share = [&](BinSums& s, BlockMoments& b, std::size_t bin, double f,
+                                       double dy) {
+                    const double w = f * m;
+                    s.volume[bin] += f * vol;
+                    s.mass[bin] += w;
+                    s.px[bin] += w * vx;
+                    s.py[bin] += w * vy;
+                    s.pz[bin] += w * vz;
+                    b.add(bin, w, dy, dz, vx, vy, vz);
+                };
+                if (in_band > 0.0) share(c, cb, iz, fz * in_band, p.y[i] - mid);
+                for_each_slab_share(
+                    p.y[i], r, bin_y_, ny_, periodic_y, [&](std::size_t iy, double fy) {
+                        // The offset from the bin's centre (the nearest
+                        // image across a periodic seam).
+                        double dy = p.y[i] - (static_cast<double>(iy) + 0.5) * bin_y_;
+                        if (periodic_y) dy -= channel_.width * std::round(dy / channel_.width);
+                        share(g, gb, iz * ny_ + iy, fz * fy, dy);
+                    });
             });
         }
     }
     for (int t = 0; t < threads_; ++t) {
         grid_.add(thread_grid_[t]);
         centre_.add(thread_centre_[t]);
+        grid_block_.add(thread_grid_block_[t]);
+        centre_block_.add(thread_centre_block_[t]);
     }
     ++samples_;
+    if (++block_seen_ == block_samples_) {
+        fold(grid_block_, grid_, bin_y_, bin_z_);
+        fold(centre_block_, centre_, hi - lo, bin_z_);
+        std::fill(grid_block_.m.begin(), grid_block_.m.end(), 0.0);
+        std::fill(centre_block_.m.begin(), centre_block_.m.end(), 0.0);
+        block_seen_ = 0;
+    }
 }
 
 void FieldAccumulator::reset() {
     grid_ = {};
     centre_ = {};
-    samples_ = 0;
+    grid_block_ = {};
+    centre_block_ = {};
+    samples_ = block_seen_ = 0;
+}
+
+FieldAccumulator::State FieldAccumulator::state() const {
+    return {samples_, grid_, centre_, block_seen_, grid_block_, centre_block_};
 }
 
 void FieldAccumulator::restore(State s) {
-    if (s.grid.size() % ny_ != 0 || s.centre.size() != s.grid.size() / ny_)
+    if (s.grid.size() % ny_ != 0 || s.centre.size() != s.grid.size() / ny_ ||
+        s.grid_block.size() != s.grid.size() || s.centre_block.size() != s.centre.size() ||
+        s.block_samples_seen >= block_samples_)
         throw std::invalid_argument("field sums do not fit the grid");
     samples_ = s.samples;
     grid_ = std::move(s.grid);
     centre_ = std::move(s.centre);
+    block_seen_ = s.block_samples_seen;
+    grid_block_ = std::move(s.grid_block);
+    centre_block_ = std::move(s.centre_block);
 }
 
-BinAverages FieldAccumulator::average(const BinSums& s,
-                                      const std::vector<double>& bin_volume) const {
+BinAverages FieldAccumulator::average(const BinSums& closed, const BlockMoments& open,
+                                      double span_y, const std::vector<double>& bin_volume) const {
     BinAverages a;
-    const std::size_t bins = s.size();
+    const std::size_t bins = closed.size();
     for (auto* v : {&a.nu, &a.vx, &a.vy, &a.vz, &a.T}) v->assign(bins, 0.0);
     if (samples_ == 0) return a;
+    // The open block's residuals count as well (not folded into the state: the block goes on).
+    BinSums s = closed;
+    if (block_seen_ > 0) fold(open, s, span_y, bin_z_);
     for (std::size_t b = 0; b < bins; ++b) {
         a.nu[b] = s.volume[b] / (bin_volume[b] * static_cast<double>(samples_));
         if (s.mass[b] <= 0.0) continue;
@@ -117,8 +277,7 @@ BinAverages FieldAccumulator::average(const BinSums& s,
         a.vx[b] = s.px[b] * inv;
         a.vy[b] = s.py[b] * inv;
         a.vz[b] = s.pz[b] * inv;
-        const double mean2 = a.vx[b] * a.vx[b] + a.vy[b] * a.vy[b] + a.vz[b] * a.vz[b];
-        a.T[b] = std::max(0.0, (s.mv2[b] * inv - mean2) / 3.0);
+        if (s.dof[b] > 0.0) a.T[b] = s.thermal[b] / (3.0 * s.dof[b]);
     }
     return a;
 }
@@ -129,7 +288,8 @@ FieldMaps FieldAccumulator::maps() const {
     m.nz = grid_.size() / ny_;
     m.bin_y = bin_y_;
     m.bin_z = bin_z_;
-    m.bins = average(grid_, std::vector<double>(grid_.size(), channel_.length * bin_y_ * bin_z_));
+    m.bins = average(grid_, grid_block_, bin_y_,
+                     std::vector<double>(grid_.size(), channel_.length * bin_y_ * bin_z_));
     return m;
 }
 
@@ -139,9 +299,9 @@ Profile FieldAccumulator::profile() const {
     const double mid = 0.5 * channel_.width;
     pr.band_lo = std::max(0.0, mid - kProfileHalfBand);
     pr.band_hi = std::min(channel_.width, mid + kProfileHalfBand);
-    pr.bins =
-        average(centre_, std::vector<double>(centre_.size(),
-                                             channel_.length * (pr.band_hi - pr.band_lo) * bin_z_));
+    pr.bins = average(
+        centre_, centre_block_, pr.band_hi - pr.band_lo,
+        std::vector<double>(centre_.size(), channel_.length * (pr.band_hi - pr.band_lo) * bin_z_));
     return pr;
 }
 

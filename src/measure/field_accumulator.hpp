@@ -2,6 +2,17 @@
 // Time- and x-averaged fields on a (y, z) grid and the vertical profile at the channel
 // centre, accumulated sample by sample (see coarse_graining.hpp for how a grain's volume,
 // mass and momentum are shared among bins).
+//
+// Granular temperature measures agitation only. Samples are grouped in short blocks
+// (`block_samples` samples, output.temperature_window); within a block, each bin's
+// velocities are fitted by the mass-weighted linear field u(y, z) = a + b (y - y_c) +
+// c (z - z_c) of the grains' positions in the bin. T is the residual m |v - u|^2 summed over
+// the window's blocks over 3 x their degrees of freedom (the weighted sum minus the fit's
+// trace term: the unbiased variance, so that a bin holding few grains per block is not
+// biased low). So the mean shear across a bin (u's gradient) and slow swings of the mean
+// (a core oscillating sideways: u changes from block to block) do not count. A bin's block
+// with too few grains, or grains all at one position, is fitted by its mean alone; one with
+// at most one grain's worth of mass carries no information on the spread and is skipped.
 #include "analysis/fields.hpp"
 #include "core/channel.hpp"
 #include "core/particles.hpp"
@@ -11,13 +22,27 @@
 
 namespace chuteflow::measure {
 
-// Bin sums over samples and grains of share x (volume, mass, momentum, m |v|^2).
+// Sums over the window, per bin: volume, mass and momentum shares (samples x grains x
+// share), and from the blocks already closed the residual m |v - u|^2 and its degrees of
+// freedom (in mass units).
 struct BinSums {
-    std::vector<double> volume, mass, px, py, pz, mv2;
+    std::vector<double> volume, mass, px, py, pz, thermal, dof;
     void resize(std::size_t bins);
     std::size_t size() const { return volume.size(); }
-    void add(std::size_t bin, double share, double vol, double m, double vx, double vy, double vz);
     void add(const BinSums& other); // other.size() <= size()
+};
+
+// The moments of one block, per bin, for the local linear fit of the velocity (w = mass
+// share, d = (y - y_c, z - z_c) the grain's offset from the bin centre).
+struct BlockMoments {
+    // Per bin: w, w^2, w d (2), w d d^T (3), w^2 d (2), w^2 d d^T (3), then for each velocity
+    // component v: w v, w v d (2), w v^2.
+    static constexpr std::size_t kPerBin = 24;
+    std::vector<double> m; // bin-major
+    void resize(std::size_t bins) { m.resize(bins * kPerBin, 0.0); }
+    std::size_t size() const { return m.size() / kPerBin; }
+    void add(std::size_t bin, double w, double dy, double dz, double vx, double vy, double vz);
+    void add(const BlockMoments& other); // other.size() <= size()
 };
 
 using analysis::BinAverages;
@@ -30,7 +55,9 @@ public:
     static constexpr double kProfileHalfBand = 5.0;
 
     // y bins tile the width: bin_y = W / round(W / bin); z bins are `bin` high from z = 0.
-    FieldAccumulator(const core::Channel& channel, double bin, int threads);
+    // Temperature blocks hold `block_samples` samples (at least 1).
+    FieldAccumulator(const core::Channel& channel, double bin, int threads,
+                     std::size_t block_samples = 1);
 
     void add_sample(const core::Particles& p);
     void reset(); // forget every sample
@@ -39,23 +66,31 @@ public:
     struct State {
         std::size_t samples = 0;
         BinSums grid, centre;
+        std::size_t block_samples_seen = 0; // samples in the open block
+        BlockMoments grid_block, centre_block;
     };
-    State state() const { return {samples_, grid_, centre_}; }
+    State state() const;
     // Throws std::invalid_argument if the state does not fit this grid.
     void restore(State s);
     std::size_t samples() const { return samples_; }
+    // The averages so far (the open block's residuals included).
     FieldMaps maps() const;
     Profile profile() const;
 
 private:
-    BinAverages average(const BinSums& s, const std::vector<double>& bin_volume) const;
+    // span_y: the y extent the bins' offsets spread over (a bin, or the profile's band).
+    BinAverages average(const BinSums& s, const BlockMoments& open, double span_y,
+                        const std::vector<double>& bin_volume) const;
     core::Channel channel_;
     double bin_y_, bin_z_;
     std::size_t ny_;
     int threads_;
-    std::size_t samples_ = 0;
+    std::size_t block_samples_;
+    std::size_t samples_ = 0, block_seen_ = 0;
     BinSums grid_, centre_;
+    BlockMoments grid_block_, centre_block_;
     std::vector<BinSums> thread_grid_, thread_centre_;
+    std::vector<BlockMoments> thread_grid_block_, thread_centre_block_;
 };
 
 } // namespace chuteflow::measure
