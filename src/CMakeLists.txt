@@ -61,6 +61,7 @@ target_link_libraries(chuteflow_io PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES}
 add_library(chuteflow_app
   app/benchmark.cpp
   app/checkpoint.cpp
+  app/export_state.cpp
   app/prepared_run.cpp
   app/progress.cpp
   app/run_directory.cpp

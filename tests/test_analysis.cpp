@@ -107,10 +107,12 @@ TEST(Atmosphere, DenseBedOnTheBaseHasNoLiftedCore) {
 }
 
 // A synthetic sweep that obeys V_L = H^alpha (A sin theta + B) with noise, and supported
-// points on C_M = a tan theta + b.
+// points on C_M = a tan theta + b(H), one slope for all holdups and an intercept rising
+// with H (as the paper's Fig. 4b).
 TEST(Scaling, RecoversTheScalingLawAndTheCentreOfMassLine) {
     setup::Random rng(11);
-    const double alpha = 0.3, A = 122.0, B = -37.0, a = 57.0, b = -8.0;
+    const double alpha = 0.3, A = 122.0, B = -37.0, a = 57.0;
+    const auto b = [](double h) { return -12.0 + 1.5 * h; };
     std::vector<analysis::ScalingPoint> points;
     for (double theta : {32.0, 36.0, 40.0, 44.0, 48.0})
         for (double h : {3.0, 5.0, 8.0, 12.0}) {
@@ -123,7 +125,7 @@ TEST(Scaling, RecoversTheScalingLawAndTheCentreOfMassLine) {
             p.run_time = 2000;
             p.fit_converged = true;
             p.supported = theta >= 40;
-            p.com_z = a * std::tan(theta * std::numbers::pi / 180) + b + 0.2 * rng.normal();
+            p.com_z = a * std::tan(theta * std::numbers::pi / 180) + b(h) + 0.2 * rng.normal();
             points.push_back(p);
         }
     points.push_back(points.front());
@@ -139,10 +141,51 @@ TEST(Scaling, RecoversTheScalingLawAndTheCentreOfMassLine) {
     EXPECT_LT(s.velocity.errors[0], 0.02);
     ASSERT_TRUE(s.com_line.converged);
     EXPECT_NEAR(s.com_line.params[0], a, 3 * s.com_line.errors[0]);
-    EXPECT_NEAR(s.com_line.params[1], b, 3 * s.com_line.errors[1]);
+    ASSERT_EQ(s.intercepts.size(), 4u);
+    for (const auto& i : s.intercepts) {
+        EXPECT_EQ(i.points, 3u);
+        EXPECT_NEAR(i.b, b(i.mass_holdup), 3 * i.b_err) << i.mass_holdup;
+    }
+    // One line through all holdups would miss: its slope absorbs nothing of b(H) here (the
+    // same angles at every holdup), but its residuals hold b's spread of 13.5.
+    EXPECT_LT(s.com_line.residual_rms, 0.4);
+    EXPECT_EQ(s.velocity_exclusion.back().rfind("not saturated", 0), 0u)
+        << s.velocity_exclusion.back();
     EXPECT_NEAR(s.expected_com_slope, 68.0 / (2 * 0.596), 1e-12);
     // With alpha fixed at 1/4 the misfit of the true 0.3 shows in the residuals.
     EXPECT_GT(s.velocity_quarter.residual_rms, 2 * s.velocity.residual_rms);
+}
+
+TEST(Scaling, PointsThatDoNotFlowOrLieBelowTheAngleRangeAreLeftOutWithTheirReason) {
+    // The law at W = 68 with low-angle points far below it (slow dense flows): inside the
+    // range they would drag A and B; the default range [20, 90] leaves them out.
+    std::vector<analysis::ScalingPoint> points;
+    for (double theta : {10.0, 14.0, 18.0, 24.0, 30.0, 36.0, 42.0, 48.0}) {
+        analysis::ScalingPoint p;
+        p.angle_deg = theta;
+        p.mass_holdup = 4.0;
+        p.v_limit = theta < 20 ? 0.5
+                               : std::pow(4.0, 0.25) *
+                                     (122 * std::sin(theta * std::numbers::pi / 180) - 37);
+        p.tau = 50;
+        p.run_time = 1000;
+        p.fit_converged = true;
+        points.push_back(p);
+    }
+    points.push_back(points.back());
+    points.back().v_limit = -2.0; // fitted but not flowing
+    const auto s = analysis::analyse_scaling(points, 68.0, 0.596);
+    EXPECT_EQ(s.velocity_points, 5u);
+    EXPECT_EQ(s.velocity_exclusion[0], "angle outside [20, 90] deg");
+    EXPECT_EQ(s.velocity_exclusion[3], "");
+    EXPECT_EQ(s.velocity_exclusion.back(), "does not flow (V_L <= 0)");
+    ASSERT_TRUE(s.velocity_quarter.converged);
+    EXPECT_NEAR(s.velocity_quarter.params[0], 122, 1e-6);
+    EXPECT_NEAR(s.velocity_quarter.params[1], -37, 1e-6);
+    // A declared range of [10, 90] takes them in, and B moves far from -37.
+    const auto wide = analysis::analyse_scaling(points, 68.0, 0.596, {10.0, 90.0});
+    EXPECT_EQ(wide.velocity_points, 8u);
+    EXPECT_GT(std::abs(wide.velocity_quarter.params[1] + 37), 5.0);
 }
 
 TEST(Scaling, OneHoldupCannotDetermineAlpha) {

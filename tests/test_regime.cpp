@@ -1,11 +1,17 @@
 // The regime classifier on synthetic (y, z) maps that have, or lack, each feature.
+#include "analysis/atmosphere.hpp"
+#include "analysis/oscillation.hpp"
 #include "analysis/regime.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <map>
 #include <numbers>
+#include <regex>
+#include <sstream>
 #include <vector>
 
 using namespace chuteflow;
@@ -77,10 +83,11 @@ double wall_layering(double, double z) {
 }
 
 analysis::Regime classify(const analysis::FieldMaps& m, std::vector<double> com_y = {},
-                          double mean_vx = 10.0) {
-    static std::vector<double> kept;
+                          double mean_vx = 10.0, std::vector<double> energy = {}) {
+    static std::vector<double> kept, kept_energy;
     kept = std::move(com_y);
-    return analysis::classify_regime({&m, kW, mean_vx, kept});
+    kept_energy = std::move(energy);
+    return analysis::classify_regime({&m, kW, mean_vx, kept, kept_energy, 0.5});
 }
 
 } // namespace
@@ -213,4 +220,111 @@ TEST(Regime, AsymmetryWithoutCoreIsFlaggedAmbiguous) {
 
 TEST(Regime, NoMapsIsAnError) {
     EXPECT_THROW(analysis::classify_regime({}), std::invalid_argument);
+}
+
+TEST(Regime, GasWithoutADenseRegionIsG) {
+    // The core evaporated: nu at most 0.2 anywhere, decaying with height (the paper's
+    // gradual transition to granular gas at large angles).
+    const auto m = make_maps([](double, double z) { return 0.2 * std::exp(-z / 6.0); });
+    const auto r = classify(m);
+    EXPECT_EQ(r.label, 'G');
+    EXPECT_FALSE(r.features.dense_region);
+    EXPECT_EQ(r.features.dense_regions, 0);
+}
+
+TEST(Regime, LiftedCoreTouchingAWallIsNotSupported) {
+    // The core of `core(0)` widened to the left wall: no gas between it and that wall.
+    const auto m = make_maps([](double y, double z) {
+        const bool inside = y < kW - 6.0;
+        if (z < 2.0) return 0.08;
+        if (z <= 7.0) return inside ? 0.6 : 0.05;
+        return (inside ? 0.6 : 0.05) * std::exp(-(z - 7.0) / 2.0);
+    });
+    const auto r = classify(m);
+    EXPECT_TRUE(r.features.core_lifted);
+    EXPECT_FALSE(r.features.core_off_walls);
+    EXPECT_NE(r.label, 'C');
+    EXPECT_NE(r.label, 'A');
+    EXPECT_TRUE(r.ambiguous);
+    EXPECT_NE(r.note.find("touches a side wall"), std::string::npos) << r.note;
+}
+
+TEST(Regime, TheCoreIsTheConnectedRegionHoldingTheMaximum) {
+    // Two dense zones against the walls (0.60 on the left, 0.58 on the right) with gas
+    // between them: the centroid of both would put a "core" at W/2 where nu is 0.05; the
+    // core is the left zone, which touches its wall, so the flow is not supported.
+    const auto m = make_maps([](double y, double z) {
+        if (z < 2.0 || z > 7.0) return 0.05;
+        if (y < 8.0) return 0.60;
+        if (y > kW - 8.0) return 0.58;
+        return 0.05;
+    });
+    const auto r = classify(m);
+    EXPECT_LT(r.features.core_y, 8.0);
+    EXPECT_EQ(r.features.dense_regions, 2);
+    EXPECT_NE(r.label, 'C');
+}
+
+TEST(Oscillation, PeriodAndAmplitudeOfASineAndNoneForNoise) {
+    std::vector<double> sine, noise;
+    unsigned state = 1;
+    for (int k = 0; k < 1000; ++k) {
+        sine.push_back(100.0 + 5.0 * std::sin(2 * kPi * k * 0.5 / 40.0)); // period 40
+        state = state * 1664525u + 1013904223u;
+        noise.push_back(100.0 + (state >> 8) * 1e-6);
+    }
+    const auto s = analysis::measure_oscillation(sine, 0.5);
+    EXPECT_NEAR(s.period, 40.0, 0.5);
+    EXPECT_NEAR(s.amplitude, 5.0 / std::sqrt(2.0), 1e-2);
+    EXPECT_NEAR(s.relative, 5.0 / std::sqrt(2.0) / 100.0, 1e-4);
+    EXPECT_GT(s.coherence, 0.9);
+    EXPECT_LT(analysis::measure_oscillation(noise, 0.5).coherence, 0.2);
+}
+
+TEST(Regime, OscillatingEnergyOfASymmetricCoreIsFlagged) {
+    const auto m = make_maps(core(0));
+    std::vector<double> com_y(400, 20.0), energy;
+    for (int k = 0; k < 400; ++k)
+        energy.push_back(1e5 * (1.0 + 0.1 * std::sin(2 * kPi * k / 60.0)));
+    const auto r = classify(m, com_y, 10.0, energy);
+    EXPECT_EQ(r.label, 'C');
+    EXPECT_TRUE(r.features.energy_oscillates);
+    EXPECT_NEAR(r.features.energy.period, 30.0, 0.5); // 60 samples of 0.5
+    EXPECT_TRUE(r.ambiguous);
+    // Steady energy: not flagged.
+    const auto steady = classify(m, com_y, 10.0, std::vector<double>(400, 1e5));
+    EXPECT_FALSE(steady.features.energy_oscillates);
+    EXPECT_FALSE(steady.ambiguous);
+}
+
+TEST(Regime, DocsStateTheClassifiersThresholds) {
+    // docs/regimes.md's table of constants is the one statement of the thresholds: every
+    // constant of regime.hpp (and the dense-core level of atmosphere.hpp) with its value.
+    const std::map<std::string, double> constants = {
+        {"kRollMinSpeed", analysis::kRollMinSpeed},
+        {"kRollMinFraction", analysis::kRollMinFraction},
+        {"kRollLevel", analysis::kRollLevel},
+        {"kRollMinNu", analysis::kRollMinNu},
+        {"kRollMinBins", analysis::kRollMinBins},
+        {"kWallGasWidth", analysis::kWallGasWidth},
+        {"kAsymmetryOffset", analysis::kAsymmetryOffset},
+        {"kMirrorAsymmetry", analysis::kMirrorAsymmetry},
+        {"kAsymmetryScale", analysis::kAsymmetryScale},
+        {"kOrderedLayers", analysis::kOrderedLayers},
+        {"kLayerContrast", analysis::kLayerContrast},
+        {"kMaxLayerBin", analysis::kMaxLayerBin},
+        {"kEnergyOscillation", analysis::kEnergyOscillation},
+        {"kDenseCore", analysis::kDenseCore},
+    };
+    std::ifstream in(std::string(CHUTEFLOW_SOURCE_DIR) + "/docs/regimes.md");
+    ASSERT_TRUE(in) << "docs/regimes.md";
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string doc = text.str();
+    for (const auto& [name, value] : constants) {
+        const std::regex row("\\| `" + name + "` \\| ([-0-9.e]+) \\|");
+        std::smatch match;
+        ASSERT_TRUE(std::regex_search(doc, match, row)) << name << " is not in the table";
+        EXPECT_DOUBLE_EQ(std::stod(match[1].str()), value) << name;
+    }
 }

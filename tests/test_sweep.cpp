@@ -78,7 +78,9 @@ TEST(SweepFile, RefusalsNameTheKey) {
               "s.toml: base: " + (dir / "nope.toml").string() + " does not exist");
     EXPECT_EQ(error("base = \"base.toml\"\nangles = [30]\n" + ok_lists),
               "s.toml: angles: unknown key (base, angles_deg, mass_holdups, threads_per_point, "
-              "overrides)");
+              "overrides, scaling_angles_deg)");
+    EXPECT_EQ(error("base = \"base.toml\"\nscaling_angles_deg = [40, 20]\n" + ok_lists),
+              "s.toml: scaling_angles_deg: must be [lowest, highest] in degrees");
     EXPECT_EQ(error("base = \"base.toml\"\nangles_deg = [95]\nmass_holdups = [4]\n"),
               "s.toml: angles_deg: 95 is not in [0, 90)");
     EXPECT_EQ(error("base = \"base.toml\"\nangles_deg = { start = 0, stop = 10, step = 0 }\n"

@@ -2,20 +2,26 @@
 // The scaling analysis of a sweep (the paper's section 4 and appendix):
 // - V_L = H^alpha (A sin(theta) + B), alpha free, and with alpha = 1/4 fixed (Fig. 7b:
 //   A ~ 122, B ~ -37 at W = 68);
-// - C_M = a tan(theta) + b over the supported flows (regimes C and A), a compared with
-//   W / (2 mu_m) (Fig. 4b and the appendix's force balance).
-// Which points enter: a V_L fit that converged with the run at least kSaturatedTaus
-// saturation times long (the limit velocity is then within e^-3 = 5 % of the
-// extrapolation, not a guess of it). Errors are the fits' standard errors scaled by the
-// residual scatter.
+// - C_M = a tan(theta) + b(H) over the supported flows (regimes C and A): one slope common
+//   to all holdups, one intercept per holdup (Fig. 4b: a = 54.6 D for every holdup, b
+//   rising with H), a compared with W / (2 mu_m).
+// Which points enter the velocity law: those that flow and saturate -- a V(t) fit that
+// converged with V_L > 0 and tau > 0, the run at least kSaturatedTaus saturation times long
+// (the limit velocity then within e^-3 = 5 % of the extrapolation, not a guess of it) --
+// within the declared angle range (the law is negative below ~18 deg: slow dense points
+// there would bias A and B). Every point gets the reason it was left out. Errors are the
+// fits' standard errors scaled by the residual scatter.
 #include "analysis/least_squares.hpp"
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace chuteflow::analysis {
 
 inline constexpr double kSaturatedTaus = 3.0;
+// The default angle range of the velocity law, deg (a sweep may declare its own).
+inline constexpr double kScalingMinAngle = 20.0, kScalingMaxAngle = 90.0;
 
 struct ScalingPoint {
     double angle_deg = 0, mass_holdup = 0;
@@ -25,18 +31,32 @@ struct ScalingPoint {
     bool supported = false; // regime C or A
 };
 
+struct ScalingRange {
+    double min_angle_deg = kScalingMinAngle, max_angle_deg = kScalingMaxAngle;
+};
+
+struct HoldupIntercept {
+    double mass_holdup = 0, b = 0, b_err = 0;
+    std::size_t points = 0;
+};
+
 struct ScalingAnalysis {
     LeastSquaresFit velocity;         // alpha, A, B (needs two holdups or more)
     LeastSquaresFit velocity_quarter; // A, B with alpha = 1/4
-    LeastSquaresFit com_line;         // a, b
-    double expected_com_slope = 0;    // W / (2 mu_m)
+    LeastSquaresFit com_line;         // a, then one b per holdup (as in `intercepts`)
+    std::vector<HoldupIntercept> intercepts;
+    double expected_com_slope = 0; // W / (2 mu_m)
     std::size_t velocity_points = 0, supported_points = 0;
     bool alpha_determined = false; // more than one holdup among the points
+    ScalingRange range;
+    // Per input point, in order: empty when it entered the velocity law, else why not.
+    std::vector<std::string> velocity_exclusion;
 };
 
-bool saturated(const ScalingPoint& p);
+// Why a point does not enter the velocity law (empty when it does).
+std::string velocity_exclusion(const ScalingPoint& p, const ScalingRange& range);
 
 ScalingAnalysis analyse_scaling(const std::vector<ScalingPoint>& points, double width,
-                                double wall_friction);
+                                double wall_friction, const ScalingRange& range = {});
 
 } // namespace chuteflow::analysis

@@ -1,5 +1,6 @@
 // The chuteflow command: argument parsing and dispatch only.
 #include "app/benchmark.hpp"
+#include "app/export_state.hpp"
 #include "app/prepared_run.hpp"
 #include "app/report.hpp"
 #include "app/run_directory.hpp"
@@ -103,6 +104,11 @@ int main(int argc, char** argv) {
     std::string report_dir;
     report->add_option("dir", report_dir, "Run or sweep directory")->required();
 
+    auto* export_cmd = cli.add_subcommand(
+        "export-state", "Write the grains of a run's latest checkpoint as an init file");
+    std::string export_dir, export_file;
+    export_cmd->add_option("dir", export_dir, "Run directory")->required();
+    export_cmd->add_option("file", export_file, "Init file to write (CSV)")->required();
     auto* bench = cli.add_subcommand("bench", "Throughput on a standard problem (grain-steps/s)");
     chuteflow::app::BenchOptions bench_options;
     bench->add_option("name", bench_options.name, "protocol (default), dense or scaling");
@@ -120,6 +126,12 @@ int main(int argc, char** argv) {
     }
     try {
         if (*run) return run_command(config_path, out_dir, overrides, fresh);
+        if (*export_cmd) {
+            const auto e = chuteflow::app::export_state(export_dir, export_file);
+            std::cerr << fmt::format("chuteflow: {} grains at t = {} written to {}\n", e.grains,
+                                     e.time, export_file);
+            return 0;
+        }
         if (*bench) {
             chuteflow::app::run_benchmark(bench_options, std::cout);
             return 0;

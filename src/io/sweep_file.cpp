@@ -67,9 +67,10 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
     toml::table root = parse_toml(text, source_name);
     for (const auto& [k, v] : root)
         if (k != "base" && k != "angles_deg" && k != "mass_holdups" && k != "threads_per_point" &&
-            k != "overrides")
+            k != "overrides" && k != "scaling_angles_deg")
             refuse(source_name, std::string(k.str()),
-                   "unknown key (base, angles_deg, mass_holdups, threads_per_point, overrides)");
+                   "unknown key (base, angles_deg, mass_holdups, threads_per_point, overrides, "
+                   "scaling_angles_deg)");
     SweepSpec s;
     s.source = source_name;
     const auto base = root["base"].value_exact<std::string>();
@@ -100,6 +101,17 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
             s.overrides.push_back(*str);
         }
     }
+    if (const toml::node* r = root.get("scaling_angles_deg")) {
+        const auto* array = r->as_array();
+        std::vector<double> range;
+        if (array)
+            for (const auto& v : *array)
+                if (const auto d = v.value<double>()) range.push_back(*d);
+        if (!array || range.size() != 2 || array->size() != 2 || !(range[0] < range[1]))
+            refuse(source_name, "scaling_angles_deg", "must be [lowest, highest] in degrees");
+        s.scaling_min_angle = range[0];
+        s.scaling_max_angle = range[1];
+    }
     return s;
 }
 
@@ -123,6 +135,7 @@ std::string sweep_to_toml(const SweepSpec& s) {
     t.insert("mass_holdups", holdups);
     t.insert("threads_per_point", s.threads_per_point);
     t.insert("overrides", overrides);
+    t.insert("scaling_angles_deg", toml::array{s.scaling_min_angle, s.scaling_max_angle});
     std::ostringstream out;
     out << "# The resolved sweep (chuteflow sweep); `chuteflow analyze` on this directory reads "
            "it.\n"

@@ -6,6 +6,7 @@
 // and, beyond DESIGN.md:
 //   threads_per_point = 1                      # 0 (default): chosen by the sweep
 //   overrides = ["run.duration=300", ...]      # --set assignments applied to every point
+//   scaling_angles_deg = [20, 90]              # the angles the velocity law is fitted over
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@ struct SweepSpec {
     std::vector<double> angles_deg, mass_holdups;
     std::int64_t threads_per_point = 0;
     std::vector<std::string> overrides;
+    double scaling_min_angle = 20.0, scaling_max_angle = 90.0; // analysis::kScaling*Angle
 };
 
 // Throws ConfigError naming the file and key.

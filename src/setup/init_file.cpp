@@ -147,4 +147,19 @@ core::Particles read_init_file(const std::string& path, const core::Channel& cha
     return p;
 }
 
+std::string init_file_text(const core::Particles& p, const core::Channel& channel) {
+    std::string out = "x,y,z,vx,vy,vz,wx,wy,wz,d\n";
+    out.reserve(out.size() + p.size() * 110);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        double x = std::fmod(p.x[i], channel.length);
+        if (x < 0) x += channel.length;
+        if (x >= channel.length) x = 0.0; // -1e-17 wraps to L
+        fmt::format_to(std::back_inserter(out),
+                       "{:.9g},{:.9g},{:.9g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.9g}\n", x,
+                       p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i],
+                       2.0 * p.radius[i]);
+    }
+    return out;
+}
+
 } // namespace chuteflow::setup

@@ -25,4 +25,9 @@ public:
 core::Particles read_init_file(const std::string& path, const core::Channel& channel,
                                double diameter);
 
+// The grains as an init file's text (x,y,z,vx,vy,vz,wx,wy,wz,d), x wrapped into [0, L):
+// positions to 1e-8 relative (well below the contacts' overlaps of ~1e-4 D), velocities to
+// six digits. read_init_file reads it back.
+std::string init_file_text(const core::Particles& p, const core::Channel& channel);
+
 } // namespace chuteflow::setup

@@ -44,6 +44,7 @@ SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir,
                           bool rewrite_summaries) {
     SweepTables t;
     std::vector<analysis::ScalingPoint> scaling;
+    t.scaling_names.clear();
     for (const SweepPoint& p : plan.points) {
         PointRow row;
         row.point = &p;
@@ -63,11 +64,14 @@ SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir,
             const analysis::Summary& s = *row.summary;
             scaling.push_back({p.angle_deg, p.mass_holdup, s.fit.v_limit, s.fit.tau, s.window_end,
                                s.fit.converged, s.com_z.value, supported(s)});
+            t.scaling_names.push_back(p.name);
         }
         t.rows.push_back(std::move(row));
     }
     const io::Config& base = plan.points.front().config;
-    t.scaling = analysis::analyse_scaling(scaling, base.geometry.width, base.wall.friction);
+    t.scaling =
+        analysis::analyse_scaling(scaling, base.geometry.width, base.wall.friction,
+                                  {plan.spec.scaling_min_angle, plan.spec.scaling_max_angle});
     return t;
 }
 
@@ -100,10 +104,18 @@ std::string phase_diagram_csv(const SweepTables& t) {
 std::string scaling_json(const SweepTables& t) {
     const analysis::ScalingAnalysis& s = t.scaling;
     io::JsonObject j;
-    j.string("selection", fmt::format("points whose V(t) fit converged and whose run lasted at "
-                                      "least {} tau; centre of mass: those of them in regime C "
-                                      "or A",
-                                      analysis::kSaturatedTaus));
+    j.string("selection",
+             fmt::format("velocity law: points that flow and saturate (V(t) fit converged, V_L > "
+                         "0, tau > 0, run at least {} tau) with the angle in [{}, {}] deg; centre "
+                         "of mass: those of them in regime C or A",
+                         analysis::kSaturatedTaus, s.range.min_angle_deg, s.range.max_angle_deg));
+    j.number("angle_min_deg", s.range.min_angle_deg);
+    j.number("angle_max_deg", s.range.max_angle_deg);
+    io::JsonObject selected;
+    for (std::size_t k = 0; k < t.scaling_names.size() && k < s.velocity_exclusion.size(); ++k)
+        selected.string(t.scaling_names[k],
+                        s.velocity_exclusion[k].empty() ? "entered" : s.velocity_exclusion[k]);
+    j.object("velocity_points_selection", selected);
     j.integer("velocity_points", s.velocity_points);
     j.boolean("alpha_determined", s.alpha_determined);
     j.object("velocity",
@@ -111,7 +123,17 @@ std::string scaling_json(const SweepTables& t) {
     j.object("velocity_alpha_quarter",
              fit_json("V_L = H^(1/4) (A sin(theta) + B)", s.velocity_quarter, {"A", "B"}));
     j.integer("supported_points", s.supported_points);
-    j.object("centre_of_mass", fit_json("C_M = a tan(theta) + b", s.com_line, {"a", "b"}));
+    j.object("centre_of_mass",
+             fit_json("C_M = a tan(theta) + b(H), one b per holdup", s.com_line, {"a"}));
+    io::JsonObject intercepts;
+    for (const auto& h : s.intercepts) {
+        io::JsonObject b;
+        b.integer("points", h.points);
+        b.number("b", h.b);
+        b.number("b_err", h.b_err);
+        intercepts.object(fmt::format("H{}", h.mass_holdup), b);
+    }
+    j.object("centre_of_mass_intercepts", intercepts);
     j.number("W_over_2mu_m", s.expected_com_slope);
     j.number("a_over_W_over_2mu_m",
              s.com_line.converged ? s.com_line.params[0] / s.expected_com_slope : NAN);

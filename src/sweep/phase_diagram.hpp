@@ -22,6 +22,7 @@ struct PointRow {
 struct SweepTables {
     std::vector<PointRow> rows;
     analysis::ScalingAnalysis scaling;
+    std::vector<std::string> scaling_names; // the points given to the scaling analysis
 };
 
 // `rewrite_summaries`: also rewrite each point's summary.json from its files (as `analyze`
