@@ -28,7 +28,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 REGIME_COLOURS = {"U": "tab:gray", "R": "tab:blue", "S": "tab:purple", "C": "tab:red",
-                  "A": "tab:orange", "B": "tab:green"}
+                  "A": "tab:orange", "B": "tab:green", "G": "tab:cyan"}
+
+# A bin's velocity and temperature are drawn only where it held at least this many grains
+# over the averaging window (sum over samples of the grains' shares): fewer are noise.
+MIN_GRAIN_SAMPLES = 50
+# The maps span the height below which this fraction of the mass lies (then 3 D more): the
+# flow, not the few grains highest in the atmosphere.
+MASS_FRACTION_SHOWN = 0.995
+GRAIN_VOLUME = math.pi / 6
 
 
 class MissingData(Exception):
@@ -71,6 +79,30 @@ def grid(fields):
     return ys, zs, {k: np.asarray(v, dtype=float).reshape(shape) for k, v in fields.items()}
 
 
+def run_length(d):
+    """The channel's periodic length L, from the run's config.toml."""
+    import tomllib
+    with open(need(d / "config.toml"), "rb") as f:
+        return float(tomllib.load(f)["geometry"]["length"])
+
+
+def grain_samples(nu, cell_volume, samples):
+    """Grains seen in a bin over the window: nu x bin volume / grain volume x samples."""
+    return nu * cell_volume / GRAIN_VOLUME * samples
+
+
+def flow_top(zs, nu_by_z):
+    """The height below which MASS_FRACTION_SHOWN of the mass lies, plus 3 D."""
+    mass = np.cumsum(nu_by_z)
+    if mass[-1] <= 0:
+        return zs[-1]
+    return min(zs[-1], zs[np.searchsorted(mass, MASS_FRACTION_SHOWN * mass[-1])] + 3.0)
+
+
+def masked(values, seen):
+    return np.where(seen >= MIN_GRAIN_SAMPLES, values, np.nan)
+
+
 # ---------------------------------------------------------------- one run
 
 def run_figures(d, out):
@@ -100,15 +132,20 @@ def run_figures(d, out):
     ax.set_ylabel("kinetic energy  [mgD]")
     save(fig, out, "kinetic_energy.png", figures)
 
+    length, samples = run_length(d), max(1, summary.get("window_samples") or 1)
+    ys, zs, g = grid(fields)
+    bin_y, bin_z = ys[1] - ys[0] if len(ys) > 1 else 2 * ys[0], 2 * zs[0]
+    top = flow_top(zs, g["nu"].sum(axis=1))
+    seen = grain_samples(g["nu"], length * bin_y * bin_z, samples)
+
     z = profile["z"]
-    # Up to where grains still are (nu >= 1e-3): above, a few rare grains make noise.
-    present = profile["nu"] >= 1e-3
-    z_top = (z[present].max() if present.any() else z[-1]) + 1
+    band = 10.0  # |y - W/2| <= 5 (FieldAccumulator::kProfileHalfBand)
+    profile_seen = grain_samples(profile["nu"], length * band * (2 * z[0]), samples)
     fig, axes = plt.subplots(1, 3, figsize=(11, 4.5), sharey=True)
     for ax, key, label in zip(axes, ["nu", "vx", "T"], ["ν", "v_x  [√(gD)]", "T  [gD]"]):
-        values = profile[key] if key == "nu" else np.where(present, profile[key], np.nan)
+        values = profile[key] if key == "nu" else masked(profile[key], profile_seen)
         ax.plot(values, z, lw=1.2)
-        ax.set_ylim(0, z_top)
+        ax.set_ylim(0, top)
         for name, style in [("com_z", "r--"), ("median_z", "g:")]:
             if summary.get(name) is not None:
                 ax.axhline(summary[name], color=style[0], ls=style[1:], lw=1,
@@ -119,22 +156,31 @@ def run_figures(d, out):
     fig.suptitle("centre profiles (|y − W/2| ≤ 5)")
     save(fig, out, "profiles.png", figures)
 
-    ys, zs, g = grid(fields)
-    top = zs[np.any(g["nu"] > 1e-3, axis=1)].max(initial=zs[-1]) + 1
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-    for ax, key, label in zip(axes, ["nu", "T"], ["ν", "T  [gD]"]):
-        mesh = ax.pcolormesh(ys, zs, g[key], shading="nearest", cmap="viridis")
+    # Fig. 3 and Fig. 5's panels: nu and T averaged over x and the window (T masked where
+    # the bin held fewer than MIN_GRAIN_SAMPLES grains), and nu at the run's last sample.
+    final = d / "fields_final.csv"
+    panels = [("nu", g["nu"], "ν (window mean)", "viridis"),
+              ("T", masked(g["T"], seen), "T  [gD] (window mean)", "inferno")]
+    if final.exists():
+        _, _, gf = grid(read_columns(final))
+        nz = min(gf["nu"].shape[0], len(zs))
+        last = np.zeros_like(g["nu"])
+        last[:nz] = gf["nu"][:nz]
+        panels.append(("nu_final", last, f"ν at t = {summary.get('window_end', 0):.4g}", "viridis"))
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 2.6 * len(panels)), sharex=True)
+    for ax, (key, values, label, cmap) in zip(axes, panels):
+        mesh = ax.pcolormesh(ys, zs, values, shading="nearest", cmap=cmap)
         fig.colorbar(mesh, ax=ax, label=label)
         ax.set_ylim(0, top)
         ax.set_ylabel("z  [D]")
-    axes[1].set_xlabel("y  [D]")
+    axes[-1].set_xlabel("y  [D]")
     save(fig, out, "maps.png", figures)
 
     fig, ax = plt.subplots(figsize=(9, 4))
     mesh = ax.pcolormesh(ys, zs, g["nu"], shading="nearest", cmap="Greys")
     fig.colorbar(mesh, ax=ax, label="ν")
-    vy = np.where(g["nu"] > 1e-3, g["vy"], np.nan)
-    vz = np.where(g["nu"] > 1e-3, g["vz"], np.nan)
+    vy = masked(g["vy"], seen)
+    vz = masked(g["vz"], seen)
     speed = np.hypot(np.nan_to_num(vy), np.nan_to_num(vz))
     if np.nanmax(speed) > 0:
         ax.streamplot(ys, zs, np.nan_to_num(vy), np.nan_to_num(vz), density=1.2,
@@ -201,9 +247,12 @@ def sweep_figures(d, out):
     fit = scaling["centre_of_mass"]
     if fit["converged"]:
         x = np.linspace(0, np.tan(np.radians(theta.max())), 50)
-        ax.plot(x, fit["a"] * x + fit["b"], "k--", lw=1,
-                label=f"a = {fit['a']:.3g} ± {fit['a_err']:.2g} "
-                      f"(W/2μ_m = {scaling['W_over_2mu_m']:.3g})")
+        for k, (name, b) in enumerate(scaling.get("centre_of_mass_intercepts", {}).items()):
+            if b["b"] is None:
+                continue
+            label = (f"a = {fit['a']:.3g} ± {fit['a_err']:.2g} "
+                     f"(W/2μ_m = {scaling['W_over_2mu_m']:.3g}), b({name})") if k == 0 else None
+            ax.plot(x, fit["a"] * x + b["b"], "k--", lw=1, label=label)
     ax.set_xlabel("tan θ")
     ax.set_ylabel("C_M  [D]")
     ax.set_title(f"centre of mass (filled: supported C/A, {supported.sum()} points)")
