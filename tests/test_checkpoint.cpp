@@ -160,6 +160,21 @@ TEST(Checkpoint, AFinishedRunExtendedWithALongerDurationContinues) {
     EXPECT_NE(shell(run_cmd(dir, "--set run.duration=1")).status, 0); // shorter: refused
 }
 
+TEST(Checkpoint, AnotherFieldWindowIsAcceptedOnlyWithAnotherDuration) {
+    // The window moves with the duration (its sums start over), so it may be resized then;
+    // at the same duration a new window would need sums the run never kept.
+    const fs::path dir = kRoot / "window";
+    fs::remove_all(dir);
+    ASSERT_EQ(shell(run_cmd(dir, "--set run.duration=1")).status, 0);
+    const Result same = shell(run_cmd(dir, "--set run.duration=1 --set output.field_window=0.5"));
+    EXPECT_NE(same.status, 0);
+    EXPECT_NE(same.output.find("output.field_window differs"), std::string::npos) << same.output;
+    const Result longer =
+        shell(run_cmd(dir, "--set run.duration=1.5 --set output.field_window=0.5"));
+    ASSERT_EQ(longer.status, 0) << longer.output;
+    EXPECT_NE(slurp(dir / "config.toml").find("field_window = 0.5"), std::string::npos);
+}
+
 TEST(Checkpoint, RunThatBlowsUpStopsWithItsMessageAndKeepsAValidCheckpoint) {
     const fs::path dir = kRoot / "unstable";
     fs::remove_all(dir);

@@ -33,8 +33,9 @@ std::string first_difference(const std::string& a, const std::string& b) {
 } // namespace
 
 std::string continuation_difference(io::Config stored, const io::Config& requested) {
-    // An extension moves the averaging window (its sums start over), so it may also resize it.
-    if (requested.run.duration > stored.run.duration)
+    // Another duration moves the averaging window (its sums start over), so it may also
+    // resize it (a duration shorter than what was simulated is refused by the run).
+    if (requested.run.duration != stored.run.duration)
         stored.output.field_window = requested.output.field_window;
     stored.run.duration = requested.run.duration;
     stored.run.threads = requested.run.threads;

@@ -23,7 +23,7 @@ inline constexpr const char* kPerformanceFile = "performance.json";
 
 // The first key (as "section.key") in which `requested` differs from the configuration
 // `stored` in a run directory, ignoring what a continuation may change (run.duration,
-// run.threads, output.checkpoint_interval, and output.field_window when run.duration grows);
+// run.threads, output.checkpoint_interval, and output.field_window when run.duration changes);
 // empty when `requested` continues that run.
 std::string continuation_difference(io::Config stored, const io::Config& requested);
 
