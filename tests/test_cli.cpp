@@ -45,7 +45,7 @@ TEST(Cli, MissingConfigFileIsNamed) {
 }
 
 TEST(Cli, ShippedExamplesAreValid) {
-    for (const char* example : {"default.toml"}) {
+    for (const char* example : {"default.toml", "supported_flow.toml"}) {
         // --set run.duration makes the check quick; the file itself is what is validated.
         const auto out_dir = std::filesystem::temp_directory_path() / "chuteflow_cli_example";
         std::filesystem::remove_all(out_dir);
