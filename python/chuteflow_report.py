@@ -34,8 +34,9 @@ REGIME_COLOURS = {"U": "tab:gray", "R": "tab:blue", "S": "tab:purple", "C": "tab
 # over the averaging window (sum over samples of the grains' shares): fewer are noise.
 MIN_GRAIN_SAMPLES = 50
 # The maps span the height below which this fraction of the mass lies (then 3 D more): the
-# flow, not the few grains highest in the atmosphere.
-MASS_FRACTION_SHOWN = 0.995
+# flow and the base of its atmosphere, not the few grains highest in it (at (33 deg, 5) 5 %
+# of the mass lies above z = 38, and grains reach z = 150).
+MASS_FRACTION_SHOWN = 0.95
 GRAIN_VOLUME = math.pi / 6
 
 

@@ -279,6 +279,11 @@ TEST(Oscillation, PeriodAndAmplitudeOfASineAndNoneForNoise) {
     EXPECT_NEAR(s.relative, 5.0 / std::sqrt(2.0) / 100.0, 1e-4);
     EXPECT_GT(s.coherence, 0.9);
     EXPECT_LT(analysis::measure_oscillation(noise, 0.5).coherence, 0.2);
+    // A saturating transient (the window started too early) is a drift, not an oscillation:
+    // about its line it varies by a few per cent of the mean, not by its 20 % rise.
+    std::vector<double> rise;
+    for (int k = 0; k < 1000; ++k) rise.push_back(100.0 * (1.2 - 0.2 * std::exp(-k / 2000.0)));
+    EXPECT_LT(analysis::measure_oscillation(rise, 0.5).relative, 0.01);
 }
 
 TEST(Regime, OscillatingEnergyOfASymmetricCoreIsFlagged) {
