@@ -319,6 +319,7 @@ TEST(Regime, DocsStateTheClassifiersThresholds) {
         {"kLayerContrast", analysis::kLayerContrast},
         {"kMaxLayerBin", analysis::kMaxLayerBin},
         {"kEnergyOscillation", analysis::kEnergyOscillation},
+        {"kOscillationCoherence", analysis::kOscillationCoherence},
         {"kDenseCore", analysis::kDenseCore},
     };
     std::ifstream in(std::string(CHUTEFLOW_SOURCE_DIR) + "/docs/regimes.md");

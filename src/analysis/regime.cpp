@@ -226,7 +226,8 @@ void asymmetry(const FieldMaps& m, const RegimeInputs& in, RegimeFeatures& f) {
     }
     f.lateral = measure_oscillation(in.com_y, in.sample_interval);
     f.energy = measure_oscillation(in.kinetic_energy, in.sample_interval);
-    f.energy_oscillates = f.energy.relative >= kEnergyOscillation;
+    f.energy_oscillates =
+        f.energy.relative >= kEnergyOscillation && f.energy.coherence >= kOscillationCoherence;
     // The lateral mass distribution (column holdups), smoothed over kAsymmetryScale: the
     // core's position, not the lattice-scale columns of an ordered packing.
     std::vector<double> column(m.ny, 0.0);

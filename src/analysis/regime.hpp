@@ -32,6 +32,9 @@ inline constexpr double kLayerContrast = 0.25;
 inline constexpr double kMaxLayerBin = 0.35; // D
 // The kinetic energy's standard deviation over its mean beyond which a flow oscillates.
 inline constexpr double kEnergyOscillation = 0.05;
+// ... and the least autocorrelation at its period: an oscillation returns (a drift or noise
+// of that size does not).
+inline constexpr double kOscillationCoherence = 0.3;
 
 struct RegimeInputs {
     const FieldMaps* maps = nullptr;
