@@ -44,6 +44,20 @@ TEST(Cli, MissingConfigFileIsNamed) {
     EXPECT_EQ(r.output, "chuteflow: error: /nonexistent/run.toml: cannot be opened\n");
 }
 
+TEST(Cli, ADirectoryGivenAsTheConfigurationIsRefused) {
+    // Read as an empty configuration it would start the all-defaults point (hours).
+    const auto dir = std::filesystem::temp_directory_path() / "chuteflow_cli_dir_config";
+    std::filesystem::create_directories(dir);
+    const Result r = run("run " + dir.string() + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_EQ(r.output,
+              "chuteflow: error: " + dir.string() + ": is a directory, not a configuration file\n");
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+    const Result s = run("sweep " + dir.string() + " --out " + (dir / "out").string());
+    EXPECT_EQ(s.status, 2);
+    EXPECT_NE(s.output.find("is a directory"), std::string::npos) << s.output;
+}
+
 TEST(Cli, ShippedExamplesAreValid) {
     for (const char* example : {"default.toml", "supported_flow.toml"}) {
         // --set run.duration makes the check quick; the file itself is what is validated.

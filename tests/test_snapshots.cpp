@@ -1,4 +1,5 @@
 // Snapshots read back by an independent XML reader (tests/read_snapshots.py).
+#include "io/vtp_writer.hpp"
 #include "process.hpp"
 
 #include <gtest/gtest.h>
@@ -81,4 +82,21 @@ TEST(Snapshots, AContinuedRunWritesTheSameSnapshots) {
     for (const char* f : {"snap_000000000000.vtp", "snap_000000020140.vtp", "snap_000000030210.vtp",
                           "snapshots.pvd"})
         EXPECT_EQ(slurp(whole / "snapshots" / f), slurp(parts / "snapshots" / f)) << f;
+}
+
+TEST(Snapshots, PositionsAreWrappedIntoThePeriodicCell) {
+    // Grains that strayed out of [0, L) between rebuilds (x = -0.5, 21.5, and one a hair
+    // below 0, which a plain wrap rounds to exactly L) are written inside the cell: the
+    // snapshot is the one of the same grains placed in the cell.
+    const chuteflow::core::Channel channel{20.0, 10.0, false};
+    chuteflow::core::Particles out, in;
+    out.add(-0.5, 2.0, 1.0, 0, 0, 0, 0, 0, 0, 1.0);
+    out.add(21.5, 3.0, 1.0, 0, 0, 0, 0, 0, 0, 1.0);
+    out.add(-1e-17, 4.0, 1.0, 0, 0, 0, 0, 0, 0, 1.0);
+    in.add(19.5, 2.0, 1.0, 0, 0, 0, 0, 0, 0, 1.0);
+    in.add(1.5, 3.0, 1.0, 0, 0, 0, 0, 0, 0, 1.0);
+    in.add(0.0, 4.0, 1.0, 0, 0, 0, 0, 0, 0, 1.0);
+    const std::vector<std::uint32_t> contacts(3, 0);
+    EXPECT_EQ(chuteflow::io::vtp_snapshot(out, contacts, 1.0, channel),
+              chuteflow::io::vtp_snapshot(in, contacts, 1.0, channel));
 }

@@ -38,9 +38,9 @@ SnapshotSeries::SnapshotSeries(const std::string& run_dir, std::uint64_t current
 
 void SnapshotSeries::write(const core::Engine& engine) {
     const std::uint64_t step = engine.step();
-    io::write_file_atomically(
-        (fs::path(dir_) / file_name(step)).string(),
-        io::vtp_snapshot(engine.particles(), engine.contact_counts(), engine.time()));
+    io::write_file_atomically((fs::path(dir_) / file_name(step)).string(),
+                              io::vtp_snapshot(engine.particles(), engine.contact_counts(),
+                                               engine.time(), engine.params().channel));
     if (steps_.empty() || steps_.back() < step) steps_.push_back(step);
     write_collection();
 }

@@ -26,6 +26,13 @@ struct Channel {
         x -= length * std::floor(x / length);
         if (periodic_y) y -= width * std::floor(y / width);
     }
+    // wrap, and strictly inside: a tiny negative x rounds to exactly L there, taken to 0
+    // (for written positions; the engine's own wrap is left as it is, bitwise).
+    void wrap_into_cell(double& x, double& y) const {
+        wrap(x, y);
+        if (x >= length) x = 0.0;
+        if (periodic_y && y >= width) y = 0.0;
+    }
 };
 
 } // namespace chuteflow::core

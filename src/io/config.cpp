@@ -266,6 +266,8 @@ Config parse_config(const std::string& text, const std::string& source_name,
 }
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
+    if (std::filesystem::is_directory(path))
+        throw ConfigError(fmt::format("{}: is a directory, not a configuration file", path));
     std::ifstream in(path);
     if (!in) throw ConfigError(fmt::format("{}: cannot be opened", path));
     std::stringstream s;

@@ -116,6 +116,8 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
 }
 
 SweepSpec load_sweep(const std::string& path) {
+    if (std::filesystem::is_directory(path))
+        throw ConfigError(fmt::format("{}: is a directory, not a configuration file", path));
     std::ifstream in(path);
     if (!in) throw ConfigError(fmt::format("{}: cannot open the sweep file", path));
     std::ostringstream text;

@@ -49,7 +49,7 @@ std::string base64(std::span<const unsigned char> in) {
 }
 
 std::string vtp_snapshot(const core::Particles& p, std::span<const std::uint32_t> coordination,
-                         double time) {
+                         double time, const core::Channel& channel) {
     const std::size_t n = p.size();
     std::vector<std::size_t> by_id(n);
     for (std::size_t i = 0; i < n; ++i) by_id[i] = i;
@@ -58,7 +58,9 @@ std::string vtp_snapshot(const core::Particles& p, std::span<const std::uint32_t
     std::vector<std::int64_t> ids, connectivity(n), offsets(n);
     std::vector<std::int32_t> contacts;
     for (std::size_t i : by_id) {
-        points.insert(points.end(), {p.x[i], p.y[i], p.z[i]});
+        double x = p.x[i], y = p.y[i];
+        channel.wrap_into_cell(x, y);
+        points.insert(points.end(), {x, y, p.z[i]});
         velocity.insert(velocity.end(), {p.vx[i], p.vy[i], p.vz[i]});
         spin.insert(spin.end(), {p.wx[i], p.wy[i], p.wz[i]});
         radius.push_back(p.radius[i]);

@@ -3,6 +3,7 @@
 // cell) per grain with radius, velocity, angular_velocity, id and coordination, the arrays
 // inline in base64 ("binary" format, UInt64 size headers, little-endian); and the .pvd
 // collection that lists a run's snapshots with their times.
+#include "core/channel.hpp"
 #include "core/particles.hpp"
 
 #include <cstdint>
@@ -12,9 +13,11 @@
 
 namespace chuteflow::io {
 
-// Grains in id order, so that point k is grain k in every snapshot.
+// Grains in id order, so that point k is grain k in every snapshot; positions wrapped into
+// the periodic cell (the engine lets grains stray up to ~2 D out between rebuilds).
 std::string vtp_snapshot(const core::Particles& particles,
-                         std::span<const std::uint32_t> coordination, double time);
+                         std::span<const std::uint32_t> coordination, double time,
+                         const core::Channel& channel);
 
 struct SnapshotEntry {
     double time;

@@ -151,9 +151,8 @@ std::string init_file_text(const core::Particles& p, const core::Channel& channe
     std::string out = "x,y,z,vx,vy,vz,wx,wy,wz,d\n";
     out.reserve(out.size() + p.size() * 110);
     for (std::size_t i = 0; i < p.size(); ++i) {
-        double x = std::fmod(p.x[i], channel.length);
-        if (x < 0) x += channel.length;
-        if (x >= channel.length) x = 0.0; // -1e-17 wraps to L
+        double x = p.x[i], y = p.y[i];
+        channel.wrap_into_cell(x, y);
         fmt::format_to(std::back_inserter(out),
                        "{:.9g},{:.9g},{:.9g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.9g}\n", x,
                        p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i],
