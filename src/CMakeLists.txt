@@ -58,8 +58,23 @@ target_link_libraries(chuteflow_io PUBLIC chuteflow_core chuteflow_analysis
 target_include_directories(chuteflow_io PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(chuteflow_io PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 
+# The build's provenance (version, commit, compiler, flags), regenerated at every build.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+get_directory_property(directory_options COMPILE_OPTIONS)
+list(JOIN directory_options " " directory_options)
+set(provenance_header ${CMAKE_CURRENT_BINARY_DIR}/generated/provenance_values.hpp)
+add_custom_target(chuteflow_provenance
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${provenance_header}
+          -DVERSION=${PROJECT_VERSION}
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} ${directory_options}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/provenance.cmake
+  BYPRODUCTS ${provenance_header}
+  COMMENT "chuteflow provenance")
+
 add_library(chuteflow_app
   app/benchmark.cpp
+  app/provenance.cpp
   app/checkpoint.cpp
   app/export_state.cpp
   app/prepared_run.cpp
@@ -70,6 +85,8 @@ add_library(chuteflow_app
   app/report.cpp
 )
 target_link_libraries(chuteflow_app PUBLIC chuteflow_setup chuteflow_measure chuteflow_io PRIVATE fmt::fmt)
+add_dependencies(chuteflow_app chuteflow_provenance)
+target_include_directories(chuteflow_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # The plotting scripts of `chuteflow report` (CHUTEFLOW_PYTHON_DIR overrides at run time).
 set_source_files_properties(app/report.cpp PROPERTIES COMPILE_DEFINITIONS
   CHUTEFLOW_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")

@@ -2,11 +2,15 @@
 #include "process.hpp"
 
 #include <gtest/gtest.h>
+#include <regex>
+#include <sstream>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -42,6 +46,38 @@ TEST(Cli, MissingConfigFileIsNamed) {
     const Result r = run("run /nonexistent/run.toml");
     EXPECT_NE(r.status, 0);
     EXPECT_EQ(r.output, "chuteflow: error: /nonexistent/run.toml: cannot be opened\n");
+}
+
+TEST(Cli, VersionNamesTheBuildAndRunsRecordIt) {
+    const Result v = run("--version");
+    EXPECT_EQ(v.status, 0);
+    const std::regex text(
+        "chuteflow [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit ([0-9a-f]{12}(-dirty)?|unknown)\\)\n"
+        "compiler: .+\nflags: .*\nISA: .+\n");
+    EXPECT_TRUE(std::regex_match(v.output, text)) << v.output;
+    const auto out_dir = std::filesystem::temp_directory_path() / "chuteflow_cli_version";
+    std::filesystem::remove_all(out_dir);
+    ASSERT_EQ(run("run " + std::string(CHUTEFLOW_SOURCE_DIR) +
+                  "/examples/default.toml --set geometry.width=6 --set geometry.length=6 --set "
+                  "run.duration=0.05 --out " +
+                  out_dir.string())
+                  .status,
+              0);
+    const auto slurp = [](const std::filesystem::path& p) {
+        std::ifstream in(p);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    };
+    const std::string commit = v.output.substr(v.output.find("(commit ") + 8,
+                                               v.output.find(')') - v.output.find("(commit ") - 8);
+    EXPECT_NE(slurp(out_dir / "performance.json").find("\"chuteflow_commit\": \"" + commit + "\""),
+              std::string::npos);
+    EXPECT_NE(slurp(out_dir / "config.toml").find("# written by chuteflow"), std::string::npos);
+    // No subcommand: one line, exit 2.
+    const Result none = run("");
+    EXPECT_EQ(none.status, 2);
+    EXPECT_NE(none.output.find("a subcommand is required"), std::string::npos) << none.output;
 }
 
 TEST(Cli, ADirectoryGivenAsTheConfigurationIsRefused) {

@@ -3,6 +3,7 @@
 #include "analysis/steady_state.hpp"
 #include "app/checkpoint.hpp"
 #include "app/progress.hpp"
+#include "app/provenance.hpp"
 #include "app/run_directory.hpp"
 #include "app/snapshot_series.hpp"
 #include "io/atomic_file.hpp"
@@ -97,6 +98,13 @@ private:
     io::CsvWriter csv_;
 };
 
+// The build that wrote the run, as comment lines for config.toml.
+std::string provenance_comment() {
+    const Provenance& b = build_provenance();
+    return fmt::format("\n# written by chuteflow {} (commit {}), {}, ISA {}\n# flags: {}\n",
+                       b.version, b.commit, b.compiler, b.isa, b.flags);
+}
+
 std::string performance_json(const PreparedRun& run, const core::Engine& engine,
                              const RunResult& r) {
     io::JsonObject j;
@@ -107,6 +115,12 @@ std::string performance_json(const PreparedRun& run, const core::Engine& engine,
     j.integer("neighbor_rebuilds", engine.rebuilds());
     j.number("dt", run.params.dt);
     j.number("contact_time", run.contact_time);
+    const Provenance& b = build_provenance();
+    j.string("chuteflow_version", b.version);
+    j.string("chuteflow_commit", b.commit);
+    j.string("build_compiler", b.compiler);
+    j.string("build_flags", b.flags);
+    j.string("build_isa", b.isa);
     return j.text();
 }
 
@@ -138,7 +152,7 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     // performance.json marks a finished run (run_finished): not while this one runs.
     fs::remove(d / kPerformanceFile);
     io::write_file_atomically((d / kConfigFile).string(),
-                              io::to_toml(run.config, run.derived_comment));
+                              io::to_toml(run.config, run.derived_comment) + provenance_comment());
 
     std::optional<SnapshotSeries> snapshots;
     if (run.snapshot_every) {

@@ -2,6 +2,7 @@
 #include "app/benchmark.hpp"
 #include "app/export_state.hpp"
 #include "app/prepared_run.hpp"
+#include "app/provenance.hpp"
 #include "app/report.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_simulation.hpp"
@@ -66,7 +67,9 @@ int run_command(const std::string& config_path, std::string out_dir,
 
 int main(int argc, char** argv) {
     CLI::App cli{"chuteflow: DEM of granular flows down inclined channels with side walls"};
-    cli.require_subcommand(1);
+    bool version = false;
+    cli.add_flag("--version", version, "Print the version, git commit, compiler, flags and ISA");
+    cli.require_subcommand(0, 1);
 
     auto* run = cli.add_subcommand("run", "Run one simulation");
     std::string config_path, out_dir;
@@ -123,6 +126,15 @@ int main(int argc, char** argv) {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return cli.exit(e);
+    }
+    if (version) {
+        std::cout << chuteflow::app::provenance_text();
+        return 0;
+    }
+    if (cli.get_subcommands().empty()) {
+        std::cerr << "chuteflow: error: a subcommand is required (run, sweep, analyze, report, "
+                     "bench, export-state; --help)\n";
+        return 2;
     }
     try {
         if (*run) return run_command(config_path, out_dir, overrides, fresh);
