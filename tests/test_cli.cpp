@@ -2,8 +2,6 @@
 #include "process.hpp"
 
 #include <gtest/gtest.h>
-#include <regex>
-#include <sstream>
 
 #include <array>
 #include <cstdio>
