@@ -58,6 +58,7 @@ target_link_libraries(chuteflow_io PUBLIC chuteflow_core chuteflow_analysis
 target_include_directories(chuteflow_io PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(chuteflow_io PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 
+include(GNUInstallDirs)
 # The build's provenance (version, commit, compiler, flags), regenerated at every build.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
 get_directory_property(directory_options COMPILE_OPTIONS)
@@ -89,7 +90,7 @@ add_dependencies(chuteflow_app chuteflow_provenance)
 target_include_directories(chuteflow_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # The plotting scripts of `chuteflow report` (CHUTEFLOW_PYTHON_DIR overrides at run time).
 set_source_files_properties(app/report.cpp PROPERTIES COMPILE_DEFINITIONS
-  CHUTEFLOW_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
+  "CHUTEFLOW_PYTHON_DIR=\"${PROJECT_SOURCE_DIR}/python\";CHUTEFLOW_INSTALLED_PYTHON_DIR=\"../${CMAKE_INSTALL_DATADIR}/chuteflow/python\"")
 
 add_library(chuteflow_sweep
   sweep/local_pool.cpp
@@ -113,3 +114,13 @@ endif()
 
 add_executable(chuteflow cli/main.cpp)
 target_link_libraries(chuteflow PRIVATE chuteflow_sweep CLI11::CLI11 fmt::fmt)
+
+# cmake --install build --prefix P: P/bin/chuteflow, and what `report` and the validation
+# scripts need in P/share/chuteflow (found from the binary's own location).
+include(GNUInstallDirs)
+install(TARGETS chuteflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/python/chuteflow_report.py
+              ${PROJECT_SOURCE_DIR}/python/validation_report.py
+              ${PROJECT_SOURCE_DIR}/python/validation_table.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/chuteflow/python)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chuteflow/examples)

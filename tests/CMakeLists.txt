@@ -27,7 +27,9 @@ target_link_libraries(chuteflow_tests PRIVATE chuteflow_sweep fmt::fmt GTest::gt
 target_include_directories(chuteflow_tests PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(chuteflow_tests PRIVATE
   CHUTEFLOW_BINARY="$<TARGET_FILE:chuteflow>"
-  CHUTEFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  CHUTEFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CHUTEFLOW_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  CHUTEFLOW_CMAKE="${CMAKE_COMMAND}")
 add_dependencies(chuteflow_tests chuteflow)
 # Passive OpenMP waiting: tests run in parallel under ctest -j, and spinning threads of
 # one test would starve the others.

@@ -96,3 +96,32 @@ TEST(Report, MissingDataIsOneClearError) {
     EXPECT_EQ(status, 2);
     EXPECT_EQ(partial, "chuteflow: error: " + (dir / "timeseries.csv").string() + " is missing\n");
 }
+
+TEST(Report, AnInstalledBinaryRunsAndReportsFromAnyDirectory) {
+    // cmake --install into a fresh prefix; the source tree's scripts hidden from it (its
+    // compiled-in fallback) by running from elsewhere with CHUTEFLOW_PYTHON_DIR unset.
+    const fs::path prefix = fs::temp_directory_path() / "chuteflow_install";
+    const fs::path work = fs::temp_directory_path() / "chuteflow_install_work";
+    fs::remove_all(prefix);
+    fs::remove_all(work);
+    fs::create_directories(work);
+    int status = 0;
+    const std::string install = shell(std::string(CHUTEFLOW_CMAKE) + " --install " +
+                                          CHUTEFLOW_BUILD_DIR + " --prefix " + prefix.string(),
+                                      &status);
+    ASSERT_EQ(status, 0) << install;
+    const fs::path bin = prefix / "bin" / "chuteflow";
+    ASSERT_TRUE(fs::exists(bin));
+    ASSERT_TRUE(fs::exists(prefix / "share/chuteflow/python/chuteflow_report.py"));
+    ASSERT_TRUE(fs::exists(prefix / "share/chuteflow/examples/default.toml"));
+    const std::string cd = "cd " + work.string() + " && env -u CHUTEFLOW_PYTHON_DIR ";
+    shell(cd + bin.string() + " run " +
+              (prefix / "share/chuteflow/examples/default.toml").string() +
+              " --set geometry.width=8 --set geometry.length=6 --set run.duration=1 --set "
+              "output.field_window=0.5 --out here",
+          &status);
+    ASSERT_EQ(status, 0);
+    const std::string out = shell(cd + bin.string() + " report here", &status);
+    ASSERT_EQ(status, 0) << out;
+    EXPECT_TRUE(fs::exists(work / "here" / "report" / "report.html"));
+}

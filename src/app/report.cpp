@@ -27,6 +27,14 @@ std::string python() {
 std::string script() {
     if (const char* d = std::getenv("CHUTEFLOW_PYTHON_DIR"))
         return (fs::path(d) / "chuteflow_report.py").string();
+    // An installed binary: P/bin/chuteflow finds P/share/chuteflow/python.
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const fs::path installed =
+            exe.parent_path() / CHUTEFLOW_INSTALLED_PYTHON_DIR / "chuteflow_report.py";
+        if (fs::exists(installed)) return installed.lexically_normal().string();
+    }
     return (fs::path(CHUTEFLOW_PYTHON_DIR) / "chuteflow_report.py").string();
 }
 
