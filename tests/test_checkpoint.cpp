@@ -175,6 +175,30 @@ TEST(Checkpoint, AnotherFieldWindowIsAcceptedOnlyWithAnotherDuration) {
     EXPECT_NE(slurp(dir / "config.toml").find("field_window = 0.5"), std::string::npos);
 }
 
+TEST(Checkpoint, AWriteThatFailsMidRunStopsWithExit3AndKeepsTheCheckpoint) {
+    // A file-size limit (SIGXFSZ ignored, so a write past it fails with EFBIG, as on a full
+    // disk) of 250 KiB (bash counts -f in KiB) that timeseries.csv outgrows near t = 2.2,
+    // after its first checkpoints.
+    const fs::path dir = kRoot / "full";
+    fs::remove_all(dir);
+    const std::string limited = "bash -c \"trap '' XFSZ; ulimit -f 250; exec " +
+                                run_cmd(dir, "--set run.duration=3 --set "
+                                             "output.sample_interval=0.002 "
+                                             "--set output.checkpoint_interval=0.5") +
+                                "\"";
+    const Result r = shell(limited);
+    EXPECT_EQ(r.status, 3) << r.output;
+    EXPECT_NE(r.output.find("the run stopped: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("timeseries.csv"), std::string::npos) << r.output;
+    // The last good checkpoint is intact: without the limit the run continues from it.
+    const Result again = shell(run_cmd(dir, "--set run.duration=3 --set "
+                                            "output.sample_interval=0.002 --set "
+                                            "output.checkpoint_interval=0.5"));
+    EXPECT_EQ(again.status, 0) << again.output;
+    EXPECT_NE(again.output.find("continuing from the checkpoint"), std::string::npos)
+        << again.output;
+}
+
 TEST(Checkpoint, RunThatBlowsUpStopsWithItsMessageAndKeepsAValidCheckpoint) {
     const fs::path dir = kRoot / "unstable";
     fs::remove_all(dir);

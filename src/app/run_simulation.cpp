@@ -126,7 +126,10 @@ std::string performance_json(const PreparedRun& run, const core::Engine& engine,
 
 } // namespace
 
-RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
+namespace {
+
+// The run; `writing` is set once it has begun to change the directory's files.
+RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writing) {
     std::string notice;
     std::optional<RunCheckpoint> resume = open_directory(run, options, notice);
     const std::string dir = options.out_dir;
@@ -150,6 +153,7 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
         fs::resize_file(d / kTimeseriesFile, resume->timeseries_bytes);
     }
     // performance.json marks a finished run (run_finished): not while this one runs.
+    writing = true;
     fs::remove(d / kPerformanceFile);
     io::write_file_atomically((d / kConfigFile).string(),
                               io::to_toml(run.config, run.derived_comment) + provenance_comment());
@@ -280,6 +284,22 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     io::write_file_atomically((d / kPerformanceFile).string(),
                               performance_json(run, engine, result));
     return result;
+}
+
+} // namespace
+
+RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
+    bool writing = false;
+    try {
+        return simulate(run, options, writing);
+    } catch (const core::SimulationFault&) {
+        throw;
+    } catch (const std::exception& e) {
+        // Bad input before anything was written stays bad input; a failure once the run has
+        // written (a full disk, a vanished directory) stops it with what it wrote kept.
+        if (writing) throw RunStopped(e.what());
+        throw;
+    }
 }
 
 } // namespace chuteflow::app

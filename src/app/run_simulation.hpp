@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 
 namespace chuteflow::app {
@@ -15,6 +16,13 @@ struct RunOptions {
     bool log_is_terminal = false;
     // Polled between samples: when set, the run writes a checkpoint and returns.
     const std::atomic<bool>* stop_requested = nullptr;
+};
+
+// A run that had begun writing its directory and could not go on (a failed write: no space,
+// no permission, a vanished directory): its files and last good checkpoint are kept.
+class RunStopped : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
 };
 
 struct RunResult {
@@ -30,8 +38,8 @@ struct RunResult {
 // with the same configuration (run.duration, run.threads and output.checkpoint_interval
 // aside) is continued from its latest valid checkpoint; one with another configuration is
 // refused (io::ConfigError) unless `fresh`. Throws core::SimulationFault if the run had to
-// stop (the files and the last checkpoint are kept), CheckpointError if the directory's
-// checkpoints are all corrupt.
+// stop (the files and the last checkpoint are kept), RunStopped if a write failed once the
+// run had begun writing, CheckpointError if the directory's checkpoints are all corrupt.
 RunResult run_simulation(const PreparedRun& run, const RunOptions& options);
 
 } // namespace chuteflow::app

@@ -178,6 +178,10 @@ int main(int argc, char** argv) {
                                      analyze_dir, s.fit.v_limit, s.mu_b.value, s.steady.steady);
             return 0;
         }
+    } catch (const chuteflow::app::RunStopped& e) {
+        std::cerr << "\nchuteflow: error: the run stopped: " << e.what()
+                  << " (files and the last checkpoint kept)\n";
+        return 3;
     } catch (const chuteflow::core::SimulationFault& e) {
         std::cerr << "\nchuteflow: error: the run stopped: " << e.what() << '\n';
         return 3;
