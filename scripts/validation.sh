@@ -5,8 +5,10 @@
 #       runs (or continues: same command again) the point from the lattice start into
 #       runs/validation/theta<THETA>_H<H>/, averaging over its last WINDOW sqrt(D/g)
 #   bash scripts/validation.sh collect THETA H
-#       copies the point's small files into validation/theta<THETA>_H<H>/ and checks that
-#       `chuteflow analyze` on that copy reproduces its summary.json
+#       copies the point's small files into validation/theta<THETA>_H<H>/, rewrites its
+#       summary.json with this build's analysis (`chuteflow analyze`: the run may have been
+#       started by an older one) and checks that `chuteflow analyze` on a copy of the
+#       committed files reproduces it
 #   bash scripts/validation.sh report
 #       draws validation/report/ from the committed points
 #
@@ -37,6 +39,7 @@ collect)
              profile.csv fields_final.csv; do
         cp "$src/$f" "$dst/$f"
     done
+    "$bin" analyze "$dst" 2>/dev/null
     tmp=$(mktemp -d)
     cp "$dst"/{config.toml,timeseries.csv,fields.csv,profile.csv} "$tmp/"
     "$bin" analyze "$tmp" 2>/dev/null
