@@ -55,7 +55,7 @@ def main():
     print("| point (θ, H̃) | the paper | regime | core ν | basal ν | wall-weight ratio | μ_b | "
           "μ_w | C_M (median) | V_L vs H̃^¼(122 sin θ − 37) | τ | window | grain-steps, "
           "the last segment's rate |")
-    print("|" + "---|" * 14)
+    print("|" + "---|" * 13)
     for d in sorted(root.glob("theta*_H*")):
         if (d / "summary.json").exists():
             print(row(d))
