@@ -27,6 +27,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import chuteflow_data as cd  # noqa: E402
+
 REGIME_COLOURS = {"U": "tab:gray", "R": "tab:blue", "S": "tab:purple", "C": "tab:red",
                   "A": "tab:orange", "B": "tab:green", "G": "tab:cyan"}
 
@@ -40,31 +43,7 @@ MASS_FRACTION_SHOWN = 0.95
 GRAIN_VOLUME = math.pi / 6
 
 
-class MissingData(Exception):
-    pass
-
-
-def need(path):
-    if not path.exists():
-        raise MissingData(f"{path} is missing")
-    return path
-
-
-def read_columns(path):
-    """A numeric CSV as a dict of numpy arrays (empty cells become NaN)."""
-    with open(need(path), newline="") as f:
-        rows = list(csv.reader(f))
-    if len(rows) < 2:
-        raise MissingData(f"{path} holds no data row")
-    header, body = rows[0], [r for r in rows[1:] if len(r) == len(rows[0])]
-    cols = {}
-    for k, name in enumerate(header):
-        values = [r[k] for r in body]
-        try:
-            cols[name] = np.array([float(v) if v != "" else math.nan for v in values])
-        except ValueError:
-            cols[name] = np.array(values, dtype=object)
-    return cols
+MissingData, need, read_columns = cd.MissingData, cd.need, cd.read_columns
 
 
 def save(fig, out, name, figures):
@@ -75,9 +54,9 @@ def save(fig, out, name, figures):
 
 
 def grid(fields):
-    ys, zs = np.unique(fields["y"]), np.unique(fields["z"])
-    shape = (len(zs), len(ys))
-    return ys, zs, {k: np.asarray(v, dtype=float).reshape(shape) for k, v in fields.items()}
+    """(ys, zs, {name: array[iz, iy]}) of fields.csv's columns."""
+    m = cd.grid(fields)
+    return m.y, m.z, m.values
 
 
 def run_length(d):

@@ -120,6 +120,7 @@ target_link_libraries(chuteflow PRIVATE chuteflow_sweep CLI11::CLI11 fmt::fmt)
 include(GNUInstallDirs)
 install(TARGETS chuteflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/python/chuteflow_report.py
+              ${PROJECT_SOURCE_DIR}/python/chuteflow_data.py
               ${PROJECT_SOURCE_DIR}/python/validation_report.py
               ${PROJECT_SOURCE_DIR}/python/validation_table.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/chuteflow/python)

@@ -56,6 +56,16 @@ TEST(Report, RunFiguresAreImagesInOneHtml) {
         expect_png(dir / "report" / f);
     const std::string html = slurp(dir / "report" / "report.html");
     EXPECT_EQ(count(html, "src='data:image/png;base64,"), 5);
+    // The same files from a notebook: chuteflow_data loads them into NumPy arrays.
+    const std::string loaded =
+        shell("/usr/bin/python3 -c \"import sys; sys.path.insert(0, '" +
+                  std::string(CHUTEFLOW_SOURCE_DIR) +
+                  "/python'); import chuteflow_data as cd; r = cd.load_run('" + dir.string() +
+                  "'); print(r.summary['N'], r.fields['nu'].shape == (len(r.fields.z), "
+                  "len(r.fields.y)), r.timeseries['t'][-1], r.final is not None)\"",
+              &status);
+    ASSERT_EQ(status, 0) << loaded;
+    EXPECT_NE(loaded.find(" True 2.0 True"), std::string::npos) << loaded;
     EXPECT_NE(html.find("<th>V_L</th>"), std::string::npos);
 }
 

@@ -1,0 +1,109 @@
+"""Read chuteflow's run and sweep directories into NumPy structures (for notebooks).
+
+    import sys; sys.path.insert(0, "/path/to/chuteflow/python")   # or P/share/chuteflow/python
+    import chuteflow_data as cd
+    run = cd.load_run("runs/default")
+    run.summary["regime"], run.timeseries["vx_mean"], run.fields["T"]   # T[iz, iy]
+    run.fields.y, run.fields.z                                           # bin centres (D)
+    sweep = cd.load_sweep("runs/reduced_sweep")
+    sweep.table["V_L"], sweep.scaling["velocity_alpha_quarter"]["A"]
+
+Units are the design's (DESIGN.md): lengths in D, times in sqrt(D/g), velocities in
+sqrt(gD), energies in mgD, forces in mg; UNITS names each column's.
+"""
+import csv
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+UNITS = {
+    "t": "sqrt(D/g)", "vx_mean": "sqrt(gD)", "kinetic_energy": "mgD", "com_z": "D",
+    "median_z": "D", "com_y": "D", "base_fx": "mg", "base_fy": "mg", "base_fz": "mg",
+    "walls_fx": "mg", "walls_fy": "mg", "walls_fz": "mg", "walls_fn": "mg", "y": "D", "z": "D",
+    "nu": "1", "vx": "sqrt(gD)", "vy": "sqrt(gD)", "vz": "sqrt(gD)", "T": "gD",
+}
+
+
+class MissingData(Exception):
+    pass
+
+
+def need(path):
+    path = Path(path)
+    if not path.exists():
+        raise MissingData(f"{path} is missing")
+    return path
+
+
+def read_columns(path):
+    """A numeric CSV as a dict of numpy arrays (empty cells become NaN; text stays text)."""
+    with open(need(path), newline="") as f:
+        rows = list(csv.reader(f))
+    if len(rows) < 2:
+        raise MissingData(f"{path} holds no data row")
+    header, body = rows[0], [r for r in rows[1:] if len(r) == len(rows[0])]
+    cols = {}
+    for k, name in enumerate(header):
+        values = [r[k] for r in body]
+        try:
+            cols[name] = np.array([float(v) if v != "" else math.nan for v in values])
+        except ValueError:
+            cols[name] = np.array(values, dtype=object)
+    return cols
+
+
+@dataclass
+class Maps:
+    """(y, z) maps: each field as an array [iz, iy] over the bin centres y and z."""
+    y: np.ndarray
+    z: np.ndarray
+    values: dict = field(default_factory=dict)
+
+    def __getitem__(self, key):
+        return self.values[key]
+
+
+def grid(columns):
+    """fields.csv's rows (y fastest) as Maps."""
+    ys, zs = np.unique(columns["y"]), np.unique(columns["z"])
+    shape = (len(zs), len(ys))
+    return Maps(ys, zs, {k: np.asarray(v, dtype=float).reshape(shape)
+                         for k, v in columns.items() if k not in ("y", "z")})
+
+
+@dataclass
+class Run:
+    dir: Path
+    summary: dict
+    timeseries: dict
+    profile: dict
+    fields: Maps
+    final: Maps | None  # the maps of the last sample (fields_final.csv), when written
+    performance: dict | None
+
+
+def load_run(path):
+    d = Path(path)
+    final = d / "fields_final.csv"
+    perf = d / "performance.json"
+    return Run(d, json.loads(need(d / "summary.json").read_text()),
+               read_columns(d / "timeseries.csv"), read_columns(d / "profile.csv"),
+               grid(read_columns(d / "fields.csv")),
+               grid(read_columns(final)) if final.exists() else None,
+               json.loads(perf.read_text()) if perf.exists() else None)
+
+
+@dataclass
+class Sweep:
+    dir: Path
+    table: dict    # phase_diagram.csv's columns
+    scaling: dict  # scaling.json
+
+
+def load_sweep(path):
+    d = Path(path)
+    return Sweep(d, read_columns(d / "phase_diagram.csv"),
+                 json.loads(need(d / "scaling.json").read_text()))
