@@ -10,7 +10,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(CHUTEFLOW_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+# The target ISA: "native" (the build machine's CPU, the default), or any -march value, e.g.
+# x86-64-v3 (AVX2 + FMA: most cluster nodes since 2015) or x86-64-v4 (AVX-512) for a binary
+# that runs on every node of a cluster; a binary started on a CPU that lacks its ISA says so
+# in one line and exits 4 (src/cli/cpu_check.cpp).
+set(CHUTEFLOW_ARCH "native" CACHE STRING "Target ISA: native, or a -march value (x86-64-v3, ...)")
+# Kept for old build folders: OFF means the compiler's default ISA.
+option(CHUTEFLOW_NATIVE "Optimise for the target ISA CHUTEFLOW_ARCH (OFF: compiler default)" ON)
 option(CHUTEFLOW_BUILD_TESTS "Build the test suite" ON)
 option(CHUTEFLOW_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(CHUTEFLOW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -18,8 +24,8 @@ option(CHUTEFLOW_FUZZ "Build the libFuzzer targets (clang; implies the sanitizer
 option(CHUTEFLOW_MPI "Share sweep points among MPI ranks when OpenMPI is found" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
-if(CHUTEFLOW_NATIVE)
-  add_compile_options(-march=native)
+if(CHUTEFLOW_NATIVE AND NOT CHUTEFLOW_ARCH STREQUAL "")
+  add_compile_options(-march=${CHUTEFLOW_ARCH})
 endif()
 # Floating-point contraction is kept off so that a given binary and thread count give
 # bitwise-identical runs whatever the optimiser decides to fuse.

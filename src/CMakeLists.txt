@@ -112,7 +112,19 @@ else()
   target_sources(chuteflow_sweep PRIVATE sweep/mpi_session_none.cpp)
 endif()
 
-add_executable(chuteflow cli/main.cpp)
+add_executable(chuteflow cli/main.cpp cli/cpu_check.cpp cli/cpu_target.cpp)
+# The CPU check runs before anything else, so it is compiled for the baseline ISA (the last
+# -march given wins).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(cli/cpu_check.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64;-mtune=generic")
+endif()
+if(CHUTEFLOW_NATIVE)
+  set(target_arch_text "-march=${CHUTEFLOW_ARCH}")
+else()
+  set(target_arch_text "the compiler's default ISA")
+endif()
+set_source_files_properties(cli/cpu_target.cpp PROPERTIES COMPILE_DEFINITIONS
+  "CHUTEFLOW_TARGET_ARCH=\"${target_arch_text}\"")
 target_link_libraries(chuteflow PRIVATE chuteflow_sweep CLI11::CLI11 fmt::fmt)
 
 # cmake --install build --prefix P: P/bin/chuteflow, and what `report` and the validation

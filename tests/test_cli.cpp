@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -16,6 +17,11 @@ using chuteflow::testing::Result;
 
 Result run(const std::string& args) {
     return chuteflow::testing::shell(std::string(CHUTEFLOW_BINARY) + " " + args);
+}
+
+Result run_with_env(const std::string& env, const std::string& args) {
+    return chuteflow::testing::shell("env " + env + " " + std::string(CHUTEFLOW_BINARY) + " " +
+                                     args);
 }
 
 std::string write_config(const std::string& text) {
@@ -76,6 +82,24 @@ TEST(Cli, VersionNamesTheBuildAndRunsRecordIt) {
     const Result none = run("");
     EXPECT_EQ(none.status, 2);
     EXPECT_NE(none.output.find("a subcommand is required"), std::string::npos) << none.output;
+}
+
+TEST(Cli, ACpuWithoutTheBuildsIsaIsRefusedInOneLine) {
+    // The check is faked: the CPU "lacks" every extension a build may target (a build for
+    // the plain x86-64 baseline needs none of them and runs).
+    const Result r = run_with_env("CHUTEFLOW_FAKE_CPU_LACKS='sse4.2 avx avx2 fma bmi2 avx512f "
+                                  "avx512vl avx512bw avx512dq'",
+                                  "--version");
+    const Result plain = run("--version");
+    ASSERT_EQ(plain.status, 0);
+    if (plain.output.find("ISA: x86-64 SSE2\n") != std::string::npos) {
+        EXPECT_EQ(r.status, 0) << r.output; // a baseline build needs none of them
+        return;
+    }
+    EXPECT_EQ(r.status, 4) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_EQ(r.output.rfind("chuteflow: error: this CPU lacks ", 0), 0u) << r.output;
+    EXPECT_NE(r.output.find("-DCHUTEFLOW_ARCH="), std::string::npos) << r.output;
 }
 
 TEST(Cli, ADirectoryGivenAsTheConfigurationIsRefused) {
