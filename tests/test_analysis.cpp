@@ -4,6 +4,7 @@
 #include "analysis/saturation_fit.hpp"
 #include "analysis/scaling.hpp"
 #include "analysis/steady_state.hpp"
+#include "analysis/summary.hpp"
 #include "setup/random.hpp"
 
 #include <gtest/gtest.h>
@@ -209,4 +210,42 @@ TEST(Scaling, OneHoldupCannotDetermineAlpha) {
     EXPECT_NEAR(s.velocity_quarter.params[0], 122, 1e-6);
     EXPECT_NEAR(s.velocity_quarter.params[1], -37, 1e-6);
     EXPECT_EQ(s.supported_points, 0u);
+}
+
+// A time series whose vx_mean is `v(t)`, every other column constant.
+analysis::Columns series(double duration, double (*v)(double)) {
+    analysis::Columns c;
+    for (const char* name :
+         {"t", "vx_mean", "kinetic_energy", "com_z", "median_z", "com_y", "base_fx", "base_fy",
+          "base_fz", "walls_fx", "walls_fy", "walls_fz", "walls_fn"})
+        c[name];
+    setup::Random rng(2);
+    for (double t = 0; t <= duration + 1e-9; t += 0.5) {
+        c["t"].push_back(t);
+        c["vx_mean"].push_back(v(t) + 0.05 * rng.normal());
+        c["kinetic_energy"].push_back(1e6 + 1e3 * rng.normal());
+        for (const char* name : {"com_z", "median_z", "com_y", "base_fx", "base_fy", "walls_fx",
+                                 "walls_fy", "walls_fz", "walls_fn"})
+            c[name].push_back(1.0);
+        c["base_fz"].push_back(-1e4);
+    }
+    return c;
+}
+
+TEST(Summary, SaturationIsSeenOnlyWhenTauLiesWithinTheRun) {
+    // From rest to V_L = 40 with tau = 130 over 1000: seen. Starting steady (a run from a
+    // developed state) with a slight drift: the fit's "V_L" would be an extrapolation of the
+    // drift, far beyond the data; it is not reported.
+    const auto rising = series(1000, [](double t) { return 40.0 * (1 - std::exp(-t / 130.0)); });
+    analysis::SummaryInputs in;
+    in.grains = 100;
+    in.field_window = 500;
+    in.timeseries = &rising;
+    const auto a = analysis::summarize(in);
+    EXPECT_TRUE(a.saturation_seen);
+    EXPECT_NEAR(a.fit.v_limit, 40.0, 0.05);
+    const auto flat = series(150, [](double t) { return 40.7 + 2e-4 * t; });
+    in.timeseries = &flat;
+    const auto b = analysis::summarize(in);
+    EXPECT_FALSE(b.saturation_seen);
 }

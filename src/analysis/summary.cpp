@@ -23,6 +23,7 @@ Summary summarize(const SummaryInputs& in) {
     s.mass_holdup = in.mass_holdup;
     s.angle_deg = in.angle_deg;
     s.fit = fit_saturation(t, column(ts, "vx_mean"));
+    s.saturation_seen = s.fit.converged && s.fit.tau > 0 && s.fit.tau <= t.back() - t.front();
 
     // The window: rows with t >= t_end - field_window, excluding the t = 0 row (its forces
     // are instantaneous, not interval averages).

@@ -38,6 +38,10 @@ struct Summary {
     double window_start = 0, window_end = 0;
     std::size_t window_samples = 0;
     SaturationFit fit;
+    // The fit saw the saturation: converged with 0 < tau <= the series' span. Otherwise (a
+    // run started in steady state, or one far too short) V_L and tau are extrapolations of
+    // a near-linear drift and summary.json gives them as null.
+    bool saturation_seen = false;
     Estimate mu_b, mu_w, com_z, median_z, com_y, wall_weight_ratio, kinetic_energy, vx_mean;
     SteadyState steady;
     ProfileStructure profile;

@@ -52,13 +52,15 @@ std::string summary_json(const analysis::Summary& s) {
     j.integer("N", s.grains);
     j.number("mass_holdup", s.mass_holdup);
     j.number("angle_deg", s.angle_deg);
-    j.number("V_L", s.fit.v_limit);
-    j.number("V_L_err", s.fit.v_limit_err);
+    const double unseen = NAN; // written as null
+    j.number("V_L", s.saturation_seen ? s.fit.v_limit : unseen);
+    j.number("V_L_err", s.saturation_seen ? s.fit.v_limit_err : unseen);
     j.number("V_0", s.fit.v_initial);
     j.number("V_0_err", s.fit.v_initial_err);
-    j.number("tau", s.fit.tau);
-    j.number("tau_err", s.fit.tau_err);
+    j.number("tau", s.saturation_seen ? s.fit.tau : unseen);
+    j.number("tau_err", s.saturation_seen ? s.fit.tau_err : unseen);
     j.boolean("fit_converged", s.fit.converged);
+    j.boolean("saturation_seen", s.saturation_seen);
     j.number("fit_residual_rms", s.fit.residual_rms);
     j.estimate("mu_b", s.mu_b);
     j.estimate("mu_w", s.mu_w);
