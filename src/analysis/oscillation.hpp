@@ -3,9 +3,10 @@
 // the paper drew regime A and its transition bands partly from such oscillations.
 //
 // amplitude: the standard deviation about the least-squares line through the samples (a
-// drift, such as a transient still in the window, is no oscillation); relative: over |mean|. period: the lag of the first
-// maximum of the autocorrelation after it has gone below zero (a periodic signal of period
-// P gives P; noise or a monotone drift gives none: 0), with the autocorrelation at that lag
+// drift, such as a transient still in the window, is no oscillation); relative: over |mean|.
+// period: the lag of the first maximum of the autocorrelation after it has gone below zero (a
+// periodic signal of period P gives P; noise or a monotone drift gives none: 0), with the
+// autocorrelation at that lag
 // (`coherence`, 1 for a pure sine).
 #include <span>
 
