@@ -124,10 +124,6 @@ std::string performance_json(const PreparedRun& run, const core::Engine& engine,
     return j.text();
 }
 
-} // namespace
-
-namespace {
-
 // The run; `writing` is set once it has begun to change the directory's files.
 RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writing) {
     std::string notice;

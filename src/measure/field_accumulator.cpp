@@ -86,6 +86,17 @@ Residual fit_bin(const double* m, double min_var_y, double min_var_z) {
     return r;
 }
 
+// Adds a block's residuals to the window's sums (the spread thresholds in units of the
+// bins' sizes; the profile band's y offsets are from the channel's centre line).
+void fold(const BlockMoments& block, BinSums& sums, double span_y, double span_z) {
+    const double vy = kMinSpreadFraction * span_y, vz = kMinSpreadFraction * span_z;
+    for (std::size_t b = 0; b < block.size(); ++b) {
+        const Residual r = fit_bin(block.m.data() + b * BlockMoments::kPerBin, vy * vy, vz * vz);
+        sums.thermal[b] += r.rss;
+        sums.dof[b] += r.dof;
+    }
+}
+
 } // namespace
 
 void BinSums::resize(std::size_t bins) {
@@ -145,19 +156,6 @@ FieldAccumulator::FieldAccumulator(const core::Channel& channel, double bin, int
     thread_grid_block_.resize(threads_);
     thread_centre_block_.resize(threads_);
 }
-
-namespace {
-// Adds a block's residuals to the window's sums (the spread thresholds in units of the
-// bins' sizes; the profile band's y offsets are from the channel's centre line).
-void fold(const BlockMoments& block, BinSums& sums, double span_y, double span_z) {
-    const double vy = kMinSpreadFraction * span_y, vz = kMinSpreadFraction * span_z;
-    for (std::size_t b = 0; b < block.size(); ++b) {
-        const Residual r = fit_bin(block.m.data() + b * BlockMoments::kPerBin, vy * vy, vz * vz);
-        sums.thermal[b] += r.rss;
-        sums.dof[b] += r.dof;
-    }
-}
-} // namespace
 
 void FieldAccumulator::add_sample(const core::Particles& p) {
     const std::size_t n = p.size();
