@@ -1,10 +1,12 @@
 // Checkpoints and exact resume, through the command line: kills, signals, corruption,
 // changed configurations, extension, and a run that blows up.
 #include "app/checkpoint.hpp"
+#include "io/binary_stream.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -220,4 +222,112 @@ TEST(Checkpoint, RunThatBlowsUpStopsWithItsMessageAndKeepsAValidCheckpoint) {
     EXPECT_TRUE(skipped.empty());
     EXPECT_GT(c->engine.step, 0u);
     EXPECT_TRUE(fs::exists(dir / "run" / "timeseries.csv"));
+}
+
+namespace {
+// Starts `cmd` (a run into `dir`) in the background, sends SIGTERM 0.5 s after it wrote its
+// config.toml (it is stepping by then), and returns its output with "rc=<exit status>
+// ms=<milliseconds from the signal to its exit>".
+Result terminated_mid_run(const std::string& cmd, const fs::path& dir) {
+    return shell(std::string("(") + cmd + " & pid=$!; while [ ! -f " +
+                 (dir / "config.toml").string() +
+                 " ]; do sleep 0.02; done; sleep 0.5; t0=$(date +%s%N); kill -TERM $pid; wait "
+                 "$pid; rc=$?; t1=$(date +%s%N); echo \"rc=$rc ms=$(( (t1 - t0) / 1000000 "
+                 "))\")");
+}
+int milliseconds(const Result& r) {
+    const auto at = r.output.find("ms=");
+    return at == std::string::npos ? -1 : std::stoi(r.output.substr(at + 3));
+}
+} // namespace
+
+// One sample interval of 1e6 steps (dt 1e-8: 15 s here, minutes under sanitizers): SIGTERM
+// in its middle must be answered within a second (StopPoll looks every 0.2 s of wall time).
+TEST(Checkpoint, SigtermMidIntervalIsAnsweredWithinASecond) {
+    const fs::path dir = kRoot / "prompt";
+    fs::remove_all(dir);
+    const Result r = terminated_mid_run(
+        run_cmd(dir, "--set run.duration=0.01 --set run.dt=1e-8 --set "
+                     "output.sample_interval=0.01 --set output.field_window=0.01"),
+        dir);
+    EXPECT_NE(r.output.find("rc=143 "), std::string::npos) << r.output;
+    const int ms = milliseconds(r);
+    EXPECT_GE(ms, 0) << r.output;
+    EXPECT_LT(ms, 1000) << r.output;
+    EXPECT_NE(r.output.find("interrupted at t = 0.00"), std::string::npos) << r.output;
+}
+
+// The checkpoint of a stop between two samples holds the interval's time-series sums: the
+// resumed run gives the uninterrupted run's files (an interval of 1e5 steps, 1.4 s here).
+TEST(Checkpoint, AStopMidIntervalResumesExactly) {
+    const std::string slow = "--set run.duration=0.01 --set run.dt=1e-7 --set "
+                             "output.sample_interval=0.01 --set output.field_window=0.01";
+    const fs::path ref = kRoot / "mid_reference", dir = kRoot / "mid";
+    fs::remove_all(ref);
+    fs::remove_all(dir);
+    ASSERT_EQ(shell(run_cmd(ref, slow)).status, 0);
+    const Result r = terminated_mid_run(run_cmd(dir, slow), dir);
+    EXPECT_NE(r.output.find("rc=143 "), std::string::npos) << r.output;
+    std::string skipped;
+    const auto c = chuteflow::app::load_latest_checkpoint(dir.string(), skipped);
+    ASSERT_TRUE(c.has_value());
+    EXPECT_GT(c->timeseries_partial.steps, 0u); // taken inside the interval
+    EXPECT_LT(c->timeseries_partial.steps, 100000u);
+    const Result resumed = shell(run_cmd(dir, slow));
+    ASSERT_EQ(resumed.status, 0) << resumed.output;
+    for (const char* f : {"timeseries.csv", "fields.csv", "profile.csv", "summary.json"})
+        EXPECT_EQ(slurp(dir / f), slurp(ref / f)) << f;
+}
+
+namespace {
+chuteflow::app::RunCheckpoint small_checkpoint() {
+    chuteflow::app::RunCheckpoint c;
+    c.engine.step = 1234;
+    c.engine.particles.x = {0.5, 1.5};
+    c.end_step = 5000;
+    c.timeseries_bytes = 77;
+    c.timeseries_partial.sum.base = {1.0, -2.0, 3.5};
+    c.timeseries_partial.sum.right = {0.0, 7.25, 0.0};
+    c.timeseries_partial.steps = 321;
+    return c;
+}
+} // namespace
+
+TEST(CheckpointFormat, TheIntervalSumsRoundTrip) {
+    const auto c =
+        chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(small_checkpoint()));
+    EXPECT_EQ(c.engine.step, 1234u);
+    EXPECT_EQ(c.timeseries_bytes, 77u);
+    EXPECT_EQ(c.timeseries_partial.steps, 321u);
+    EXPECT_EQ(c.timeseries_partial.sum.base.z, 3.5);
+    EXPECT_EQ(c.timeseries_partial.sum.right.y, 7.25);
+    EXPECT_EQ(c.timeseries_partial.sum.left.x, 0.0);
+}
+
+// A version 2 checkpoint (the same payload without the interval sums: taken at a sample)
+// still reads, with empty sums; a version from the future is refused by name.
+TEST(CheckpointFormat, Version2ReadsWithEmptyIntervalSums) {
+    std::string bytes = chuteflow::app::encode_checkpoint(small_checkpoint());
+    const std::size_t tail = 8 + 10 * 8; // checksum, then 9 doubles and a count
+    std::string v2 = bytes.substr(0, bytes.size() - tail);
+    const std::uint32_t version = 2;
+    std::memcpy(v2.data() + 8, &version, sizeof(version));
+    auto with_sum = [](std::string s) {
+        const std::uint64_t sum = chuteflow::io::fnv1a(s.data(), s.size());
+        s.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+        return s;
+    };
+    const auto c = chuteflow::app::decode_checkpoint(with_sum(v2));
+    EXPECT_EQ(c.engine.step, 1234u);
+    EXPECT_EQ(c.timeseries_bytes, 77u);
+    EXPECT_EQ(c.timeseries_partial.steps, 0u);
+    std::string v9 = bytes.substr(0, bytes.size() - 8);
+    const std::uint32_t future = 9;
+    std::memcpy(v9.data() + 8, &future, sizeof(future));
+    try {
+        chuteflow::app::decode_checkpoint(with_sum(v9));
+        ADD_FAILURE() << "version 9 was read";
+    } catch (const chuteflow::app::CheckpointError& e) {
+        EXPECT_NE(std::string(e.what()).find("version 9"), std::string::npos) << e.what();
+    }
 }

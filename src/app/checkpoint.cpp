@@ -88,6 +88,9 @@ std::string encode_checkpoint(const RunCheckpoint& c) {
     w.value<std::uint8_t>(c.steady_seen ? 1 : 0);
     w.value(c.end_step);
     w.value(c.timeseries_bytes);
+    const measure::TimeseriesObserver::Partial& ts = c.timeseries_partial;
+    for (const auto* v : {&ts.sum.base, &ts.sum.left, &ts.sum.right}) put(w, *v);
+    w.value(ts.steps);
     std::string bytes = w.bytes();
     const std::uint64_t sum = io::fnv1a(bytes.data(), bytes.size());
     bytes.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
@@ -103,7 +106,7 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         throw CheckpointError("checksum mismatch (corrupted or truncated)");
     io::BinaryReader r(bytes, 8, bytes.size() - 8);
     const auto version = r.value<std::uint32_t>();
-    if (version != kCheckpointVersion && version != 1)
+    if (version < 1 || version > kCheckpointVersion)
         throw CheckpointError("version " + std::to_string(version) + ", this build reads " +
                               std::to_string(kCheckpointVersion));
     RunCheckpoint c;
@@ -138,6 +141,11 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         c.steady_seen = r.value<std::uint8_t>() != 0;
         c.end_step = r.value<std::uint64_t>();
         c.timeseries_bytes = r.value<std::uint64_t>();
+        if (version >= 3) {
+            measure::TimeseriesObserver::Partial& ts = c.timeseries_partial;
+            for (auto* v : {&ts.sum.base, &ts.sum.left, &ts.sum.right}) *v = get_vec3(r);
+            ts.steps = r.value<std::uint64_t>();
+        }
     } catch (const std::runtime_error& e) {
         throw CheckpointError(e.what());
     }

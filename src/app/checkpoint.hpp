@@ -1,19 +1,21 @@
 #pragma once
 // Checkpoints of a run: everything needed to continue it exactly where it stopped.
 //
-// Format (version 2): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
+// Format (version 3): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
 // accumulated fields, the run loop's state, the length of timeseries.csv at the
-// checkpoint), and a 64-bit FNV-1a checksum of all that precedes it. Values are in the
-// machine's native layout. Writing is atomic and keeps the previous checkpoint: the new one
-// is written and synced under a temporary name, then the current one becomes
-// checkpoint.prev.bin and the new one checkpoint.bin.
+// checkpoint, the time series' sums of the interval in progress), and a 64-bit FNV-1a checksum of
+// all that precedes it. Values are in the machine's native layout. Writing is atomic and keeps the
+// previous checkpoint: the new one is written and synced under a temporary name, then the current
+// one becomes checkpoint.prev.bin and the new one checkpoint.bin.
 //
+// Version 2 checkpoints were taken at samples only: they read with empty interval sums.
 // Version 1 (builds before the temperature blocks) held field sums of another kind: such a
 // checkpoint is read with its field sums marked unusable, so that a run extended past it
 // (whose averaging window moves, its sums starting over) continues, and one that would need
 // them is refused.
 #include "core/engine.hpp"
 #include "measure/field_accumulator.hpp"
+#include "measure/timeseries_observer.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -25,7 +27,7 @@ namespace chuteflow::app {
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 struct RunCheckpoint {
     core::EngineState engine;
@@ -35,6 +37,8 @@ struct RunCheckpoint {
     bool steady_seen = false;
     std::uint64_t end_step = 0;
     std::uint64_t timeseries_bytes = 0; // timeseries.csv's length at the checkpoint
+    // Between two samples (a stop request mid-interval): the interval's boundary-force sums.
+    measure::TimeseriesObserver::Partial timeseries_partial;
 };
 
 class CheckpointError : public std::runtime_error {

@@ -6,6 +6,7 @@
 #include "app/provenance.hpp"
 #include "app/run_directory.hpp"
 #include "app/snapshot_series.hpp"
+#include "app/stop_poll.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 #include "io/csv_writer.hpp"
@@ -163,7 +164,10 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     TimeseriesSink sink((d / kTimeseriesFile).string(), resume.has_value());
     measure::TimeseriesObserver timeseries(run.sample_every,
                                            [&](const measure::TimeseriesRow& r) { sink(r); });
-    if (!resume) timeseries.sample_now(engine.view());
+    if (resume)
+        timeseries.restore(resume->timeseries_partial);
+    else
+        timeseries.sample_now(engine.view());
 
     const io::Config& c = run.config;
     const double dt = run.params.dt;
@@ -204,7 +208,8 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
                          .field_stop = field_observer.stop(),
                          .steady_seen = steady_seen,
                          .end_step = end_step,
-                         .timeseries_bytes = sink.bytes()};
+                         .timeseries_bytes = sink.bytes(),
+                         .timeseries_partial = timeseries.partial()};
         write_checkpoint(dir, ck);
     };
 
@@ -220,9 +225,11 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     std::vector<core::Observer*> observers{&timeseries, &field_observer};
     if (options.log) observers.push_back(&progress);
 
-    // Advance sample by sample; between samples (where the time series' interval sums are
-    // empty, so a checkpoint holds the whole state) come checkpoints, field flushes, the
-    // steady-state test of run.stop_when_steady, and stop requests.
+    // Advance sample by sample; between samples come checkpoints, field flushes and the
+    // steady-state test of run.stop_when_steady. A stop request is also looked at inside an
+    // interval, every StopPoll::kTarget of wall time (an interval can last minutes: a
+    // million grains, or a tiny dt), and answered by a checkpoint that holds the interval's
+    // time-series sums.
     const std::uint64_t start_step = engine.step();
     const auto steps_of = [dt](double t) {
         return static_cast<std::uint64_t>(std::llround(t / dt));
@@ -234,11 +241,28 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     const std::uint64_t flush_every =
         std::max<std::uint64_t>(run.sample_every, run.total_steps / 20);
     std::uint64_t last_checkpoint = engine.step(), last_flush = engine.step();
+    StopPoll poll;
+    const auto stop_requested = [&] {
+        return options.stop_requested && options.stop_requested->load();
+    };
     while (engine.step() < end_step) {
-        engine.advance(
-            std::min(run.sample_every - engine.step() % run.sample_every, end_step - engine.step()),
-            observers);
+        const std::uint64_t to_sample =
+            std::min(run.sample_every - engine.step() % run.sample_every, end_step - engine.step());
+        if (options.stop_requested) {
+            const std::uint64_t steps = std::min(to_sample, poll.steps());
+            poll.start();
+            engine.advance(steps, observers);
+            poll.took(steps);
+        } else {
+            engine.advance(to_sample, observers);
+        }
         const std::uint64_t step = engine.step();
+        if (step % run.sample_every != 0 && step != end_step) {
+            if (!stop_requested()) continue;
+            checkpoint();
+            result.interrupted = true;
+            break;
+        }
         if (c.run.stop_when_steady && !steady_seen && step % (10 * run.sample_every) == 0 &&
             sink.steady_over(c.output.field_window)) {
             // Steady: average the fields over one more window, then stop.
@@ -248,7 +272,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
             end_step = std::min(run.total_steps, step + steps_of(c.output.field_window));
         }
         if (snapshots && step % run.snapshot_every == 0) snapshots->write(engine);
-        if (options.stop_requested && options.stop_requested->load()) {
+        if (stop_requested()) {
             checkpoint();
             result.interrupted = true;
             break;

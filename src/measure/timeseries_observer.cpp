@@ -38,15 +38,14 @@ void TimeseriesObserver::sample_now(const core::StepView& view) {
 }
 
 void TimeseriesObserver::on_step(const core::StepView& view) {
-    sum_ += view.step_boundary_forces;
-    ++count_;
+    partial_.sum += view.step_boundary_forces;
+    ++partial_.steps;
     if (!reads_grains(view.step)) return;
     TimeseriesRow row = sample_state(view.particles, view.time);
-    const double inv = 1.0 / static_cast<double>(count_);
-    row.boundary = inv * sum_;
+    const double inv = 1.0 / static_cast<double>(partial_.steps);
+    row.boundary = inv * partial_.sum;
     sink_(row);
-    sum_ = {};
-    count_ = 0;
+    partial_ = {};
 }
 
 } // namespace chuteflow::measure

@@ -33,11 +33,19 @@ public:
     void on_step(const core::StepView& view) override;
     bool reads_grains(std::uint64_t step) const override { return step % every_ == 0; }
 
+    // The boundary forces summed over the steps of the interval in progress: with the
+    // engine's state, what a checkpoint taken between two samples must hold.
+    struct Partial {
+        core::BoundaryForces sum{};
+        std::uint64_t steps = 0;
+    };
+    Partial partial() const { return partial_; }
+    void restore(const Partial& p) { partial_ = p; }
+
 private:
     std::uint64_t every_;
     Sink sink_;
-    core::BoundaryForces sum_{};
-    std::uint64_t count_ = 0;
+    Partial partial_;
 };
 
 } // namespace chuteflow::measure
