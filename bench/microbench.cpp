@@ -1,8 +1,8 @@
 // Google Benchmark micro-benchmarks of the engine's pieces. Items are grain-steps (or
 // contacts): the reported items_per_second is the throughput on one core.
 #include "core/cell_grid.hpp"
-#include "core/contact_law.hpp"
 #include "core/engine.hpp"
+#include "core/linear_spring_dashpot.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/time_step.hpp"
 #include "measure/field_accumulator.hpp"
@@ -42,7 +42,7 @@ core::Engine settled_bed(std::size_t grains, int threads) {
 static void BM_ContactLaw(benchmark::State& state) {
     const core::LinearSpringDashpot law({2e5, 2.0 / 7.0, 0.972, 0.33, 0.0}, 1e-4);
     core::Vec3 shear{1e-5, 0, 0};
-    const core::ContactKinematics c{{0.0, 0.6, 0.8}, 1e-4, {0.1, -0.2, -0.05}, 0.5};
+    const core::ContactKinematics c{{0.0, 0.6, 0.8}, 1e-4, {0.1, -0.2, -0.05}, 0.5, 0.25};
     for (auto _ : state) {
         benchmark::DoNotOptimize(law.apply(c, shear));
         benchmark::ClobberMemory();

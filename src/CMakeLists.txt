@@ -2,7 +2,9 @@
 
 add_library(chuteflow_core
   core/cell_grid.cpp
-  core/contact_law.cpp
+  core/contact_laws.cpp
+  core/hertz_mindlin.cpp
+  core/linear_spring_dashpot.cpp
   core/engine.cpp
   core/engine_multi_step.cpp
   core/neighbor_list.cpp

@@ -80,6 +80,17 @@ Result interrupted(const fs::path& out, const char* signal, double delay_s) {
                  " 2>/dev/null || echo 0)\" -lt 3 ]; do sleep 0.02; done; sleep " +
                  std::to_string(delay_s) + "; kill -" + signal + " $pid; wait $pid)");
 }
+
+// Kills a run (-9) as soon as it has written two checkpoints: whatever the machine's load,
+// both checkpoint.bin and checkpoint.prev.bin then exist and the run is not finished (they
+// come at t = 0.3 and 0.6 of 4).
+void killed_after_two_checkpoints(const fs::path& out) {
+    // Both names: between its two renames a checkpoint write holds only checkpoint.prev.bin.
+    const std::string both = "[ -f " + (out / "checkpoint.prev.bin").string() + " ] && [ -f " +
+                             (out / "checkpoint.bin").string() + " ]";
+    shell(std::string("(") + run_cmd(out) + " & pid=$!; until " + both +
+          "; do sleep 0.01; done; kill -9 $pid; wait $pid)");
+}
 } // namespace
 
 TEST(Checkpoint, KillNineAtARandomMomentThenResumeGivesIdenticalFiles) {
@@ -111,7 +122,7 @@ TEST(Checkpoint, SigintWritesACheckpointAndExitsThenResumes) {
 TEST(Checkpoint, CorruptedCheckpointIsDetectedAndThePreviousOneUsed) {
     const fs::path dir = kRoot / "corrupt";
     fs::remove_all(dir);
-    interrupted(dir, "9", 0.9);
+    killed_after_two_checkpoints(dir);
     ASSERT_TRUE(fs::exists(dir / "checkpoint.bin"));
     ASSERT_TRUE(fs::exists(dir / "checkpoint.prev.bin"));
     {
@@ -128,7 +139,7 @@ TEST(Checkpoint, CorruptedCheckpointIsDetectedAndThePreviousOneUsed) {
 TEST(Checkpoint, TruncatedCheckpointsAreRefusedAndNothingIsTouched) {
     const fs::path dir = kRoot / "truncated";
     fs::remove_all(dir);
-    interrupted(dir, "9", 0.9);
+    killed_after_two_checkpoints(dir);
     for (const char* f : {"checkpoint.bin", "checkpoint.prev.bin"})
         if (fs::exists(dir / f)) fs::resize_file(dir / f, fs::file_size(dir / f) / 2);
     const std::string before = slurp(dir / "timeseries.csv");

@@ -33,7 +33,39 @@ TEST(Config, EmptyFileGivesThePapersDefaults) {
     EXPECT_EQ(c.contact.friction, 0.33);
     EXPECT_EQ(c.wall.restitution, 0.8);
     EXPECT_EQ(c.wall.friction, 0.596);
-    EXPECT_NEAR(c.contact.tangential_stiffness_ratio, 2.0 / 7.0, 1e-15);
+    EXPECT_EQ(c.contact.law, "linear");
+    EXPECT_EQ(c.contact.stiffness, 2e5);
+    EXPECT_NEAR(c.contact.tangential_stiffness_ratio.value_or(0), 2.0 / 7.0, 1e-15);
+    EXPECT_FALSE(c.contact.youngs_modulus.has_value());
+}
+
+TEST(Config, EachContactLawTakesItsOwnKeysAndRefusesTheOthers) {
+    const io::Config h = parse("[contact]\nlaw = \"hertz\"\n");
+    EXPECT_EQ(h.contact.youngs_modulus, 1e7);
+    EXPECT_EQ(h.contact.poisson_ratio, 0.3);
+    EXPECT_FALSE(h.contact.stiffness.has_value());
+    EXPECT_FALSE(h.contact.tangential_stiffness_ratio.has_value());
+    // The resolved file reads back the same, and names no key of the other law.
+    const std::string toml = io::to_toml(h);
+    EXPECT_EQ(toml.find("stiffness ="), std::string::npos) << toml;
+    EXPECT_EQ(io::to_toml(parse(toml)), toml);
+    const auto refused = [](const std::string& text, const std::string& what) {
+        try {
+            parse(text);
+            ADD_FAILURE() << text << " was accepted";
+        } catch (const io::ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+        }
+    };
+    refused("[contact]\nlaw = \"hertz\"\nstiffness = 1e5\n",
+            "contact.stiffness: not a key of contact.law = \"hertz\"");
+    refused("[contact]\nlaw = \"hertz\"\ntangential_stiffness_ratio = 0.5\n",
+            "contact.tangential_stiffness_ratio: not a key");
+    refused("[contact]\nyoungs_modulus = 1e6\n",
+            "contact.youngs_modulus: not a key of contact.law = \"linear\"");
+    refused("[contact]\nlaw = \"hertz\"\npoisson_ratio = 0.5\n",
+            "contact.poisson_ratio: must be in [0, 0.5)");
+    refused("[contact]\nlaw = \"hooke\"\n", "contact.law: must be \"linear\" or \"hertz\"");
 }
 
 TEST(Config, ReadsEverySectionAndAcceptsIntegersForNumbers) {

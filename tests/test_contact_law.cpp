@@ -1,5 +1,5 @@
 // Unit tests of the contact law alone: forces for prescribed kinematics.
-#include "core/contact_law.hpp"
+#include "core/linear_spring_dashpot.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@ constexpr double kDt = 1e-4;
 TEST(ContactLaw, StaticOverlapGivesSpringForceAlongNormal) {
     LinearSpringDashpot law(kMat, kDt);
     Vec3 shear{};
-    const ContactLoad c = law.apply({{0, 0, 1}, 0.01, {0, 0, 0}, 0.5}, shear);
+    const ContactLoad c = law.apply({{0, 0, 1}, 0.01, {0, 0, 0}, 0.5, 0.25}, shear);
     EXPECT_DOUBLE_EQ(c.normal_force, 10.0);
     EXPECT_DOUBLE_EQ(c.force.z, 10.0);
     EXPECT_EQ(c.force.x, 0.0);
@@ -27,10 +27,10 @@ TEST(ContactLaw, DampingOpposesApproachAndForceIsNeverAttractive) {
     LinearSpringDashpot law(kMat, kDt);
     Vec3 shear{};
     const double gamma = law.normal_damping(0.5);
-    const ContactLoad approaching = law.apply({{0, 0, 1}, 0.01, {0, 0, -1}, 0.5}, shear);
+    const ContactLoad approaching = law.apply({{0, 0, 1}, 0.01, {0, 0, -1}, 0.5, 0.25}, shear);
     EXPECT_NEAR(approaching.normal_force, 10.0 + gamma, 1e-12);
     // Separating fast: the dashpot would pull; the force is clamped at zero.
-    const ContactLoad separating = law.apply({{0, 0, 1}, 1e-4, {0, 0, 10}, 0.5}, shear);
+    const ContactLoad separating = law.apply({{0, 0, 1}, 1e-4, {0, 0, 10}, 0.5, 0.25}, shear);
     EXPECT_EQ(separating.normal_force, 0.0);
 }
 
@@ -54,13 +54,13 @@ TEST(ContactLaw, TangentialSpringAccumulatesSlipAndIsCappedByCoulomb) {
     const Vec3 n{0, 0, 1};
     // Slow slip: the spring stretches by v dt each call, force -k_t xi.
     ContactLoad c{};
-    for (int k = 0; k < 10; ++k) c = law.apply({n, 0.01, {0.1, 0, 0}, 0.5}, shear);
+    for (int k = 0; k < 10; ++k) c = law.apply({n, 0.01, {0.1, 0, 0}, 0.5, 0.25}, shear);
     EXPECT_NEAR(shear.x, 10 * kDt * 0.1, 1e-15);
     EXPECT_NEAR(c.force.x, -500.0 * shear.x, 1e-12);
     // Torque on a body below the contact (normal +z): -n x F_t, i.e. +y for F_t along -x.
     EXPECT_GT(c.torque_per_radius.y, 0.0);
     // Fast slip: the force saturates at mu F_n and the spring is rescaled to carry it.
-    for (int k = 0; k < 1000; ++k) c = law.apply({n, 0.01, {1.0, 0, 0}, 0.5}, shear);
+    for (int k = 0; k < 1000; ++k) c = law.apply({n, 0.01, {1.0, 0, 0}, 0.5, 0.25}, shear);
     EXPECT_NEAR(c.force.x, -0.4 * 10.0, 1e-12);
     EXPECT_NEAR(500.0 * shear.x, 0.4 * 10.0, 1e-12);
 }
@@ -71,7 +71,7 @@ TEST(ContactLaw, ShearHistoryIsKeptInTheTangentPlaneWithItsMagnitude) {
     // The contact normal has rotated by 30 degrees about y.
     const double a = std::numbers::pi / 6;
     const Vec3 n{std::sin(a), 0, std::cos(a)};
-    law.apply({n, 0.01, {0, 0, 0}, 0.5}, shear);
+    law.apply({n, 0.01, {0, 0, 0}, 0.5, 0.25}, shear);
     EXPECT_NEAR(dot(shear, n), 0.0, 1e-18);
     EXPECT_NEAR(norm(shear), 1e-3, 1e-15);
 }

@@ -95,7 +95,9 @@ TEST(Faults, OverlapPastTheBoundStopsTheRunWithAMessage) {
         engine.advance(static_cast<std::uint64_t>(0.1 / params.dt));
         FAIL() << "no fault raised";
     } catch (const core::SimulationFault& e) {
-        EXPECT_NE(std::string(e.what()).find("contact.stiffness"), std::string::npos) << e.what();
+        // The physics, in words: the configuration's keys are the application's to name.
+        EXPECT_NE(std::string(e.what()).find("too soft"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find("contact."), std::string::npos) << e.what();
     }
 }
 

@@ -74,9 +74,9 @@ TEST(Run, WritesTheDesignedFilesAndColumns) {
     EXPECT_NEAR(t.at(15, "t"), 1.5, 1e-12);
 }
 
-// N dvx_mean = sum dt (N sin theta - base_fx - walls_fx), interval by interval, to rounding.
-TEST(Run, StreamwiseMomentumBalancesExactlyInTheTimeSeries) {
-    const fs::path dir = run_small("momentum", {});
+// N dvx_mean = sum dt (N sin theta - base_fx - walls_fx), interval by interval, to rounding;
+// for each contact law.
+void expect_streamwise_momentum_balance(const fs::path& dir) {
     const Table t = read_csv(dir / "timeseries.csv");
     const double n = read_number(dir / "summary.json", "N");
     EXPECT_EQ(n, 458); // round(3 * 6 * 8 * 10 / pi)
@@ -94,6 +94,20 @@ TEST(Run, StreamwiseMomentumBalancesExactlyInTheTimeSeries) {
     EXPECT_GT(t.at(last, "base_fx"), 0.0);
     EXPECT_LT(t.at(last, "base_fz"), 0.0);
     EXPECT_GT(t.at(last, "vx_mean"), t.at(1, "vx_mean"));
+}
+
+TEST(Run, StreamwiseMomentumBalancesExactlyInTheTimeSeries) {
+    expect_streamwise_momentum_balance(run_small("momentum", {}));
+}
+
+// The same through the Hertz-Mindlin law, whose time step comes from the Hertz contact time
+// at 20 sqrt(gD) (E = 1e7, nu = 0.3: t_c = 0.0031728, dt = t_c / 50 rounded down to divide the
+// sample interval).
+TEST(Run, HertzRunBalancesMomentumWithItsOwnTimeStep) {
+    const fs::path dir = run_small("hertz", {"contact.law=\"hertz\""});
+    expect_streamwise_momentum_balance(dir);
+    const double dt = read_number(dir / "performance.json", "dt");
+    EXPECT_NEAR(dt, 0.1 / std::ceil(0.1 * 50 / 0.0031728), 1e-9);
 }
 
 TEST(Run, RepeatedRunGivesTheSameTimeSeriesByteForByte) {

@@ -56,17 +56,27 @@ PreparedRun prepare_run(const io::Config& config) {
 
     core::EngineParams& p = r.params;
     p.channel = channel;
-    p.grain_contact = {c.contact.stiffness, c.contact.tangential_stiffness_ratio,
-                       c.contact.restitution, c.contact.friction,
-                       c.contact.tangential_damping_ratio};
-    p.wall_contact = {c.contact.stiffness, c.contact.tangential_stiffness_ratio, c.wall.restitution,
-                      c.wall.friction, c.contact.tangential_damping_ratio};
+    const auto material = [&c](double restitution, double friction) {
+        core::ContactMaterial m{c.contact.stiffness.value_or(0.0),
+                                c.contact.tangential_stiffness_ratio.value_or(0.0), restitution,
+                                friction, c.contact.tangential_damping_ratio};
+        if (c.contact.law == "hertz") {
+            m.model = core::ContactModel::hertz;
+            m.youngs_modulus = *c.contact.youngs_modulus;
+            m.poisson_ratio = *c.contact.poisson_ratio;
+        }
+        return m;
+    };
+    p.grain_contact = material(c.contact.restitution, c.contact.friction);
+    p.wall_contact = material(c.wall.restitution, c.wall.friction);
     const double theta = c.flow.angle_deg * std::numbers::pi / 180.0;
     p.gravity = {std::sin(theta), 0.0, -std::cos(theta)};
     p.skin = c.run.skin;
 
     const double lightest = *std::min_element(r.particles.mass.begin(), r.particles.mass.end());
-    r.contact_time = core::shortest_contact_time(p.grain_contact, p.wall_contact, lightest);
+    const double smallest = *std::min_element(r.particles.radius.begin(), r.particles.radius.end());
+    r.contact_time =
+        core::shortest_contact_time(p.grain_contact, p.wall_contact, lightest, smallest);
     if (c.run.dt == 0.0) {
         c.run.dt = core::automatic_time_step(r.contact_time, c.output.sample_interval);
     } else if (!core::resolves_contact(c.run.dt, r.contact_time)) {

@@ -312,8 +312,11 @@ RunResult run_simulation(const PreparedRun& run, const RunOptions& options) {
     bool writing = false;
     try {
         return simulate(run, options, writing);
-    } catch (const core::SimulationFault&) {
-        throw;
+    } catch (const core::SimulationFault& e) {
+        // The engine says what happened; the keys that change it are the configuration's.
+        throw core::SimulationFault(
+            fmt::format("{}; raise contact.{} or lower run.dt", e.what(),
+                        run.config.contact.law == "hertz" ? "youngs_modulus" : "stiffness"));
     } catch (const std::exception& e) {
         // Bad input before anything was written stays bad input; a failure once the run has
         // written (a full disk, a vanished directory) stops it with what it wrote kept.

@@ -53,8 +53,8 @@ struct KickArrays {
 } // namespace
 
 Engine::Engine(const EngineParams& params, Particles initial)
-    : params_(params), p_(std::move(initial)), grain_law_(params.grain_contact, params.dt),
-      wall_law_(params.wall_contact, params.dt) {
+    : params_(params), p_(std::move(initial)),
+      laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)) {
     if (params_.threads < 1) throw std::invalid_argument("threads must be at least 1");
     if (!(params_.dt > 0.0)) throw std::invalid_argument("dt must be positive");
     if (!(params_.skin > 0.0)) throw std::invalid_argument("skin must be positive");
@@ -92,15 +92,15 @@ void Engine::check_positions() const {
         if (!finite)
             throw SimulationFault("grain " + std::to_string(p_.id[i]) +
                                   " has a non-finite position or velocity: the integration "
-                                  "blew up; lower run.dt or check contact.stiffness");
+                                  "blew up (time step too long for the contacts)");
         if (p_.z[i] < 0.0)
             throw SimulationFault(describe_grain(p_, i) +
-                                  " passed through the base: contacts are under-resolved; "
-                                  "lower run.dt or raise contact.stiffness");
+                                  " passed through the base: contacts are under-resolved "
+                                  "(too soft, or the time step too long)");
         if (!ch.periodic_y && (p_.y[i] < 0.0 || p_.y[i] > ch.width))
             throw SimulationFault(describe_grain(p_, i) +
-                                  " passed through a side wall: contacts are under-resolved; "
-                                  "lower run.dt or raise contact.stiffness");
+                                  " passed through a side wall: contacts are under-resolved "
+                                  "(too soft, or the time step too long)");
     }
 }
 
@@ -365,10 +365,11 @@ EngineState Engine::state() const {
 }
 
 Engine::Engine(const EngineParams& params, EngineState s)
-    : params_(params), p_(std::move(s.particles)), grain_law_(params.grain_contact, params.dt),
-      wall_law_(params.wall_contact, params.dt), wall_shear_(std::move(s.wall_shear)),
-      x0_(std::move(s.x0)), y0_(std::move(s.y0)), z0_(std::move(s.z0)), drift_(s.drift),
-      boundary_(s.boundary), max_overlap_(s.max_overlap), step_(s.step), rebuilds_(s.rebuilds) {
+    : params_(params), p_(std::move(s.particles)),
+      laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)),
+      wall_shear_(std::move(s.wall_shear)), x0_(std::move(s.x0)), y0_(std::move(s.y0)),
+      z0_(std::move(s.z0)), drift_(s.drift), boundary_(s.boundary), max_overlap_(s.max_overlap),
+      step_(s.step), rebuilds_(s.rebuilds) {
     const std::size_t n = p_.size();
     const auto sized = [n](std::size_t size) { return size == n; };
     bool ok = n > 0 && s.row_start.size() == n + 1 && sized(x0_.size()) && sized(y0_.size()) &&
@@ -487,8 +488,7 @@ void Engine::check_overlap(double max_overlap, std::uint64_t step) const {
         s << "an overlap reached " << max_overlap
           << " of a grain diameter at t = " << static_cast<double>(step) * params_.dt << " (bound "
           << params_.max_overlap_fraction
-          << "): contacts are too soft for these impacts; raise contact.stiffness or lower "
-             "run.dt";
+          << "): contacts are too soft for these impacts, or the time step too long";
         throw SimulationFault(s.str());
     }
 }
@@ -527,8 +527,15 @@ void Engine::contact_forces(int thread, bool drift) {
 }
 
 // Rows [first, last) (then each grain's wall contacts): the loads on grains below `end`
-// go to the particles, those past it to `l`'s interface.
+// go to the particles, those past it to `l`'s interface. The run's law is looked up here,
+// once per chunk of rows; the loops below are compiled for each law.
 void Engine::contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l) {
+    std::visit([&](const auto& laws) { contact_rows(laws, first, last, end, l); }, laws_);
+}
+
+template <class Law>
+void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size_t last,
+                          std::size_t end, ThreadLoads& l) {
     // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the
     // compiler need not reload them for every pair.
     const double* __restrict x = p_.x.data();
@@ -561,7 +568,7 @@ void Engine::contact_rows(std::size_t first, std::size_t last, std::size_t end, 
     double* __restrict lty = l.ty.data();
     double* __restrict ltz = l.tz.data();
     const Channel ch = params_.channel;
-    const LinearSpringDashpot law = grain_law_;
+    const Law law = laws.grain;
     double max_overlap = 0.0;
     for (std::size_t i = first; i < last; ++i) {
         const Vec3 xi{x[i], y[i], z[i]};
@@ -595,7 +602,8 @@ void Engine::contact_rows(std::size_t first, std::size_t last, std::size_t end, 
             const Vec3 vrel = vi - Vec3{vx[j], vy[j], vz[j]} - cross(wsum, nrm);
             const double mj = mass[j];
             Vec3 shear{sx[k], sy[k], sz[k]};
-            const ContactLoad c = law.apply({nrm, contact - r, vrel, mi * mj / (mi + mj)}, shear);
+            const ContactLoad c =
+                law.apply({nrm, contact - r, vrel, mi * mj / (mi + mj), ri * rj / contact}, shear);
             sx[k] = shear.x;
             sy[k] = shear.y;
             sz[k] = shear.z;
@@ -625,7 +633,7 @@ void Engine::contact_rows(std::size_t first, std::size_t last, std::size_t end, 
             force += fi;
             torque += ti;
         }
-        if (walls) wall_contacts(i, l, force, torque, max_overlap);
+        if (walls) wall_contacts(laws.wall, i, l, force, torque, max_overlap);
         fx[i] = force.x;
         fy[i] = force.y;
         fz[i] = force.z;
@@ -644,8 +652,9 @@ inline bool Engine::near_walls(std::size_t i) const {
 }
 
 // Base and side-wall contacts of grain i, added to its loads in wall order.
-inline void Engine::wall_contacts(std::size_t i, ThreadLoads& l, Vec3& force, Vec3& torque,
-                                  double& max_overlap) {
+template <class Law>
+inline void Engine::wall_contacts(const Law& law, std::size_t i, ThreadLoads& l, Vec3& force,
+                                  Vec3& torque, double& max_overlap) {
     const Particles& p = p_;
     const double r = p.radius[i];
     const double distance[WallShear::kWalls] = {p.z[i], p.y[i], params_.channel.width - p.y[i]};
@@ -668,7 +677,7 @@ inline void Engine::wall_contacts(std::size_t i, ThreadLoads& l, Vec3& force, Ve
         const Vec3 vrel =
             Vec3{p.vx[i], p.vy[i], p.vz[i]} - r * cross(Vec3{p.wx[i], p.wy[i], p.wz[i]}, nrm);
         Vec3 shear{shx, shy, shz};
-        const ContactLoad c = wall_law_.apply({nrm, r - distance[w], vrel, p.mass[i]}, shear);
+        const ContactLoad c = law.apply({nrm, r - distance[w], vrel, p.mass[i], r}, shear);
         shx = shear.x;
         shy = shear.y;
         shz = shear.z;

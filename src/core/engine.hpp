@@ -3,7 +3,7 @@
 // between grains (Verlet list with skin) and with the flat base and side walls.
 #include "core/cell_grid.hpp"
 #include "core/channel.hpp"
-#include "core/contact_law.hpp"
+#include "core/contact_laws.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/observer.hpp"
 #include "core/particles.hpp"
@@ -150,9 +150,13 @@ private:
         double max_overlap = 0.0;
     };
     void contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l);
+    template <class Law>
+    void contact_rows(const LawPair<Law>& laws, std::size_t first, std::size_t last,
+                      std::size_t end, ThreadLoads& l);
     std::size_t row_reach(std::size_t first, std::size_t last) const;
     bool near_walls(std::size_t i) const;
-    void wall_contacts(std::size_t i, ThreadLoads& loads, Vec3& force, Vec3& torque,
+    template <class Law>
+    void wall_contacts(const Law& law, std::size_t i, ThreadLoads& loads, Vec3& force, Vec3& torque,
                        double& max_overlap);
 
     // Several steps in one sweep over the grains (engine_multi_step.cpp): K fronts follow
@@ -189,7 +193,7 @@ private:
 
     EngineParams params_;
     Particles p_;
-    LinearSpringDashpot grain_law_, wall_law_;
+    ContactLaws laws_; // chosen once (params' materials); the loops visit it per chunk
     CellGrid grid_;
     NeighborList list_;
     WallShear wall_shear_;

@@ -12,10 +12,17 @@ inline constexpr double kAutoStepsPerContact = 50.0;
 // Verlet scheme misses the restitution by percents and overlaps overshoot).
 inline constexpr double kMinStepsPerContact = 10.0;
 
-// Shortest binary contact time: grain-grain pairs of the lightest grains (m_eff = m_min/2)
-// and a lightest grain against a wall (m_eff = m_min).
+// The impact speed (sqrt(gD)) at which a Hertz contact's duration sets the time step: the
+// duration shrinks only as v^(-1/5), so a step of t_c(20)/50 still resolves an impact at
+// 200 sqrt(gD) with 32 steps. In the paper's flows relative speeds stay well below 20: the
+// hottest basal gas has T ~ 20 gD (velocity spread 4.5 sqrt(gD)).
+inline constexpr double kHertzImpactSpeed = 20.0;
+
+// Shortest binary contact time: grain-grain pairs of the smallest, lightest grains (m_eff =
+// m_min/2, r_eff = r_min/2) and such a grain against a wall (m_eff = m_min, r_eff = r_min);
+// for the Hertz law at kHertzImpactSpeed, elastic.
 double shortest_contact_time(const ContactMaterial& grain, const ContactMaterial& wall,
-                             double lightest_mass);
+                             double lightest_mass, double smallest_radius);
 
 // The largest step not above contact_time / kAutoStepsPerContact that divides `period`
 // (the sampling interval) into a whole number of steps, so samples fall on whole steps.

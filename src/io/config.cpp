@@ -41,6 +41,9 @@ Check restitution() {
 Check unit_interval_open() {
     return [](double v) { return v >= 0.0 && v < 1.0 ? "" : std::string("must be in [0, 1)"); };
 }
+Check poisson_ratio() {
+    return [](double v) { return v >= 0.0 && v < 0.5 ? "" : std::string("must be in [0, 0.5)"); };
+}
 Check angle() {
     return [](double v) { return v >= 0.0 && v < 90.0 ? "" : std::string("must be in [0, 90)"); };
 }
@@ -70,7 +73,10 @@ std::vector<Binding> bindings(Config& c) {
         {"flow", "particles", &c.flow.particles, positive()},
         {"grains", "diameter", &c.grains.diameter, positive()},
         {"grains", "polydispersity", &c.grains.polydispersity, unit_interval_open()},
+        {"contact", "law", &c.contact.law, any()},
         {"contact", "stiffness", &c.contact.stiffness, positive()},
+        {"contact", "youngs_modulus", &c.contact.youngs_modulus, positive()},
+        {"contact", "poisson_ratio", &c.contact.poisson_ratio, poisson_ratio()},
         {"contact", "restitution", &c.contact.restitution, restitution()},
         {"contact", "friction", &c.contact.friction, non_negative()},
         {"contact", "tangential_stiffness_ratio", &c.contact.tangential_stiffness_ratio,
@@ -187,7 +193,33 @@ void apply_override(toml::table& root, const std::string& assignment) {
     parsed["v"].node()->visit([&](auto&& v) { tbl->insert_or_assign(key, v); });
 }
 
+// The law's keys: its defaults filled in, the other law's refused.
+void resolve_contact_law(Config::Contact& c) {
+    const auto refuse = [&](const std::optional<double>& v, const char* key, const char* why) {
+        if (v)
+            throw ConfigError(
+                fmt::format("contact.{}: not a key of contact.law = \"{}\" ({})", key, c.law, why));
+    };
+    if (c.law == "linear") {
+        refuse(c.youngs_modulus, "youngs_modulus", "a key of law = \"hertz\"");
+        refuse(c.poisson_ratio, "poisson_ratio", "a key of law = \"hertz\"");
+        if (!c.stiffness) c.stiffness = kLinearStiffness;
+        if (!c.tangential_stiffness_ratio)
+            c.tangential_stiffness_ratio = kLinearTangentialStiffnessRatio;
+    } else if (c.law == "hertz") {
+        refuse(c.stiffness, "stiffness", "its stiffness comes from contact.youngs_modulus");
+        refuse(c.tangential_stiffness_ratio, "tangential_stiffness_ratio",
+               "Mindlin's k_t / k_n = 2 (1 - nu) / (2 - nu) comes from contact.poisson_ratio");
+        if (!c.youngs_modulus) c.youngs_modulus = kHertzYoungsModulus;
+        if (!c.poisson_ratio) c.poisson_ratio = kHertzPoissonRatio;
+    } else {
+        throw ConfigError(
+            fmt::format("contact.law: must be \"linear\" or \"hertz\", got \"{}\"", c.law));
+    }
+}
+
 void cross_checks(Config& c) {
+    resolve_contact_law(c.contact);
     if (c.flow.mass_holdup && c.flow.particles)
         throw ConfigError("flow.mass_holdup and flow.particles: give one of them, not both");
     if (!c.init.file.empty() && (c.flow.mass_holdup || c.flow.particles))

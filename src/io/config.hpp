@@ -31,10 +31,15 @@ struct Config {
         double polydispersity = 0.0;
     } grains;
     struct Contact {
-        double stiffness = 2.0e5;
+        std::string law = "linear"; // or "hertz"
+        // Each law's own keys, filled in with their defaults for the law in use once parsed
+        // (kLinear..., kHertz...); the other law's keys are refused.
+        std::optional<double> stiffness;                  // linear
+        std::optional<double> tangential_stiffness_ratio; // linear (Mindlin fixes it for hertz)
+        std::optional<double> youngs_modulus;             // hertz
+        std::optional<double> poisson_ratio;              // hertz
         double restitution = 0.972;
         double friction = 0.33;
-        double tangential_stiffness_ratio = 2.0 / 7.0;
         double tangential_damping_ratio = 0.0;
     } contact;
     struct Wall {
@@ -66,6 +71,13 @@ struct Config {
 };
 
 inline constexpr double kDefaultMassHoldup = 5.0;
+inline constexpr double kLinearStiffness = 2.0e5;
+inline constexpr double kLinearTangentialStiffnessRatio = 2.0 / 7.0;
+// A softened material (glass would be E ~ 5e9 mg/D^2 for 1 mm beads): the Hertz stiffness
+// 2 E* sqrt(R* d) of two grains meeting at 1 sqrt(gD) is then 2.4e5 mg/D at the largest
+// overlap, about the linear law's, so both laws run at a similar time step.
+inline constexpr double kHertzYoungsModulus = 1.0e7;
+inline constexpr double kHertzPoissonRatio = 0.3;
 
 // Parses TOML text; relative init.file paths are taken relative to `base_dir`.
 // `overrides` are "section.key=value" assignments applied on top (values in TOML syntax;

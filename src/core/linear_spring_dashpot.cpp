@@ -1,4 +1,4 @@
-#include "core/contact_law.hpp"
+#include "core/linear_spring_dashpot.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -1,0 +1,64 @@
+#pragma once
+// Hertz normal force with Mindlin's tangential stiffness, damped so that the restitution is
+// the same at every impact speed.
+//
+// Normal:     F_n = max(0, 4/3 E* sqrt(R* d) d - g_n dd/dt),
+//             k_n(d) = dF/dd = 2 E* sqrt(R* d),  g_n = alpha sqrt(m* k_n(d))
+// (Tsuji et al. 1992: g_n grows as d^1/4). With this form the equation of a binary collision
+// has no velocity scale left once lengths are measured in its largest overlap and times in its
+// duration, so e does not depend on the impact speed; alpha(e) is found by integrating that
+// dimensionless collision, clamp included (`damping_coefficient`), so a collision rebounds
+// with e itself (unlike the linear law's clamping caveat).
+// Elastic moduli: E* = E / (2 (1 - nu^2)) between two grains of Young's modulus E and
+// Poisson ratio nu, and the same between a grain and a wall (walls and base are taken of the
+// grains' elastic material; the [wall] material gives their e and mu). R* = r_i r_j / (r_i
+// + r_j), r_i against a flat wall.
+// Tangential (Mindlin): k_t(d) = 8 G* sqrt(R* d) = 2 (1 - nu) / (2 - nu) k_n(d), with
+// G* = G / (2 (2 - nu)), G = E / (2 (1 + nu)); g_t = tangential_damping_ratio g_n.
+#include "core/contact_law.hpp"
+
+namespace chuteflow::core {
+
+class HertzMindlin {
+public:
+    static constexpr int kHistory = 3; // the shear displacement
+
+    HertzMindlin() = default;
+    HertzMindlin(const ContactMaterial& material, double dt);
+
+    // E* of two bodies of Young's modulus E and Poisson ratio nu.
+    static double effective_modulus(double youngs_modulus, double poisson_ratio);
+    // k_t / k_n of Mindlin's tangential stiffness.
+    static double tangential_ratio(double poisson_ratio);
+    // The restitution of a binary collision (clamp included) for damping coefficient alpha,
+    // and its inverse: alpha for restitution e in (0, 1].
+    static double restitution(double alpha);
+    static double damping_coefficient(double restitution);
+    // Duration of an elastic collision at impact speed v (Hertz):
+    // 3.218 (m* / K)^(2/5) v^(-1/5), K = 4/3 E* sqrt(R*), i.e. 2.868 (m*^2 / (R* E*^2 v))^(1/5).
+    static double contact_time(double effective_modulus, double effective_radius,
+                               double effective_mass, double impact_speed);
+
+    const ContactMaterial& material() const { return material_; }
+    double effective_modulus() const { return e_star_; }
+
+    ContactLoad apply(const ContactKinematics& c, Vec3& shear) const {
+        const Vec3 n = c.normal;
+        const double vn = dot(c.relative_velocity, n); // < 0 while approaching
+        const Vec3 vt = c.relative_velocity - vn * n;
+        const double kn = 2.0 * e_star_ * std::sqrt(c.effective_radius * c.overlap);
+        const double gamma_n = alpha_ * std::sqrt(c.effective_mass * kn);
+        double fn = (2.0 / 3.0) * kn * c.overlap - gamma_n * vn;
+        if (fn < 0.0) fn = 0.0;
+        const Vec3 ft =
+            tangential_force(n, vt, kt_ratio_ * kn, material_.tangential_damping_ratio * gamma_n,
+                             material_.friction * fn, dt_, shear);
+        return {fn * n + ft, -cross(n, ft), fn};
+    }
+
+private:
+    ContactMaterial material_{};
+    double dt_ = 0, e_star_ = 0, kt_ratio_ = 0, alpha_ = 0;
+};
+
+} // namespace chuteflow::core

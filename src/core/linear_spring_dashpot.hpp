@@ -1,0 +1,55 @@
+#pragma once
+// Linear spring-dashpot normal force with a Cundall-Strack tangential spring: the default
+// law and the reference (the paper's, Louge & Keast 2001).
+//
+// Normal:     F_n = max(0, k_n d + g_n dd/dt),  g_n = 2 zeta sqrt(m_eff k_n),
+//             zeta = -ln e / sqrt(pi^2 + ln^2 e)
+// so that an unclamped binary collision of effective mass m_eff rebounds with e
+// (m_eff = m_i m_j / (m_i + m_j) between grains, m_i against an immovable wall).
+// Clamping caveat: the clamp ends the contact when the dashpot would pull, slightly before
+// the overlap vanishes, so the actual restitution is a little above e (see
+// `clamped_restitution`: 0.97216 for e = 0.972, 0.8081 for e = 0.8).
+// Tangential: k_t = tangential_stiffness_ratio k_n, g_t = tangential_damping_ratio g_n (see
+// core/contact_law.hpp).
+#include "core/contact_law.hpp"
+
+namespace chuteflow::core {
+
+class LinearSpringDashpot {
+public:
+    static constexpr int kHistory = 3; // the shear displacement
+
+    LinearSpringDashpot() = default;
+    LinearSpringDashpot(const ContactMaterial& material, double dt);
+
+    // Damping ratio zeta of the normal dashpot for restitution e.
+    static double damping_ratio(double restitution);
+    // Duration of a binary collision, pi / omega_d (the dashpot's pull included).
+    static double contact_time(double stiffness, double restitution, double effective_mass);
+    // Restitution and duration of a binary collision once the force is clamped at zero.
+    static double clamped_restitution(double restitution);
+    static double clamped_contact_time(double stiffness, double restitution, double effective_mass);
+
+    double normal_damping(double effective_mass) const {
+        return damping_factor_ * std::sqrt(effective_mass);
+    }
+    const ContactMaterial& material() const { return material_; }
+
+    ContactLoad apply(const ContactKinematics& c, Vec3& shear) const {
+        const Vec3 n = c.normal;
+        const double vn = dot(c.relative_velocity, n); // < 0 while approaching
+        const Vec3 vt = c.relative_velocity - vn * n;
+        const double gamma_n = normal_damping(c.effective_mass);
+        double fn = kn_ * c.overlap - gamma_n * vn;
+        if (fn < 0.0) fn = 0.0;
+        const Vec3 ft = tangential_force(n, vt, kt_, material_.tangential_damping_ratio * gamma_n,
+                                         material_.friction * fn, dt_, shear);
+        return {fn * n + ft, -cross(n, ft), fn};
+    }
+
+private:
+    ContactMaterial material_{};
+    double dt_ = 0, kn_ = 0, kt_ = 0, damping_factor_ = 0;
+};
+
+} // namespace chuteflow::core
