@@ -9,6 +9,7 @@ add_library(chuteflow_core
   core/engine_multi_step.cpp
   core/neighbor_list.cpp
   core/particles.cpp
+  core/reference_stepper.cpp
   core/time_step.cpp
 )
 target_include_directories(chuteflow_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

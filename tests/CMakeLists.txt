@@ -5,6 +5,7 @@ add_executable(chuteflow_tests
   test_contact_law.cpp
   test_collisions.cpp
   test_hertz.cpp
+  test_reference_stepper.cpp
   test_incline.cpp
   test_energy.cpp
   test_neighbor_list.cpp

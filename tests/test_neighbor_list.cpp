@@ -116,6 +116,8 @@ TEST(NeighborList, ALongDiluteChannelGetsWiderColumnsNotMoreCells) {
     }
 }
 
+// A history is the slip of the row's grain relative to its partner: carried through a
+// re-sort, and negated for a pair whose grains swapped rows.
 TEST(NeighborList, CarriesShearHistoryThroughReordering) {
     const core::Channel ch{10.0, 7.0, false};
     core::Particles p = random_grains(300, ch, 4.0, 5);
@@ -125,11 +127,14 @@ TEST(NeighborList, CarriesShearHistoryThroughReordering) {
     core::NeighborList list;
     list.rebuild(p, grid, ch, 0.1, grid.order());
     ASSERT_GT(list.pairs(), 10u);
-    // Tag each pair's history with its ids.
+    // Tag each pair's history with its ids, antisymmetric as a slip is: row id - partner id.
+    std::set<std::pair<std::uint32_t, std::uint32_t>> rows_before; // (row id, partner id)
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
-            list.shear_x()[k] = p.id[i] + p.id[list.partner(k)];
-            list.shear_y()[k] = std::min(p.id[i], p.id[list.partner(k)]);
+            const std::uint32_t a = p.id[i], b = p.id[list.partner(k)];
+            list.shear_x()[k] = static_cast<double>(a) - static_cast<double>(b);
+            list.shear_y()[k] = 0.5 * (static_cast<double>(a) - static_cast<double>(b));
+            rows_before.insert({a, b});
         }
     // Move grains a little and rebuild (the order changes).
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -138,14 +143,16 @@ TEST(NeighborList, CarriesShearHistoryThroughReordering) {
     const auto order = grid.order();
     p.permute(order);
     list.rebuild(p, grid, ch, 0.1, order);
-    std::size_t carried = 0;
+    std::size_t carried = 0, swapped = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
             const std::uint32_t a = p.id[i], b = p.id[list.partner(k)];
             if (list.shear_x()[k] == 0.0) continue; // a pair new to the list
-            EXPECT_EQ(list.shear_x()[k], a + b);
-            EXPECT_EQ(list.shear_y()[k], std::min(a, b));
+            EXPECT_EQ(list.shear_x()[k], static_cast<double>(a) - static_cast<double>(b));
+            EXPECT_EQ(list.shear_y()[k], 0.5 * (static_cast<double>(a) - static_cast<double>(b)));
             ++carried;
+            if (rows_before.count({b, a})) ++swapped;
         }
     EXPECT_GT(carried, list.pairs() / 2);
+    EXPECT_GT(swapped, 0u); // the re-sort did swap some pairs' rows
 }

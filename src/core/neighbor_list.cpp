@@ -68,18 +68,22 @@ void NeighborList::rebuild(const Particles& p, const CellGrid& grid, const Chann
             shear_z_.resize(row_start_[n]);
         }
         std::copy(out.begin(), out.end(), partner_.begin() + row_start_[a]);
-        // Carry the shear history of pairs that were already listed.
+        // Carry the shear history of pairs that were already listed. A history is the slip
+        // of the row's grain relative to its partner: a pair whose grains swapped rows (the
+        // re-sort put the old partner first) carries it negated.
         for (std::size_t i = a; i < b; ++i) {
             for (std::uint32_t k = row_start_[i]; k < row_start_[i + 1]; ++k) {
                 double hx = 0.0, hy = 0.0, hz = 0.0;
                 if (carry) {
                     std::uint32_t u = previous_index[i], v = previous_index[partner_[k]];
-                    if (u > v) std::swap(u, v);
+                    const bool swapped = u > v;
+                    if (swapped) std::swap(u, v);
                     for (std::uint32_t q = old_row_start_[u]; q < old_row_start_[u + 1]; ++q) {
                         if (old_partner_[q] == v) {
-                            hx = old_shear_x_[q];
-                            hy = old_shear_y_[q];
-                            hz = old_shear_z_[q];
+                            const double sign = swapped ? -1.0 : 1.0;
+                            hx = sign * old_shear_x_[q];
+                            hy = sign * old_shear_y_[q];
+                            hz = sign * old_shear_z_[q];
                             break;
                         }
                     }

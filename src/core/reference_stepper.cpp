@@ -1,0 +1,116 @@
+#include "core/reference_stepper.hpp"
+
+#include <cmath>
+
+namespace chuteflow::core {
+
+ReferenceStepper::ReferenceStepper(const EngineParams& params, Particles initial)
+    : params_(params), p_(std::move(initial)),
+      laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)) {
+    compute_loads();
+}
+
+void ReferenceStepper::kick(double half_dt) {
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+        p_.vx[i] += half_dt * p_.fx[i] * p_.inv_mass[i];
+        p_.vy[i] += half_dt * p_.fy[i] * p_.inv_mass[i];
+        p_.vz[i] += half_dt * p_.fz[i] * p_.inv_mass[i];
+        p_.wx[i] += half_dt * p_.tx[i] * p_.inv_inertia[i];
+        p_.wy[i] += half_dt * p_.ty[i] * p_.inv_inertia[i];
+        p_.wz[i] += half_dt * p_.tz[i] * p_.inv_inertia[i];
+    }
+}
+
+void ReferenceStepper::step() {
+    const double dt = params_.dt;
+    kick(0.5 * dt);
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+        p_.x[i] += dt * p_.vx[i];
+        p_.y[i] += dt * p_.vy[i];
+        p_.z[i] += dt * p_.vz[i];
+        params_.channel.wrap(p_.x[i], p_.y[i]);
+    }
+    compute_loads();
+    kick(0.5 * dt);
+}
+
+void ReferenceStepper::compute_loads() {
+    std::visit([this](const auto& laws) { compute_loads(laws); }, laws_);
+}
+
+template <class Law>
+void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
+    Particles& p = p_;
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 weight = p.mass[i] * params_.gravity;
+        p.fx[i] = weight.x;
+        p.fy[i] = weight.y;
+        p.fz[i] = weight.z;
+        p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
+    }
+    const auto add = [&p](std::size_t i, const Vec3& f, const Vec3& t) {
+        p.fx[i] += f.x;
+        p.fy[i] += f.y;
+        p.fz[i] += f.z;
+        p.tx[i] += t.x;
+        p.ty[i] += t.y;
+        p.tz[i] += t.z;
+    };
+    // Grain pairs: i the lower id, the normal from j to i. Only touching pairs keep a
+    // history: the maps are rebuilt each step from the previous ones.
+    std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3> pairs;
+    std::map<std::pair<std::uint32_t, int>, Vec3> wall_pairs;
+    for (std::size_t a = 0; a < n; ++a) {
+        for (std::size_t b = a + 1; b < n; ++b) {
+            const std::size_t i = p.id[a] < p.id[b] ? a : b, j = i == a ? b : a;
+            double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+            const double dz = p.z[i] - p.z[j];
+            params_.channel.minimum_image(dx, dy);
+            const double ri = p.radius[i], rj = p.radius[j];
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            if (r2 >= (ri + rj) * (ri + rj)) continue; // open: its history is not carried on
+            const double r = std::sqrt(r2);
+            const auto key = std::make_pair(p.id[i], p.id[j]);
+            Vec3& history = pairs[key];
+            if (const auto old = pair_history_.find(key); old != pair_history_.end())
+                history = old->second;
+            const Vec3 nrm = (1.0 / r) * Vec3{dx, dy, dz};
+            const Vec3 wsum =
+                ri * Vec3{p.wx[i], p.wy[i], p.wz[i]} + rj * Vec3{p.wx[j], p.wy[j], p.wz[j]};
+            const Vec3 vrel = Vec3{p.vx[i], p.vy[i], p.vz[i]} - Vec3{p.vx[j], p.vy[j], p.vz[j]} -
+                              cross(wsum, nrm);
+            const double mi = p.mass[i], mj = p.mass[j];
+            const ContactLoad c = laws.grain.apply(
+                {nrm, ri + rj - r, vrel, mi * mj / (mi + mj), ri * rj / (ri + rj)}, history);
+            add(i, c.force, ri * c.torque_per_radius);
+            add(j, -c.force, rj * c.torque_per_radius);
+        }
+    }
+    // The base and the side walls.
+    boundary_ = {};
+    static constexpr Vec3 kNormal[3] = {{0, 0, 1}, {0, 1, 0}, {0, -1, 0}};
+    const int walls = params_.channel.periodic_y ? 1 : 3;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = p.radius[i];
+        const double distance[3] = {p.z[i], p.y[i], params_.channel.width - p.y[i]};
+        for (int w = 0; w < walls; ++w) {
+            if (distance[w] >= r) continue;
+            const auto key = std::make_pair(p.id[i], w);
+            Vec3& history = wall_pairs[key];
+            if (const auto old = wall_history_.find(key); old != wall_history_.end())
+                history = old->second;
+            const Vec3 vrel = Vec3{p.vx[i], p.vy[i], p.vz[i]} -
+                              r * cross(Vec3{p.wx[i], p.wy[i], p.wz[i]}, kNormal[w]);
+            const ContactLoad c =
+                laws.wall.apply({kNormal[w], r - distance[w], vrel, p.mass[i], r}, history);
+            add(i, c.force, r * c.torque_per_radius);
+            Vec3& on = w == 0 ? boundary_.base : w == 1 ? boundary_.left : boundary_.right;
+            on += -c.force;
+        }
+    }
+    pair_history_.swap(pairs);
+    wall_history_.swap(wall_pairs);
+}
+
+} // namespace chuteflow::core

@@ -1,0 +1,105 @@
+// The engine's fast path (Verlet list, cells, thread blocks, fused kicks, multi-step sweeps)
+// against the plain reference stepper (core/reference_stepper.hpp), for every law.
+//
+// The state: 400 grains of a 10 % polydisperse lattice collapsed for three time units onto the
+// base of a 8 x 8 channel at 30 degrees (the lower layers dense, hundreds of contacts, base
+// and side walls touched), restarted with empty histories in both. Then 2000 steps (about 40
+// contact times: histories build up, contacts open and close, the list is rebuilt). The two
+// sum the same forces in another order, so they differ by rounding (1e-16) amplified by the
+// packing's chaos: measured 1e-12 in position and 2e-10 in velocity and spin (linear law),
+// checked to 1e-9 and 1e-8. A wrong history moves grains by far more: the engine carried a
+// pair's history unnegated when a re-sort swapped its grains' rows, and stood 0.037 D and
+// 0.47 sqrt(gD) away from the reference here.
+#include "core/engine.hpp"
+#include "core/reference_stepper.hpp"
+#include "fixtures.hpp"
+#include "setup/lattice_packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+using namespace chuteflow;
+using namespace chuteflow::testing;
+
+namespace {
+
+core::EngineParams params_for(core::ContactModel model, int threads) {
+    core::EngineParams p = paper_params();
+    p.channel = {8.0, 8.0, false};
+    p.gravity = incline_gravity(30.0);
+    p.threads = threads;
+    if (model == core::ContactModel::hertz) {
+        for (core::ContactMaterial* m : {&p.grain_contact, &p.wall_contact}) {
+            m->model = core::ContactModel::hertz;
+            m->youngs_modulus = 1e7;
+            m->poisson_ratio = 0.3;
+        }
+        p.dt = core::shortest_contact_time(p.grain_contact, p.wall_contact, 0.9 * 0.9 * 0.9, 0.45) /
+               core::kAutoStepsPerContact;
+    }
+    return p;
+}
+
+// The collapsed state, as fresh grains (no history).
+core::Particles collapsed(const core::EngineParams& params) {
+    setup::PackingSpec spec{params.channel, 400, 1.0, 0.1, 0.1, 5};
+    core::Engine e(params, setup::lattice_packing(spec));
+    e.advance(static_cast<std::uint64_t>(3.0 / params.dt));
+    return e.particles();
+}
+
+struct Gap {
+    double position = 0, velocity = 0, spin = 0;
+};
+
+Gap compare(const core::Particles& fast, const core::Particles& reference,
+            const core::Channel& channel) {
+    std::vector<std::size_t> at(fast.size());
+    for (std::size_t i = 0; i < fast.size(); ++i) at[fast.id[i]] = i;
+    Gap g;
+    for (std::size_t k = 0; k < reference.size(); ++k) {
+        const std::size_t i = at[reference.id[k]];
+        double dx = fast.x[i] - reference.x[k], dy = fast.y[i] - reference.y[k];
+        channel.minimum_image(dx, dy);
+        g.position = std::max(
+            {g.position, std::abs(dx), std::abs(dy), std::abs(fast.z[i] - reference.z[k])});
+        g.velocity = std::max({g.velocity, std::abs(fast.vx[i] - reference.vx[k]),
+                               std::abs(fast.vy[i] - reference.vy[k]),
+                               std::abs(fast.vz[i] - reference.vz[k])});
+        g.spin = std::max({g.spin, std::abs(fast.wx[i] - reference.wx[k]),
+                           std::abs(fast.wy[i] - reference.wy[k]),
+                           std::abs(fast.wz[i] - reference.wz[k])});
+    }
+    return g;
+}
+
+} // namespace
+
+TEST(ReferenceStepper, TheEngineFollowsTheSpecificationToRounding) {
+    for (const auto model : {core::ContactModel::linear, core::ContactModel::hertz}) {
+        const core::Particles start = collapsed(params_for(model, 1));
+        const core::EngineParams params = params_for(model, 1);
+        core::ReferenceStepper reference(params, start);
+        for (int s = 0; s < 2000; ++s) reference.step();
+        for (int threads : {1, 2, 3}) {
+            core::Engine engine(params_for(model, threads), start);
+            engine.advance(2000);
+            const Gap g = compare(engine.particles(), reference.particles(), params.channel);
+            const char* name = model == core::ContactModel::hertz ? "hertz" : "linear";
+            std::cout << name << ", " << threads << " thread(s): largest gap to the reference "
+                      << "after 2000 steps: position " << g.position << ", velocity " << g.velocity
+                      << ", spin " << g.spin << " (" << engine.rebuilds() << " list rebuilds)\n";
+            EXPECT_LT(g.position, 1e-9) << name << threads;
+            EXPECT_LT(g.velocity, 1e-8) << name << threads;
+            EXPECT_LT(g.spin, 1e-8) << name << threads;
+            EXPECT_GT(engine.rebuilds(), 1u);
+            const core::BoundaryForces& a = engine.boundary_forces();
+            const core::BoundaryForces& b = reference.boundary_forces();
+            EXPECT_NEAR(a.base.z, b.base.z, 1e-9 * std::abs(b.base.z)) << name << threads;
+            EXPECT_NEAR(a.left.y, b.left.y, 1e-9 + 1e-9 * std::abs(b.left.y)) << name;
+            EXPECT_LT(b.base.z, -100.0); // the base carries the packing (400 grains)
+        }
+    }
+}
