@@ -1,6 +1,7 @@
 # Dependencies point inward: cli -> sweep -> app -> setup/measure/io -> core, analysis.
 
 add_library(chuteflow_core
+  core/bumpy_base.cpp
   core/cell_grid.cpp
   core/contact_laws.cpp
   core/hertz_mindlin.cpp
@@ -37,6 +38,7 @@ add_library(chuteflow_measure
 target_link_libraries(chuteflow_measure PUBLIC chuteflow_core chuteflow_analysis)
 
 add_library(chuteflow_setup
+  setup/bumpy_base.cpp
   setup/holdup.cpp
   setup/lattice_packing.cpp
   setup/init_file.cpp

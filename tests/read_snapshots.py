@@ -3,7 +3,9 @@
 VTK files): snapshots/snapshots.pvd, then every .vtp it lists. Prints one JSON object:
 per snapshot its time, point count, whether ids are 0..N-1 in order, the mean velocity,
 the mean radius, the coordination numbers' mean and whether they equal an O(N^2) count of
-overlapping pairs (minimum image along x, channel length given)."""
+overlapping pairs (minimum image along x, channel length given), over the grains; and the
+count of glued base grains (points marked glued = 1, which follow the grains), whether they
+all rest on z = 0 and stand still."""
 import base64
 import json
 import struct
@@ -40,6 +42,14 @@ def main(run_dir, length):
         pos = read_array(piece.find("Points/DataArray"))
         verts = {a.get("Name"): read_array(a) for a in piece.find("Verts")}
         assert pos.shape == (n, 3) and len(verts["offsets"]) == n
+        glued = arrays["glued"] == 1
+        assert not glued[: n - int(glued.sum())].any(), "glued points must follow the grains"
+        base = {"glued": int(glued.sum()),
+                "glued_on_the_plane": bool(np.allclose(pos[glued, 2], arrays["radius"][glued])),
+                "glued_still": bool((arrays["velocity"][glued] == 0).all())}
+        n = n - int(glued.sum())
+        pos = pos[:n]
+        arrays = {k: v[:n] for k, v in arrays.items()}
         d = pos[:, None, :] - pos[None, :, :]
         d[:, :, 0] -= length * np.round(d[:, :, 0] / length)
         reach = arrays["radius"][:, None] + arrays["radius"][None, :]
@@ -55,6 +65,7 @@ def main(run_dir, length):
             "mean_coordination": float(arrays["coordination"].mean()),
             "coordination_matches": bool(np.array_equal(arrays["coordination"],
                                                          touching.sum(axis=1))),
+            **base,
         })
     print(json.dumps(out))
 

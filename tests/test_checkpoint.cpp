@@ -315,28 +315,27 @@ TEST(CheckpointFormat, TheIntervalSumsRoundTrip) {
     EXPECT_EQ(c.timeseries_partial.sum.left.x, 0.0);
 }
 
-// A version 2 checkpoint (the same payload without the interval sums: taken at a sample)
-// still reads, with empty sums; a version from the future is refused by name.
-TEST(CheckpointFormat, Version2ReadsWithEmptyIntervalSums) {
+// Checkpoints of older builds still read: version 2 (taken at samples, without the interval
+// sums) and 3 (without the bumpy base's slots) with those empty; a version from the future is
+// refused by name.
+TEST(CheckpointFormat, OlderVersionsReadWithTheirMissingPartsEmpty) {
+    for (std::uint32_t version : {2u, 3u}) {
+        const auto c = chuteflow::app::decode_checkpoint(
+            chuteflow::app::encode_checkpoint(small_checkpoint(), version));
+        EXPECT_EQ(c.engine.step, 1234u) << version;
+        EXPECT_EQ(c.timeseries_bytes, 77u) << version;
+        EXPECT_EQ(c.engine.particles.x, small_checkpoint().engine.particles.x) << version;
+        EXPECT_EQ(c.timeseries_partial.steps, version >= 3 ? 321u : 0u) << version;
+        for (const auto& b : c.engine.wall_shear.base_grain) EXPECT_TRUE(b.empty());
+    }
     std::string bytes = chuteflow::app::encode_checkpoint(small_checkpoint());
-    const std::size_t tail = 8 + 10 * 8; // checksum, then 9 doubles and a count
-    std::string v2 = bytes.substr(0, bytes.size() - tail);
-    const std::uint32_t version = 2;
-    std::memcpy(v2.data() + 8, &version, sizeof(version));
-    auto with_sum = [](std::string s) {
-        const std::uint64_t sum = chuteflow::io::fnv1a(s.data(), s.size());
-        s.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
-        return s;
-    };
-    const auto c = chuteflow::app::decode_checkpoint(with_sum(v2));
-    EXPECT_EQ(c.engine.step, 1234u);
-    EXPECT_EQ(c.timeseries_bytes, 77u);
-    EXPECT_EQ(c.timeseries_partial.steps, 0u);
     std::string v9 = bytes.substr(0, bytes.size() - 8);
     const std::uint32_t future = 9;
     std::memcpy(v9.data() + 8, &future, sizeof(future));
+    const std::uint64_t sum = chuteflow::io::fnv1a(v9.data(), v9.size());
+    v9.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
     try {
-        chuteflow::app::decode_checkpoint(with_sum(v9));
+        chuteflow::app::decode_checkpoint(v9);
         ADD_FAILURE() << "version 9 was read";
     } catch (const chuteflow::app::CheckpointError& e) {
         EXPECT_NE(std::string(e.what()).find("version 9"), std::string::npos) << e.what();

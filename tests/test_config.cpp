@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 using namespace chuteflow;
@@ -37,6 +38,42 @@ TEST(Config, EmptyFileGivesThePapersDefaults) {
     EXPECT_EQ(c.contact.stiffness, 2e5);
     EXPECT_NEAR(c.contact.tangential_stiffness_ratio.value_or(0), 2.0 / 7.0, 1e-15);
     EXPECT_FALSE(c.contact.youngs_modulus.has_value());
+}
+
+TEST(Config, ABumpyBaseTakesTheGrainsDiameterUnlessGivenOne) {
+    EXPECT_EQ(parse("").base.kind, "flat");
+    EXPECT_FALSE(parse("").base.grain_diameter.has_value());
+    EXPECT_EQ(parse("[base]\nkind = \"bumpy\"\n[grains]\ndiameter = 1.5\n").base.grain_diameter,
+              1.5);
+    EXPECT_EQ(parse("[base]\nkind = \"bumpy\"\ngrain_diameter = 0.5\n").base.grain_diameter, 0.5);
+    for (const auto& [text, what] : std::vector<std::pair<std::string, std::string>>{
+             {"[base]\ngrain_diameter = 0.5\n", "base.grain_diameter: only with base.kind"},
+             {"[base]\nkind = \"rough\"\n", "base.kind: must be \"flat\" or \"bumpy\""},
+             {"[base]\nkind = \"bumpy\"\ngrain_diameter = -1\n",
+              "base.grain_diameter: must be positive"}}) {
+        try {
+            parse(text);
+            ADD_FAILURE() << text << " was accepted";
+        } catch (const io::ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+        }
+    }
+}
+
+// Grains of an init file that start inside a bumpy base's glued grains are refused, naming
+// the file and the grain; above them they are accepted.
+TEST(Config, InitFileGrainsInsideTheBumpyBaseAreRefused) {
+    const std::string file = "/tmp/chuteflow_test_bumpy_init.csv";
+    const std::string base = "[geometry]\nlength = 10\nwidth = 10\n[base]\nkind = \"bumpy\"\n"
+                             "[init]\nfile = \"" +
+                             file + "\"\n";
+    std::ofstream(file) << "x,y,z,vx,vy,vz\n5,5,0.6,0,0,0\n";
+    const std::string low = refusal(base);
+    EXPECT_NE(low.find("init.file: " + file + ": grain 0 (row 1) overlaps the bumpy base"),
+              std::string::npos)
+        << low;
+    std::ofstream(file) << "x,y,z,vx,vy,vz\n5,5,2.2,0,0,0\n";
+    EXPECT_EQ(refusal(base), "");
 }
 
 TEST(Config, EachContactLawTakesItsOwnKeysAndRefusesTheOthers) {

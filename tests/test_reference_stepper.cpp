@@ -13,6 +13,7 @@
 #include "core/engine.hpp"
 #include "core/reference_stepper.hpp"
 #include "fixtures.hpp"
+#include "setup/bumpy_base.hpp"
 #include "setup/lattice_packing.hpp"
 
 #include <gtest/gtest.h>
@@ -25,11 +26,12 @@ using namespace chuteflow::testing;
 
 namespace {
 
-core::EngineParams params_for(core::ContactModel model, int threads) {
+core::EngineParams params_for(core::ContactModel model, bool bumpy, int threads) {
     core::EngineParams p = paper_params();
     p.channel = {8.0, 8.0, false};
     p.gravity = incline_gravity(30.0);
     p.threads = threads;
+    if (bumpy) p.base = setup::random_monolayer(p.channel, 1.0, 2);
     if (model == core::ContactModel::hertz) {
         for (core::ContactMaterial* m : {&p.grain_contact, &p.wall_contact}) {
             m->model = core::ContactModel::hertz;
@@ -44,7 +46,7 @@ core::EngineParams params_for(core::ContactModel model, int threads) {
 
 // The collapsed state, as fresh grains (no history).
 core::Particles collapsed(const core::EngineParams& params) {
-    setup::PackingSpec spec{params.channel, 400, 1.0, 0.1, 0.1, 5};
+    setup::PackingSpec spec{params.channel, 400, 1.0, 0.1, 0.1, 5, params.base.empty() ? 0.0 : 1.0};
     core::Engine e(params, setup::lattice_packing(spec));
     e.advance(static_cast<std::uint64_t>(3.0 / params.dt));
     return e.particles();
@@ -78,28 +80,33 @@ Gap compare(const core::Particles& fast, const core::Particles& reference,
 } // namespace
 
 TEST(ReferenceStepper, TheEngineFollowsTheSpecificationToRounding) {
-    for (const auto model : {core::ContactModel::linear, core::ContactModel::hertz}) {
-        const core::Particles start = collapsed(params_for(model, 1));
-        const core::EngineParams params = params_for(model, 1);
-        core::ReferenceStepper reference(params, start);
-        for (int s = 0; s < 2000; ++s) reference.step();
-        for (int threads : {1, 2, 3}) {
-            core::Engine engine(params_for(model, threads), start);
-            engine.advance(2000);
-            const Gap g = compare(engine.particles(), reference.particles(), params.channel);
-            const char* name = model == core::ContactModel::hertz ? "hertz" : "linear";
-            std::cout << name << ", " << threads << " thread(s): largest gap to the reference "
-                      << "after 2000 steps: position " << g.position << ", velocity " << g.velocity
-                      << ", spin " << g.spin << " (" << engine.rebuilds() << " list rebuilds)\n";
-            EXPECT_LT(g.position, 1e-9) << name << threads;
-            EXPECT_LT(g.velocity, 1e-8) << name << threads;
-            EXPECT_LT(g.spin, 1e-8) << name << threads;
-            EXPECT_GT(engine.rebuilds(), 1u);
-            const core::BoundaryForces& a = engine.boundary_forces();
-            const core::BoundaryForces& b = reference.boundary_forces();
-            EXPECT_NEAR(a.base.z, b.base.z, 1e-9 * std::abs(b.base.z)) << name << threads;
-            EXPECT_NEAR(a.left.y, b.left.y, 1e-9 + 1e-9 * std::abs(b.left.y)) << name;
-            EXPECT_LT(b.base.z, -100.0); // the base carries the packing (400 grains)
+    for (const auto model : {core::ContactModel::linear, core::ContactModel::hertz})
+        for (const bool bumpy : {false, true}) {
+            const core::EngineParams params = params_for(model, bumpy, 1);
+            const core::Particles start = collapsed(params);
+            core::ReferenceStepper reference(params, start);
+            for (int s = 0; s < 2000; ++s) reference.step();
+            const std::string name =
+                std::string(model == core::ContactModel::hertz ? "hertz" : "linear") +
+                (bumpy ? ", bumpy base" : ", flat base");
+            for (int threads : {1, 2, 3}) {
+                core::Engine engine(params_for(model, bumpy, threads), start);
+                engine.advance(2000);
+                const Gap g = compare(engine.particles(), reference.particles(), params.channel);
+                std::cout << name << ", " << threads
+                          << " thread(s): largest gap to the reference after 2000 steps: position "
+                          << g.position << ", velocity " << g.velocity << ", spin " << g.spin
+                          << " (" << engine.rebuilds() << " list rebuilds)\n";
+                EXPECT_LT(g.position, 1e-9) << name << threads;
+                EXPECT_LT(g.velocity, 1e-8) << name << threads;
+                EXPECT_LT(g.spin, 1e-8) << name << threads;
+                EXPECT_GT(engine.rebuilds(), 1u);
+                const core::BoundaryForces& a = engine.boundary_forces();
+                const core::BoundaryForces& b = reference.boundary_forces();
+                EXPECT_NEAR(a.base.x, b.base.x, 1e-9 * std::abs(b.base.z)) << name << threads;
+                EXPECT_NEAR(a.base.z, b.base.z, 1e-9 * std::abs(b.base.z)) << name << threads;
+                EXPECT_NEAR(a.left.y, b.left.y, 1e-9 + 1e-9 * std::abs(b.left.y)) << name;
+                EXPECT_LT(b.base.z, -100.0); // the base carries the packing (400 grains)
+            }
         }
-    }
 }

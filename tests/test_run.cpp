@@ -41,6 +41,13 @@ Table read_csv(const fs::path& path) {
     return t;
 }
 
+std::string read_text(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
 double read_number(const fs::path& json, const std::string& key) {
     std::ifstream in(json);
     std::stringstream s;
@@ -98,6 +105,14 @@ void expect_streamwise_momentum_balance(const fs::path& dir) {
 
 TEST(Run, StreamwiseMomentumBalancesExactlyInTheTimeSeries) {
     expect_streamwise_momentum_balance(run_small("momentum", {}));
+}
+
+// On a bumpy base the base force is the force on the glued grains (and on the plane beneath
+// them): the balance holds with it.
+TEST(Run, BumpyBaseRunBalancesMomentumWithTheForceOnTheGluedGrains) {
+    const fs::path dir = run_small("bumpy", {"base.kind=\"bumpy\""});
+    expect_streamwise_momentum_balance(dir);
+    EXPECT_NE(read_text(dir / "config.toml").find("grain_diameter = 1"), std::string::npos);
 }
 
 // The same through the Hertz-Mindlin law, whose time step comes from the Hertz contact time

@@ -60,6 +60,26 @@ TEST(Snapshots, ReadBackWithTheirGrainsVelocitiesAndContacts) {
     EXPECT_NEAR(std::stod(m[1].str()), vx_mean, 1e-12 * std::abs(vx_mean) + 1e-15);
 }
 
+// A bumpy base's glued grains follow the grains, marked glued = 1, resting on the plane and
+// still: round(0.80 * 6 * 10 / (pi / 4)) = 61 of them under the 573 grains.
+TEST(Snapshots, MarkTheGluedGrainsOfABumpyBase) {
+    const fs::path dir = fs::temp_directory_path() / "chuteflow_snapshots_bumpy";
+    fs::remove_all(dir);
+    int status = 0;
+    const std::string log = shell(
+        kRun + "--set run.duration=1 --set base.kind=\\\"bumpy\\\" --out " + dir.string(), &status);
+    ASSERT_EQ(status, 0) << log;
+    const std::string json = shell("/usr/bin/python3 " + std::string(CHUTEFLOW_SOURCE_DIR) +
+                                       "/tests/read_snapshots.py " + dir.string() + " 6",
+                                   &status);
+    ASSERT_EQ(status, 0) << json;
+    EXPECT_EQ(count(json, "\"points\": 573"), 2) << json;
+    EXPECT_EQ(count(json, "\"ids_in_order\": true"), 2);
+    EXPECT_EQ(count(json, "\"glued\": 61"), 2) << json;
+    EXPECT_EQ(count(json, "\"glued_on_the_plane\": true"), 2);
+    EXPECT_EQ(count(json, "\"glued_still\": true"), 2);
+}
+
 TEST(Snapshots, AContinuedRunWritesTheSameSnapshots) {
     const fs::path whole = fs::temp_directory_path() / "chuteflow_snapshots_whole";
     const fs::path parts = fs::temp_directory_path() / "chuteflow_snapshots_parts";

@@ -169,12 +169,22 @@ TEST(Sweep, InterruptedSweepResumesItsPoints) {
     const std::string log = slurp(dir / "log");
     EXPECT_NE(log.find("interrupted (checkpoint written)"), std::string::npos) << log;
     EXPECT_FALSE(fs::exists(dir / "out" / "theta40_H4" / "performance.json"));
+    // The points stopped midway (a checkpoint, not finished): which ones depends on the
+    // machine's speed, so they are read off the directory.
+    std::vector<fs::path> stopped;
+    for (const auto& point : fs::directory_iterator(dir / "out"))
+        if (fs::exists(point.path() / "checkpoint.bin") &&
+            !fs::exists(point.path() / "performance.json"))
+            stopped.push_back(point.path());
+    EXPECT_FALSE(stopped.empty());
     const Result resumed = sh(sweep_cmd(dir, "out", "--jobs 2"));
     ASSERT_EQ(resumed.status, 0) << resumed.output;
     const std::string table = slurp(dir / "out" / "phase_diagram.csv");
     EXPECT_EQ(count(table, ",finished,"), 4) << table;
-    EXPECT_NE(slurp(dir / "out" / "theta25_H2" / "run.log").find("continuing from the checkpoint"),
-              std::string::npos);
+    for (const fs::path& point : stopped)
+        EXPECT_NE(slurp(point / "run.log").find("continuing from the checkpoint"),
+                  std::string::npos)
+            << point;
 }
 
 TEST(Sweep, MpiRanksGiveTheSameTableAsLocalWorkers) {

@@ -45,31 +45,38 @@ void skip_version1_sums(io::BinaryReader& r) {
 // Calls `f` on every array of the engine state, in the checkpoint's order (one list for the
 // writer and the reader, so that they cannot disagree). State is EngineState, const or not.
 template <typename State, typename F>
-void for_each_engine_array(State& e, F&& f) {
+void for_each_engine_array(State& e, F&& f, std::uint32_t version = kCheckpointVersion) {
     auto& p = e.particles;
     for (auto* a : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
                     &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.inv_mass, &p.inv_inertia})
         f(*a);
     f(p.id);
-    for (int k = 0; k < core::WallShear::kWalls; ++k) {
+    // Version 4 added the bumpy base's slots (empty arrays for a flat base).
+    const int slots = version >= 4 ? core::WallShear::kSlots : core::WallShear::kWalls;
+    for (int k = 0; k < slots; ++k) {
         f(e.wall_shear.x[k]);
         f(e.wall_shear.y[k]);
         f(e.wall_shear.z[k]);
     }
+    if (version >= 4)
+        for (auto& b : e.wall_shear.base_grain) f(b);
     f(e.wall_shear.touching);
     for (auto* a : {&e.row_start, &e.partner}) f(*a);
     for (auto* a : {&e.shear_x, &e.shear_y, &e.shear_z, &e.x0, &e.y0, &e.z0}) f(*a);
 }
 } // namespace
 
-std::string encode_checkpoint(const RunCheckpoint& c) {
+std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
+    if (version < 2 || version > kCheckpointVersion)
+        throw CheckpointError("cannot write version " + std::to_string(version));
     io::BinaryWriter w;
     for (char ch : kMagic) w.value(ch);
-    w.value(kCheckpointVersion);
+    w.value(version);
     const core::EngineState& e = c.engine;
     w.value(e.step);
     w.value(e.rebuilds);
-    for_each_engine_array(e, [&w](const auto& v) { w.vector(v); });
+    for_each_engine_array(
+        e, [&w](const auto& v) { w.vector(v); }, version);
     put(w, e.drift);
     put(w, e.boundary.base);
     put(w, e.boundary.left);
@@ -88,9 +95,11 @@ std::string encode_checkpoint(const RunCheckpoint& c) {
     w.value<std::uint8_t>(c.steady_seen ? 1 : 0);
     w.value(c.end_step);
     w.value(c.timeseries_bytes);
-    const measure::TimeseriesObserver::Partial& ts = c.timeseries_partial;
-    for (const auto* v : {&ts.sum.base, &ts.sum.left, &ts.sum.right}) put(w, *v);
-    w.value(ts.steps);
+    if (version >= 3) {
+        const measure::TimeseriesObserver::Partial& ts = c.timeseries_partial;
+        for (const auto* v : {&ts.sum.base, &ts.sum.left, &ts.sum.right}) put(w, *v);
+        w.value(ts.steps);
+    }
     std::string bytes = w.bytes();
     const std::uint64_t sum = io::fnv1a(bytes.data(), bytes.size());
     bytes.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
@@ -114,7 +123,8 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         core::EngineState& e = c.engine;
         e.step = r.value<std::uint64_t>();
         e.rebuilds = r.value<std::uint64_t>();
-        for_each_engine_array(e, [&r](auto& v) { r.vector(v); });
+        for_each_engine_array(
+            e, [&r](auto& v) { r.vector(v); }, version);
         e.drift = get_vec3(r);
         e.boundary.base = get_vec3(r);
         e.boundary.left = get_vec3(r);

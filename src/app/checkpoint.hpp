@@ -1,14 +1,15 @@
 #pragma once
 // Checkpoints of a run: everything needed to continue it exactly where it stopped.
 //
-// Format (version 3): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
+// Format (version 4): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
 // accumulated fields, the run loop's state, the length of timeseries.csv at the
 // checkpoint, the time series' sums of the interval in progress), and a 64-bit FNV-1a checksum of
 // all that precedes it. Values are in the machine's native layout. Writing is atomic and keeps the
 // previous checkpoint: the new one is written and synced under a temporary name, then the current
 // one becomes checkpoint.prev.bin and the new one checkpoint.bin.
 //
-// Version 2 checkpoints were taken at samples only: they read with empty interval sums.
+// Versions up to 3 had no bumpy base: they read with its wall slots empty. Version 2
+// checkpoints were taken at samples only: they read with empty interval sums.
 // Version 1 (builds before the temperature blocks) held field sums of another kind: such a
 // checkpoint is read with its field sums marked unusable, so that a run extended past it
 // (whose averaging window moves, its sums starting over) continues, and one that would need
@@ -27,7 +28,7 @@ namespace chuteflow::app {
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 struct RunCheckpoint {
     core::EngineState engine;
@@ -46,7 +47,8 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-std::string encode_checkpoint(const RunCheckpoint& c);
+// `version`: an older layout (2 or 3), for the tests of reading what older builds wrote.
+std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version = kCheckpointVersion);
 // Throws CheckpointError naming what is wrong (magic, version, checksum, truncation).
 RunCheckpoint decode_checkpoint(const std::string& bytes);
 

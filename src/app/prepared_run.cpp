@@ -1,6 +1,7 @@
 #include "app/prepared_run.hpp"
 
 #include "core/time_step.hpp"
+#include "setup/bumpy_base.hpp"
 #include "setup/holdup.hpp"
 #include "setup/init_file.hpp"
 #include "setup/lattice_packing.hpp"
@@ -14,14 +15,46 @@
 
 namespace chuteflow::app {
 
+namespace {
+// An init file's grains must start clear of a bumpy base's glued grains.
+void refuse_grains_in_the_base(const core::Particles& p, const core::BaseGrains& base,
+                               const core::Channel& channel, const std::string& file) {
+    if (base.empty()) return;
+    const double r_max = *std::max_element(p.radius.begin(), p.radius.end());
+    const core::BaseLookup lookup(channel, base, r_max + base.radius);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        lookup.for_each_candidate(p.x[i], p.y[i], [&](std::uint32_t b) {
+            double dx = p.x[i] - base.x[b], dy = p.y[i] - base.y[b];
+            const double dz = p.z[i] - base.radius, reach = p.radius[i] + base.radius;
+            channel.minimum_image(dx, dy);
+            if (dx * dx + dy * dy + dz * dz < reach * reach)
+                throw io::ConfigError(fmt::format(
+                    "init.file: {}: grain {} (row {}) overlaps the bumpy base's glued grain at "
+                    "({:.3f}, {:.3f}); the grains must start above z = {}",
+                    file, p.id[i], p.id[i] + 1, base.x[b], base.y[b], 2.0 * base.radius));
+        });
+    }
+}
+} // namespace
+
 PreparedRun prepare_run(const io::Config& config) {
     PreparedRun r;
     r.config = config;
     io::Config& c = r.config;
     core::Channel channel{c.geometry.length, c.geometry.width, c.geometry.periodic_y};
 
+    if (c.base.kind == "bumpy") {
+        try {
+            r.params.base = setup::random_monolayer(channel, *c.base.grain_diameter,
+                                                    static_cast<std::uint64_t>(c.run.seed));
+        } catch (const std::invalid_argument& e) {
+            throw io::ConfigError(std::string("base.grain_diameter: ") + e.what());
+        }
+    }
+    const double floor = r.params.base.empty() ? 0.0 : 2.0 * r.params.base.radius;
     if (!c.init.file.empty()) {
         r.particles = setup::read_init_file(c.init.file, channel, c.grains.diameter);
+        refuse_grains_in_the_base(r.particles, r.params.base, channel, c.init.file);
     } else {
         if (!c.flow.mass_holdup && !c.flow.particles) c.flow.mass_holdup = io::kDefaultMassHoldup;
         const std::size_t n =
@@ -38,7 +71,8 @@ PreparedRun prepare_run(const io::Config& config) {
                                 c.grains.diameter,
                                 c.grains.polydispersity,
                                 c.init.temperature,
-                                static_cast<std::uint64_t>(c.run.seed)};
+                                static_cast<std::uint64_t>(c.run.seed),
+                                floor};
         try {
             r.particles = setup::lattice_packing(spec);
         } catch (const std::invalid_argument& e) {

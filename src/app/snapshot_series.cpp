@@ -40,7 +40,8 @@ void SnapshotSeries::write(const core::Engine& engine) {
     const std::uint64_t step = engine.step();
     io::write_file_atomically((fs::path(dir_) / file_name(step)).string(),
                               io::vtp_snapshot(engine.particles(), engine.contact_counts(),
-                                               engine.time(), engine.params().channel));
+                                               engine.time(), engine.params().channel,
+                                               engine.params().base));
     if (steps_.empty() || steps_.back() < step) steps_.push_back(step);
     write_collection();
 }

@@ -70,12 +70,15 @@ Engine::Engine(const EngineParams& params, Particles initial)
         throw std::invalid_argument("periodic width must be at least twice the largest "
                                     "diameter plus skin");
 
+    set_up_base();
     const std::size_t n = p_.size();
-    for (int w = 0; w < WallShear::kWalls; ++w) {
+    for (int w = 0; w < slots_; ++w) {
         wall_shear_.x[w].assign(n, 0.0);
         wall_shear_.y[w].assign(n, 0.0);
         wall_shear_.z[w].assign(n, 0.0);
     }
+    if (slots_ > WallShear::kWalls)
+        for (auto& b : wall_shear_.base_grain) b.assign(n, 0);
     wall_shear_.touching.assign(n, 0);
     loads_.resize(params_.threads);
     drift_parts_.resize(params_.threads);
@@ -112,10 +115,14 @@ void Engine::rebuild() {
     const auto& order = grid_.order();
     p_.permute(order);
     GrainVector<double> scratch;
-    for (int w = 0; w < WallShear::kWalls; ++w) {
+    for (int w = 0; w < slots_; ++w) {
         apply_order(wall_shear_.x[w], order, scratch);
         apply_order(wall_shear_.y[w], order, scratch);
         apply_order(wall_shear_.z[w], order, scratch);
+    }
+    if (slots_ > WallShear::kWalls) {
+        GrainVector<std::uint32_t> scratch_index;
+        for (auto& b : wall_shear_.base_grain) apply_order(b, order, scratch_index);
     }
     GrainVector<std::uint8_t> scratch_bits;
     apply_order(wall_shear_.touching, order, scratch_bits);
@@ -376,12 +383,18 @@ Engine::Engine(const EngineParams& params, EngineState s)
               sized(z0_.size()) && sized(wall_shear_.touching.size()) &&
               s.partner.size() == s.shear_x.size() && s.partner.size() == s.shear_y.size() &&
               s.partner.size() == s.shear_z.size() && s.row_start.back() == s.partner.size();
-    for (int w = 0; w < WallShear::kWalls; ++w)
+    max_radius_ = n > 0 ? *std::max_element(p_.radius.begin(), p_.radius.end()) : 0.0;
+    set_up_base();
+    for (int w = 0; w < slots_; ++w)
         ok = ok && sized(wall_shear_.x[w].size()) && sized(wall_shear_.y[w].size()) &&
              sized(wall_shear_.z[w].size());
+    if (slots_ > WallShear::kWalls)
+        for (const auto& b : wall_shear_.base_grain) {
+            ok = ok && sized(b.size());
+            for (std::uint32_t g : b) ok = ok && g < params_.base.x.size();
+        }
     for (std::uint32_t j : s.partner) ok = ok && j < n;
     if (!ok) throw std::invalid_argument("inconsistent engine state");
-    max_radius_ = *std::max_element(p_.radius.begin(), p_.radius.end());
     list_.restore(std::move(s.row_start), std::move(s.partner), std::move(s.shear_x),
                   std::move(s.shear_y), std::move(s.shear_z));
     loads_.resize(params_.threads);
@@ -644,11 +657,23 @@ void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
 
-// Whether grain i touches a wall or still holds the history of a wall contact.
+// Whether grain i touches a wall or a glued base grain, or still holds the history of such
+// a contact.
 inline bool Engine::near_walls(std::size_t i) const {
     const double r = p_.radius[i], y = p_.y[i];
-    return p_.z[i] < r || wall_shear_.touching[i] != 0 ||
+    return p_.z[i] < r + base_top_ || wall_shear_.touching[i] != 0 ||
            (!params_.channel.periodic_y && (y < r || params_.channel.width - y < r));
+}
+
+// The glued grains' lookup and the wall slots they need (nothing for a flat base).
+void Engine::set_up_base() {
+    const BaseGrains& base = params_.base;
+    if (base.empty()) return;
+    if (!(base.radius > 0.0) || base.x.size() != base.y.size() || base.x.size() >= UINT32_MAX)
+        throw std::invalid_argument("inconsistent bumpy base");
+    slots_ = WallShear::kSlots;
+    base_top_ = 2.0 * base.radius;
+    base_lookup_ = BaseLookup(params_.channel, base, max_radius_ + base.radius);
 }
 
 // Base and side-wall contacts of grain i, added to its loads in wall order.
@@ -688,6 +713,71 @@ inline void Engine::wall_contacts(const Law& law, std::size_t i, ThreadLoads& l,
         on_boundary += -c.force;
         max_overlap = std::max(max_overlap, (r - distance[w]) / (2.0 * r));
     }
+    if (slots_ > WallShear::kWalls) base_grain_contacts(law, i, l, force, torque, max_overlap);
+}
+
+// Grain i's contacts with the glued base grains: those its slots hold first (in slot order;
+// a slot whose contact opened is freed), then the new ones the lookup finds, each into a free
+// slot. A contact beyond kBaseSlots at once (never seen with glued grains of the grains'
+// size) is computed without a history. The forces on the glued grains are the base force.
+template <class Law>
+void Engine::base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& l, Vec3& force,
+                                 Vec3& torque, double& max_overlap) {
+    const Particles& p = p_;
+    const BaseGrains& base = params_.base;
+    const double r = p.radius[i], rb = base.radius, reach = r + rb;
+    const Vec3 v{p.vx[i], p.vy[i], p.vz[i]}, w{p.wx[i], p.wy[i], p.wz[i]};
+    std::uint8_t& touching = wall_shear_.touching[i];
+    // The contact with glued grain b, history in slot s (or none): false if it is open.
+    const auto contact = [&](std::uint32_t b, int s) {
+        double dx = p.x[i] - base.x[b], dy = p.y[i] - base.y[b];
+        const double dz = p.z[i] - rb;
+        params_.channel.minimum_image(dx, dy);
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 >= reach * reach) return false;
+        const double d = std::sqrt(d2);
+        const Vec3 nrm = (1.0 / d) * Vec3{dx, dy, dz};
+        const Vec3 vrel = v - r * cross(w, nrm);
+        Vec3 shear{};
+        const int slot = WallShear::kWalls + s;
+        if (s >= 0)
+            shear = {wall_shear_.x[slot][i], wall_shear_.y[slot][i], wall_shear_.z[slot][i]};
+        const ContactLoad c = law.apply({nrm, reach - d, vrel, p.mass[i], r * rb / reach}, shear);
+        if (s >= 0) {
+            wall_shear_.x[slot][i] = shear.x;
+            wall_shear_.y[slot][i] = shear.y;
+            wall_shear_.z[slot][i] = shear.z;
+        }
+        force += c.force;
+        torque += r * c.torque_per_radius;
+        l.boundary.base += -c.force;
+        max_overlap = std::max(max_overlap, (reach - d) / (2.0 * std::min(r, rb)));
+        return true;
+    };
+    const auto bit = [](int s) { return static_cast<std::uint8_t>(1u << (WallShear::kWalls + s)); };
+    for (int s = 0; s < WallShear::kBaseSlots; ++s) {
+        if (!(touching & bit(s))) continue;
+        if (!contact(wall_shear_.base_grain[s][i], s)) {
+            const int slot = WallShear::kWalls + s;
+            wall_shear_.x[slot][i] = wall_shear_.y[slot][i] = wall_shear_.z[slot][i] = 0.0;
+            touching &= static_cast<std::uint8_t>(~bit(s));
+        }
+    }
+    if (p.z[i] >= r + base_top_) return;
+    base_lookup_.for_each_candidate(p.x[i], p.y[i], [&](std::uint32_t b) {
+        int free = -1;
+        for (int s = 0; s < WallShear::kBaseSlots; ++s) {
+            if (!(touching & bit(s))) {
+                if (free < 0) free = s;
+            } else if (wall_shear_.base_grain[s][i] == b) {
+                return; // already done, from its slot
+            }
+        }
+        if (contact(b, free) && free >= 0) {
+            wall_shear_.base_grain[free][i] = b;
+            touching |= bit(free);
+        }
+    });
 }
 
 std::vector<std::uint32_t> Engine::contact_counts() const {

@@ -1,6 +1,7 @@
 #pragma once
 // The step loop: velocity Verlet on translations and rotations, soft-sphere contacts
 // between grains (Verlet list with skin) and with the flat base and side walls.
+#include "core/bumpy_base.hpp"
 #include "core/cell_grid.hpp"
 #include "core/channel.hpp"
 #include "core/contact_laws.hpp"
@@ -28,6 +29,8 @@ struct EngineParams {
     int threads = 1;
     // The run is stopped if an overlap exceeds this fraction of the smaller diameter.
     double max_overlap_fraction = 0.2;
+    // A bumpy base's glued grains (none: the flat base alone). The plane z = 0 stays beneath.
+    BaseGrains base;
 };
 
 // Raised when the state can no longer be trusted (overlap past the bound, NaN, a grain
@@ -37,11 +40,16 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-// Shear history of each grain against each flat wall (base, y = 0, y = W), and a bit per
-// wall telling whether it is non-zero (most grains touch no wall: they are skipped cheaply).
+// Shear history of each grain against each flat wall (base, y = 0, y = W) and, with a bumpy
+// base, against up to kBaseSlots glued base grains at once (slot s holds the contact with
+// glued grain base_grain[s]); a bit per slot tells whether it is in use (most grains touch no
+// wall: they are skipped cheaply). Without a bumpy base the base slots' arrays are empty.
 struct WallShear {
     static constexpr int kWalls = 3;
-    std::array<GrainVector<double>, kWalls> x, y, z;
+    static constexpr int kBaseSlots = 5; // a grain on equal glued grains touches at most 3-4
+    static constexpr int kSlots = kWalls + kBaseSlots; // one bit each in `touching`
+    std::array<GrainVector<double>, kSlots> x, y, z;
+    std::array<GrainVector<std::uint32_t>, kBaseSlots> base_grain;
     GrainVector<std::uint8_t> touching;
 };
 
@@ -155,9 +163,13 @@ private:
                       std::size_t end, ThreadLoads& l);
     std::size_t row_reach(std::size_t first, std::size_t last) const;
     bool near_walls(std::size_t i) const;
+    void set_up_base();
     template <class Law>
     void wall_contacts(const Law& law, std::size_t i, ThreadLoads& loads, Vec3& force, Vec3& torque,
                        double& max_overlap);
+    template <class Law>
+    void base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& loads, Vec3& force,
+                             Vec3& torque, double& max_overlap);
 
     // Several steps in one sweep over the grains (engine_multi_step.cpp): K fronts follow
     // each other through the rows, front m computing step s + m's forces and drifting to
@@ -181,7 +193,8 @@ private:
     struct Snapshot {
         std::array<GrainVector<double>, 9> grain; // x, y, z, v, w
         std::array<GrainVector<double>, 3> shear; // the list's histories
-        std::array<GrainVector<double>, 3 * WallShear::kWalls> wall;
+        std::array<GrainVector<double>, 3 * WallShear::kSlots> wall;
+        std::array<GrainVector<std::uint32_t>, WallShear::kBaseSlots> base_grain;
         GrainVector<std::uint8_t> touching;
     };
     Snapshot snapshot_;
@@ -197,6 +210,9 @@ private:
     CellGrid grid_;
     NeighborList list_;
     WallShear wall_shear_;
+    BaseLookup base_lookup_;        // the glued grains by cell (bumpy base only)
+    int slots_ = WallShear::kWalls; // wall slots in use: kSlots with a bumpy base
+    double base_top_ = 0.0;         // the glued grains' tops (0: a flat base)
     std::vector<ThreadLoads> loads_;
     // Each thread's displacement sum and list test: its chunks' (kChunk grains each, from
     // the block's start), folded in chunk order, then the threads' in thread order, so the

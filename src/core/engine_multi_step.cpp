@@ -70,11 +70,14 @@ void Engine::save_chunk(std::size_t first, std::size_t last) {
         const std::uint8_t bits = wall_shear_.touching[i];
         snapshot_.touching[i] = bits;
         if (bits == 0) continue;
-        for (int w = 0; w < WallShear::kWalls; ++w) {
+        for (int w = 0; w < slots_; ++w) {
             snapshot_.wall[3 * w][i] = wall_shear_.x[w][i];
             snapshot_.wall[3 * w + 1][i] = wall_shear_.y[w][i];
             snapshot_.wall[3 * w + 2][i] = wall_shear_.z[w][i];
         }
+        if (slots_ > WallShear::kWalls)
+            for (int b = 0; b < WallShear::kBaseSlots; ++b)
+                snapshot_.base_grain[b][i] = wall_shear_.base_grain[b][i];
     }
 }
 
@@ -89,12 +92,16 @@ void Engine::restore_snapshot() {
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint8_t bits = snapshot_.touching[i];
         wall_shear_.touching[i] = bits;
-        for (int w = 0; w < WallShear::kWalls; ++w) {
+        for (int w = 0; w < slots_; ++w) {
             const bool set = (bits >> w) & 1u;
             wall_shear_.x[w][i] = set ? snapshot_.wall[3 * w][i] : 0.0;
             wall_shear_.y[w][i] = set ? snapshot_.wall[3 * w + 1][i] : 0.0;
             wall_shear_.z[w][i] = set ? snapshot_.wall[3 * w + 2][i] : 0.0;
         }
+        // A free slot's glued-grain index is never read: only those in use are restored.
+        for (int b = 0; b < slots_ - WallShear::kWalls; ++b)
+            if ((bits >> (WallShear::kWalls + b)) & 1u)
+                wall_shear_.base_grain[b][i] = snapshot_.base_grain[b][i];
     }
     // A sweep starts on loads reset to gravity (the previous drift did it).
     reset_loads(0);
@@ -104,7 +111,9 @@ int Engine::multi_step(int fronts) {
     const std::size_t n = p_.size(), chunks = reach_.size();
     for (auto& a : snapshot_.grain) a.resize(n);
     for (auto& a : snapshot_.shear) a.resize(list_.pairs());
-    for (auto& a : snapshot_.wall) a.resize(n);
+    for (int w = 0; w < 3 * slots_; ++w) snapshot_.wall[w].resize(n);
+    if (slots_ > WallShear::kWalls)
+        for (auto& a : snapshot_.base_grain) a.resize(n);
     snapshot_.touching.resize(n);
     const Vec3 per_step = drift_ - previous_drift_;
     for (int m = 0; m < fronts; ++m) {

@@ -109,6 +109,31 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
             on += -c.force;
         }
     }
+    // The glued grains of a bumpy base (every one tested), with the wall law.
+    const BaseGrains& base = params_.base;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = p.radius[i], rb = base.radius;
+        for (std::size_t b = 0; b < base.x.size(); ++b) {
+            double dx = p.x[i] - base.x[b], dy = p.y[i] - base.y[b];
+            const double dz = p.z[i] - rb;
+            params_.channel.minimum_image(dx, dy);
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            if (d2 >= (r + rb) * (r + rb)) continue;
+            const double d = std::sqrt(d2);
+            const Vec3 nrm = (1.0 / d) * Vec3{dx, dy, dz};
+            const Vec3 vrel =
+                Vec3{p.vx[i], p.vy[i], p.vz[i]} - r * cross(Vec3{p.wx[i], p.wy[i], p.wz[i]}, nrm);
+            // Keys 3, 4, ...: after the three walls.
+            const auto key = std::make_pair(p.id[i], 3 + static_cast<int>(b));
+            Vec3& history = wall_pairs[key];
+            if (const auto old = wall_history_.find(key); old != wall_history_.end())
+                history = old->second;
+            const ContactLoad c =
+                laws.wall.apply({nrm, r + rb - d, vrel, p.mass[i], r * rb / (r + rb)}, history);
+            add(i, c.force, r * c.torque_per_radius);
+            boundary_.base += -c.force;
+        }
+    }
     pair_history_.swap(pairs);
     wall_history_.swap(wall_pairs);
 }

@@ -1,9 +1,10 @@
 #pragma once
 // The specification of a step, as one plain loop: velocity Verlet (half kick, drift, loads,
 // half kick), every pair of grains tested (no list, no cells, no threads, no fused passes),
-// contact histories in maps keyed by the grains' ids, the base and the side walls. Slow
-// (N^2 per step) and plainly right: the tests check Engine's fast path against it over short
-// runs, to round-off, for every law; a new law or base is tried here first.
+// contact histories in maps keyed by the grains' ids, the base (flat, or bumpy: every glued
+// grain tested) and the side walls. Slow (N^2 per step) and plainly right: the tests check
+// Engine's fast path against it over short runs, to round-off, for every law and base; a new
+// law or base is tried here first.
 #include "core/contact_laws.hpp"
 #include "core/engine.hpp"
 #include "core/observer.hpp"
@@ -34,7 +35,8 @@ private:
     Particles p_;
     ContactLaws laws_;
     // Shear history of each touching pair (lower id, higher id), as seen from the lower id's
-    // grain, and of each grain (id) against each wall (0 base, 1 y = 0, 2 y = W).
+    // grain, and of each grain (id) against each wall (0 base, 1 y = 0, 2 y = W) and each
+    // glued base grain (3 + its index).
     std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3> pair_history_;
     std::map<std::pair<std::uint32_t, int>, Vec3> wall_history_;
     BoundaryForces boundary_;

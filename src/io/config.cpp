@@ -83,6 +83,8 @@ std::vector<Binding> bindings(Config& c) {
          positive()},
         {"contact", "tangential_damping_ratio", &c.contact.tangential_damping_ratio,
          non_negative()},
+        {"base", "kind", &c.base.kind, any()},
+        {"base", "grain_diameter", &c.base.grain_diameter, positive()},
         {"wall", "restitution", &c.wall.restitution, restitution()},
         {"wall", "friction", &c.wall.friction, non_negative()},
         {"run", "duration", &c.run.duration, positive()},
@@ -218,8 +220,22 @@ void resolve_contact_law(Config::Contact& c) {
     }
 }
 
+// A bumpy base's glued grains default to the grains' size; a flat base has none.
+void resolve_base(Config& c) {
+    if (c.base.kind == "bumpy") {
+        if (!c.base.grain_diameter) c.base.grain_diameter = c.grains.diameter;
+    } else if (c.base.kind == "flat") {
+        if (c.base.grain_diameter)
+            throw ConfigError("base.grain_diameter: only with base.kind = \"bumpy\"");
+    } else {
+        throw ConfigError(
+            fmt::format("base.kind: must be \"flat\" or \"bumpy\", got \"{}\"", c.base.kind));
+    }
+}
+
 void cross_checks(Config& c) {
     resolve_contact_law(c.contact);
+    resolve_base(c);
     if (c.flow.mass_holdup && c.flow.particles)
         throw ConfigError("flow.mass_holdup and flow.particles: give one of them, not both");
     if (!c.init.file.empty() && (c.flow.mass_holdup || c.flow.particles))

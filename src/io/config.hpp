@@ -42,6 +42,10 @@ struct Config {
         double friction = 0.33;
         double tangential_damping_ratio = 0.0;
     } contact;
+    struct Base {
+        std::string kind = "flat";            // or "bumpy"
+        std::optional<double> grain_diameter; // bumpy: the glued grains' (default grains.diameter)
+    } base;
     struct Wall {
         double restitution = 0.8;
         double friction = 0.596;

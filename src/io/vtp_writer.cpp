@@ -49,14 +49,14 @@ std::string base64(std::span<const unsigned char> in) {
 }
 
 std::string vtp_snapshot(const core::Particles& p, std::span<const std::uint32_t> coordination,
-                         double time, const core::Channel& channel) {
-    const std::size_t n = p.size();
-    std::vector<std::size_t> by_id(n);
-    for (std::size_t i = 0; i < n; ++i) by_id[i] = i;
+                         double time, const core::Channel& channel, const core::BaseGrains& base) {
+    const std::size_t grains = p.size(), n = grains + base.x.size();
+    std::vector<std::size_t> by_id(grains);
+    for (std::size_t i = 0; i < grains; ++i) by_id[i] = i;
     std::sort(by_id.begin(), by_id.end(), [&](auto a, auto b) { return p.id[a] < p.id[b]; });
     std::vector<double> points, velocity, spin, radius;
     std::vector<std::int64_t> ids, connectivity(n), offsets(n);
-    std::vector<std::int32_t> contacts;
+    std::vector<std::int32_t> contacts, glued(n, 0);
     for (std::size_t i : by_id) {
         double x = p.x[i], y = p.y[i];
         channel.wrap_into_cell(x, y);
@@ -66,6 +66,15 @@ std::string vtp_snapshot(const core::Particles& p, std::span<const std::uint32_t
         radius.push_back(p.radius[i]);
         ids.push_back(p.id[i]);
         contacts.push_back(static_cast<std::int32_t>(coordination[i]));
+    }
+    for (std::size_t b = 0; b < base.x.size(); ++b) {
+        points.insert(points.end(), {base.x[b], base.y[b], base.radius});
+        velocity.insert(velocity.end(), {0.0, 0.0, 0.0});
+        spin.insert(spin.end(), {0.0, 0.0, 0.0});
+        radius.push_back(base.radius);
+        ids.push_back(-1);
+        contacts.push_back(0);
+        glued[grains + b] = 1;
     }
     std::iota(connectivity.begin(), connectivity.end(), 0);
     std::iota(offsets.begin(), offsets.end(), 1);
@@ -87,6 +96,7 @@ std::string vtp_snapshot(const core::Particles& p, std::span<const std::uint32_t
     out += data_array("type=\"Float64\" Name=\"angular_velocity\" NumberOfComponents=\"3\"", spin);
     out += data_array("type=\"Int64\" Name=\"id\"", ids);
     out += data_array("type=\"Int32\" Name=\"coordination\"", contacts);
+    out += data_array("type=\"Int32\" Name=\"glued\"", glued);
     out += "      </PointData>\n      <Points>\n";
     out += data_array("type=\"Float64\" Name=\"position\" NumberOfComponents=\"3\"", points);
     out += "      </Points>\n      <Verts>\n";

@@ -47,7 +47,7 @@ core::Particles lattice_packing(const PackingSpec& spec) {
     const std::vector<std::size_t> top = random_subset(per_layer, remainder, rng);
 
     core::Particles p;
-    const double z0 = (0.5 + kMargin) * d_max, dz = kSpacing * d_max;
+    const double z0 = spec.floor + (0.5 + kMargin) * d_max, dz = kSpacing * d_max;
     auto place = [&](std::size_t layer, std::size_t site) {
         const double d = spec.diameter * (1.0 + spec.polydispersity * (2.0 * rng.uniform() - 1.0));
         const double sigma = std::sqrt(spec.temperature);

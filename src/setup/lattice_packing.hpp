@@ -22,6 +22,7 @@ struct PackingSpec {
     double polydispersity = 0.0; // diameters uniform in [d (1 - p), d (1 + p)]
     double temperature = 0.0;    // granular temperature of the initial velocities
     std::uint64_t seed = 1;
+    double floor = 0.0; // where the base's top is: a bumpy base's glued grains' (2 r_b)
 };
 
 // Throws std::invalid_argument when the channel cannot hold a single grain.
