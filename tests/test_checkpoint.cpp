@@ -341,3 +341,19 @@ TEST(CheckpointFormat, OlderVersionsReadWithTheirMissingPartsEmpty) {
         EXPECT_NE(std::string(e.what()).find("version 9"), std::string::npos) << e.what();
     }
 }
+
+// A bumpy base's contact histories (the wall slots) travel through the checkpoint: a run
+// continued from one gives the uninterrupted run's time series byte for byte.
+TEST(Checkpoint, ABumpyBaseRunContinuesExactly) {
+    const std::string bumpy = "--set base.kind=\\\"bumpy\\\" --set output.field_window=0.5 ";
+    const fs::path straight = kRoot / "bumpy_straight", split = kRoot / "bumpy_split";
+    fs::remove_all(straight);
+    fs::remove_all(split);
+    ASSERT_EQ(shell(run_cmd(straight, bumpy + "--set run.duration=2")).status, 0);
+    ASSERT_EQ(shell(run_cmd(split, bumpy + "--set run.duration=1")).status, 0);
+    const Result r = shell(run_cmd(split, bumpy + "--set run.duration=2"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("continuing from the checkpoint at t = 1"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(slurp(split / "timeseries.csv"), slurp(straight / "timeseries.csv"));
+}
