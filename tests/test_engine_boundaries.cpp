@@ -18,10 +18,10 @@ TEST(Periodic, GrainLeavingAtXEqualsLReentersAtZero) {
     core::Engine engine(params, p);
     engine.advance(static_cast<std::uint64_t>(2.5 / params.dt));
     // Positions are wrapped at neighbour-list rebuilds, at the latest once the grains have
-    // drifted kMaxCommonDrift together.
+    // drifted kMaxCommonDisplacement together.
     const double x = engine.particles().x[0];
     EXPECT_NEAR(std::fmod(x + 20.0, 20.0), std::fmod(19.9 + 2.0 * engine.time(), 20.0), 1e-9);
-    EXPECT_LT(x, 20.0 + core::Engine::kMaxCommonDrift + params.skin);
+    EXPECT_LT(x, 20.0 + core::Engine::kMaxCommonDisplacement + params.skin);
     EXPECT_GT(x, -params.skin);
     EXPECT_GE(engine.rebuilds(), 2u);
 }

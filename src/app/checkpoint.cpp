@@ -77,7 +77,7 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
     w.value(e.rebuilds);
     for_each_engine_array(
         e, [&w](const auto& v) { w.vector(v); }, version);
-    put(w, e.drift);
+    put(w, e.mean_displacement);
     put(w, e.boundary.base);
     put(w, e.boundary.left);
     put(w, e.boundary.right);
@@ -125,7 +125,7 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         e.rebuilds = r.value<std::uint64_t>();
         for_each_engine_array(
             e, [&r](auto& v) { r.vector(v); }, version);
-        e.drift = get_vec3(r);
+        e.mean_displacement = get_vec3(r);
         e.boundary.base = get_vec3(r);
         e.boundary.left = get_vec3(r);
         e.boundary.right = get_vec3(r);

@@ -1,5 +1,7 @@
 #include "core/engine.hpp"
 
+#include "core/contact_kinematics.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -81,7 +83,7 @@ Engine::Engine(const EngineParams& params, Particles initial)
         for (auto& b : wall_shear_.base_grain) b.assign(n, 0);
     wall_shear_.touching.assign(n, 0);
     loads_.resize(params_.threads);
-    drift_parts_.resize(params_.threads);
+    displacement_parts_.resize(params_.threads);
     rebuild();
     compute_forces();
 }
@@ -130,7 +132,7 @@ void Engine::rebuild() {
     x0_ = p_.x;
     y0_ = p_.y;
     z0_ = p_.z;
-    drift_ = previous_drift_ = {}; // displacements now count from here
+    mean_displacement_ = previous_mean_displacement_ = {}; // displacements now count from here
     balance_threads();
     ++rebuilds_;
 }
@@ -179,7 +181,7 @@ void Engine::balance_threads() {
 void Engine::size_thread_buffers() {
     if (params_.threads == 1) update_reach();
     for (int u = 0; u < params_.threads; ++u) {
-        drift_parts_[u].chunks.resize((block_[u + 1] - block_[u] + kChunk - 1) / kChunk);
+        displacement_parts_[u].chunks.resize((block_[u + 1] - block_[u] + kChunk - 1) / kChunk);
         ThreadLoads& l = loads_[u];
         const std::size_t last = std::max(block_[u + 1], row_reach(block_[u], block_[u + 1]));
         l.first = block_[u + 1]; // the interface: grains past the block that its rows reach
@@ -248,7 +250,7 @@ void Engine::step_once(bool finish) {
     if (!drifted_) {
 #pragma omp parallel num_threads(params_.threads)
         kick_drift_pass(omp_get_thread_num());
-        combine_drift();
+        combine_displacements();
     }
     if (stale_) rebuild();
     const double kick = finish ? 0.5 * params_.dt : 0.0;
@@ -258,8 +260,8 @@ void Engine::step_once(bool finish) {
     drifted_ = !finish;
     if (!drifted_) return;
     // After the region: a block's shared chunks may have been drifted by another thread.
-    for (int t = 0; t < params_.threads; ++t) fold_drift(t);
-    combine_drift();
+    for (int t = 0; t < params_.threads; ++t) fold_displacements(t);
+    combine_displacements();
 }
 
 // Kicks (with kPendingKick, the previous step's second half kick first), drift, loads
@@ -271,7 +273,8 @@ void Engine::step_once(bool finish) {
 // stale (and is reported at the rebuild). Not inlined: both passes run the same code on the same
 // chunks, so the displacement sums round alike.
 template <bool kPendingKick, bool kExcursion>
-[[gnu::noinline]] Engine::DriftSum Engine::kick_drift(std::size_t first, std::size_t last, Vec3 c) {
+[[gnu::noinline]] Engine::DisplacementSum Engine::kick_drift(std::size_t first, std::size_t last,
+                                                             Vec3 c) {
     const double dt = params_.dt, half = 0.5 * dt;
     const double limit2 = 0.25 * params_.skin * params_.skin;
     const Vec3 g = params_.gravity;
@@ -310,44 +313,45 @@ template <bool kPendingKick, bool kExcursion>
 template <bool kPendingKick>
 void Engine::drift_chunks(int thread, std::size_t from, std::size_t to) {
     const std::size_t first = block_[thread], last = block_[thread + 1];
-    auto& chunks = drift_parts_[thread].chunks;
+    auto& chunks = displacement_parts_[thread].chunks;
     for (std::size_t c = from; c < to; c += kChunk)
         chunks[(c - first) / kChunk] =
-            kick_drift<kPendingKick>(c, std::min(c + kChunk, last), drift_);
+            kick_drift<kPendingKick>(c, std::min(c + kChunk, last), mean_displacement_);
 }
 
 void Engine::kick_drift_pass(int thread) {
     drift_chunks<false>(thread, block_[thread], block_[thread + 1]);
-    fold_drift(thread);
+    fold_displacements(thread);
 }
 
-void Engine::fold_drift(int thread) {
-    DriftPart& d = drift_parts_[thread];
+void Engine::fold_displacements(int thread) {
+    DriftPart& d = displacement_parts_[thread];
     d.total = {};
-    for (const DriftSum& c : d.chunks) fold(d.total, c);
+    for (const DisplacementSum& c : d.chunks) fold(d.total, c);
 }
 
-void Engine::fold(DriftSum& total, const DriftSum& chunk) {
+void Engine::fold(DisplacementSum& total, const DisplacementSum& chunk) {
     total.sum += chunk.sum;
     total.excursion = std::max(total.excursion, chunk.excursion);
     total.stale = total.stale || chunk.stale;
 }
 
 // The grains' mean displacement from their sum (one rounding, wherever it is taken).
-Vec3 Engine::mean_drift(Vec3 sum) const {
+Vec3 Engine::mean_displacement(Vec3 sum) const {
     return (1.0 / static_cast<double>(p_.size())) * sum;
 }
 
-void Engine::combine_drift() {
+void Engine::combine_displacements() {
     Vec3 sum{};
     bool stale = false;
-    for (const DriftPart& d : drift_parts_) {
+    for (const DriftPart& d : displacement_parts_) {
         sum += d.total.sum;
         stale = stale || d.total.stale;
     }
-    previous_drift_ = drift_;
-    drift_ = mean_drift(sum);
-    stale_ = stale || !(norm2(drift_) <= kMaxCommonDrift * kMaxCommonDrift);
+    previous_mean_displacement_ = mean_displacement_;
+    mean_displacement_ = mean_displacement(sum);
+    stale_ =
+        stale || !(norm2(mean_displacement_) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
 }
 
 EngineState Engine::state() const {
@@ -364,7 +368,7 @@ EngineState Engine::state() const {
     s.x0 = x0_;
     s.y0 = y0_;
     s.z0 = z0_;
-    s.drift = drift_;
+    s.mean_displacement = mean_displacement_;
     s.boundary = boundary_;
     s.max_overlap = max_overlap_;
     s.block = block_;
@@ -375,8 +379,8 @@ Engine::Engine(const EngineParams& params, EngineState s)
     : params_(params), p_(std::move(s.particles)),
       laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)),
       wall_shear_(std::move(s.wall_shear)), x0_(std::move(s.x0)), y0_(std::move(s.y0)),
-      z0_(std::move(s.z0)), drift_(s.drift), boundary_(s.boundary), max_overlap_(s.max_overlap),
-      step_(s.step), rebuilds_(s.rebuilds) {
+      z0_(std::move(s.z0)), mean_displacement_(s.mean_displacement), boundary_(s.boundary),
+      max_overlap_(s.max_overlap), step_(s.step), rebuilds_(s.rebuilds) {
     const std::size_t n = p_.size();
     const auto sized = [n](std::size_t size) { return size == n; };
     bool ok = n > 0 && s.row_start.size() == n + 1 && sized(x0_.size()) && sized(y0_.size()) &&
@@ -398,7 +402,7 @@ Engine::Engine(const EngineParams& params, EngineState s)
     list_.restore(std::move(s.row_start), std::move(s.partner), std::move(s.shear_x),
                   std::move(s.shear_y), std::move(s.shear_z));
     loads_.resize(params_.threads);
-    drift_parts_.resize(params_.threads);
+    displacement_parts_.resize(params_.threads);
     // The row split is kept when the thread count is the same (bitwise-identical
     // continuation); otherwise it is recomputed.
     if (s.block.size() == static_cast<std::size_t>(params_.threads) + 1 && s.block.back() == n) {
@@ -581,6 +585,8 @@ void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size
     double* __restrict lty = l.ty.data();
     double* __restrict ltz = l.tz.data();
     const Channel ch = params_.channel;
+    // The list keeps a 3-vector of history per pair (shear_x, _y, _z), as do the wall slots.
+    static_assert(Law::kHistory == 3, "the contact histories are stored as 3-vectors");
     const Law law = laws.grain;
     double max_overlap = 0.0;
     for (std::size_t i = first; i < last; ++i) {
@@ -607,16 +613,11 @@ void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size
             touched = true;
             // Grain i's velocities and mass are loaded only for a contact (most listed
             // pairs of a gas are open).
-            const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
-            const double mi = mass[i];
             const double r = std::sqrt(r2);
-            const Vec3 nrm = (1.0 / r) * Vec3{dx, dy, dz};
-            const Vec3 wsum = ri * wi + rj * Vec3{wx[j], wy[j], wz[j]};
-            const Vec3 vrel = vi - Vec3{vx[j], vy[j], vz[j]} - cross(wsum, nrm);
-            const double mj = mass[j];
             Vec3 shear{sx[k], sy[k], sz[k]};
-            const ContactLoad c =
-                law.apply({nrm, contact - r, vrel, mi * mj / (mi + mj), ri * rj / contact}, shear);
+            const ContactLoad c = grain_pair_load(
+                law, {dx, dy, dz}, r, ri, rj, {vx[i], vy[i], vz[i]}, {wx[i], wy[i], wz[i]},
+                {vx[j], vy[j], vz[j]}, {wx[j], wy[j], wz[j]}, mass[i], mass[j], shear);
             sx[k] = shear.x;
             sy[k] = shear.y;
             sz[k] = shear.z;
@@ -698,11 +699,10 @@ inline void Engine::wall_contacts(const Law& law, std::size_t i, ThreadLoads& l,
             }
             continue;
         }
-        const Vec3 nrm = kNormal[w];
-        const Vec3 vrel =
-            Vec3{p.vx[i], p.vy[i], p.vz[i]} - r * cross(Vec3{p.wx[i], p.wy[i], p.wz[i]}, nrm);
         Vec3 shear{shx, shy, shz};
-        const ContactLoad c = law.apply({nrm, r - distance[w], vrel, p.mass[i], r}, shear);
+        const ContactLoad c =
+            plane_load(law, kNormal[w], distance[w], r, {p.vx[i], p.vy[i], p.vz[i]},
+                       {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], shear);
         shx = shear.x;
         shy = shear.y;
         shz = shear.z;
@@ -736,13 +736,12 @@ void Engine::base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& l, 
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= reach * reach) return false;
         const double d = std::sqrt(d2);
-        const Vec3 nrm = (1.0 / d) * Vec3{dx, dy, dz};
-        const Vec3 vrel = v - r * cross(w, nrm);
         Vec3 shear{};
         const int slot = WallShear::kWalls + s;
         if (s >= 0)
             shear = {wall_shear_.x[slot][i], wall_shear_.y[slot][i], wall_shear_.z[slot][i]};
-        const ContactLoad c = law.apply({nrm, reach - d, vrel, p.mass[i], r * rb / reach}, shear);
+        const ContactLoad c =
+            glued_sphere_load(law, {dx, dy, dz}, d, r, rb, v, w, p.mass[i], shear);
         if (s >= 0) {
             wall_shear_.x[slot][i] = shear.x;
             wall_shear_.y[slot][i] = shear.y;
@@ -799,6 +798,6 @@ std::vector<std::uint32_t> Engine::contact_counts() const {
 }
 
 // Used by the multi-step sweep (engine_multi_step.cpp).
-template Engine::DriftSum Engine::kick_drift<true, true>(std::size_t, std::size_t, Vec3);
+template Engine::DisplacementSum Engine::kick_drift<true, true>(std::size_t, std::size_t, Vec3);
 
 } // namespace chuteflow::core

@@ -62,7 +62,7 @@ struct EngineState {
     GrainVector<std::uint32_t> row_start, partner; // the neighbour list
     GrainVector<double> shear_x, shear_y, shear_z; // its shear histories
     GrainVector<double> x0, y0, z0;                // positions at the last rebuild
-    Vec3 drift;
+    Vec3 mean_displacement;                        // of the grains since the last rebuild
     BoundaryForces boundary;
     double max_overlap = 0;
     std::vector<std::size_t> block; // rows per thread
@@ -70,9 +70,9 @@ struct EngineState {
 
 class Engine {
 public:
-    // Above this common drift of the grains since the last rebuild, positions are wrapped
+    // Above this common displacement of the grains since the last rebuild, positions are wrapped
     // back into the primary cell (a rebuild) even though the list is still valid.
-    static constexpr double kMaxCommonDrift = 2.0;
+    static constexpr double kMaxCommonDisplacement = 2.0;
 
     // Throws std::invalid_argument for parameters the loop cannot run with.
     Engine(const EngineParams& params, Particles initial);
@@ -109,21 +109,21 @@ private:
     void size_thread_buffers();
     void step_once(bool finish); // finish: end on whole-step velocities (see advance)
     // A grain range's kick(s) and drift (see kick_drift_pass), with its displacement sum.
-    struct DriftSum {
+    struct DisplacementSum {
         Vec3 sum;             // of the displacements since the last rebuild
         double excursion = 0; // largest |displacement - c|^2 (with kExcursion)
         bool stale = false;   // some |displacement - c| > skin / 2, or NaN
     };
     template <bool kPendingKick, bool kExcursion = false>
-    DriftSum kick_drift(std::size_t first, std::size_t last, Vec3 c);
+    DisplacementSum kick_drift(std::size_t first, std::size_t last, Vec3 c);
     template <bool kPendingKick>
     void drift_chunks(int thread, std::size_t from, std::size_t to);
-    void kick_drift_pass(int thread); // first half kick and drift of the thread's block
-    void fold_drift(int thread);      // the block's chunk sums, in chunk order
-    static void fold(DriftSum& total, const DriftSum& chunk);
-    Vec3 mean_drift(Vec3 sum) const;
-    void combine_drift();  // the threads' sums, in thread order
-    void compute_forces(); // loads at the current positions (construction)
+    void kick_drift_pass(int thread);    // first half kick and drift of the thread's block
+    void fold_displacements(int thread); // the block's chunk sums, in chunk order
+    static void fold(DisplacementSum& total, const DisplacementSum& chunk);
+    Vec3 mean_displacement(Vec3 sum) const;
+    void combine_displacements(); // the threads' sums, in thread order
+    void compute_forces();        // loads at the current positions (construction)
     void reset_loads(int thread);
     // Inside a parallel region of `threads`. With `drift`, each chunk of rows is kicked
     // twice (the step's second half kick, the next step's first) and drifted as soon as its
@@ -158,6 +158,8 @@ private:
         double max_overlap = 0.0;
     };
     void contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l);
+    // The rows' scheduling (restrict pointers, where each reaction goes); the physics of each
+    // contact is core/contact_kinematics.hpp's and the law's.
     template <class Law>
     void contact_rows(const LawPair<Law>& laws, std::size_t first, std::size_t last,
                       std::size_t end, ThreadLoads& l);
@@ -180,25 +182,26 @@ private:
     int fronts_for(std::uint64_t s, std::uint64_t steps,
                    std::span<Observer* const> observers) const;
     int multi_step(int fronts); // the steps taken (fewer than `fronts` if it was undone)
-    void save_chunk(std::size_t first, std::size_t last); // into snapshot_, before front 0
-    void restore_snapshot();
+    void save_chunk(std::size_t first, std::size_t last); // into rollback_, before front 0
+    void roll_back();
     void update_reach();
     struct Front {
         ThreadLoads loads;
-        DriftSum total; // chunk sums folded in chunk order
-        Vec3 reference; // the c its list test used
+        DisplacementSum total; // chunk sums folded in chunk order
+        Vec3 reference;        // the c its list test used
     };
     std::array<Front, kMaxFronts> fronts_;
     std::vector<std::uint32_t> reach_; // per chunk: 1 + the largest partner of rows up to it
-    struct Snapshot {
+    struct Rollback {
         std::array<GrainVector<double>, 9> grain; // x, y, z, v, w
         std::array<GrainVector<double>, 3> shear; // the list's histories
         std::array<GrainVector<double>, 3 * WallShear::kSlots> wall;
         std::array<GrainVector<std::uint32_t>, WallShear::kBaseSlots> base_grain;
         GrainVector<std::uint8_t> touching;
     };
-    Snapshot snapshot_;
-    Vec3 previous_drift_{}; // drift_ one step earlier (predicts the next steps' c)
+    Rollback rollback_;
+    Vec3 previous_mean_displacement_{}; // mean_displacement_ one step earlier (predicts the next
+                                        // steps' c)
     std::uint64_t multi_steps_ = 0, rollbacks_ = 0;
     // No sweep before this step: after an undone one, the steps it could not take are taken
     // one at a time (a performance choice only: a kept sweep is bitwise the single steps).
@@ -219,15 +222,15 @@ private:
     // sum's rounding is the same whichever pass drifted the grains.
     static constexpr std::size_t kChunk = 64;
     struct alignas(64) DriftPart {
-        DriftSum total;
-        std::vector<DriftSum> chunks;
+        DisplacementSum total;
+        std::vector<DisplacementSum> chunks;
     };
-    std::vector<DriftPart> drift_parts_;
+    std::vector<DriftPart> displacement_parts_;
     std::vector<std::size_t> block_;         // thread t owns rows [block_[t], block_[t + 1])
     std::vector<SharedChunk> shared_chunks_; // every block's, in block order
     std::vector<double> work_;               // cumulative work estimate (balance_threads)
     GrainVector<double> x0_, y0_, z0_;       // positions at the last rebuild
-    Vec3 drift_{};                           // mean displacement since then (see kick_drift)
+    Vec3 mean_displacement_{};               // mean displacement since then (see kick_drift)
     bool stale_ = false;
     // Within `advance`: the grains were already kicked and drifted past the last force
     // evaluation (by the fused pass), so the next step starts with its forces.

@@ -61,47 +61,47 @@ std::array<double*, 9> grain_arrays(Particles& p) {
 void Engine::save_chunk(std::size_t first, std::size_t last) {
     const auto grain = grain_arrays(p_);
     for (std::size_t a = 0; a < grain.size(); ++a)
-        std::copy(grain[a] + first, grain[a] + last, snapshot_.grain[a].data() + first);
+        std::copy(grain[a] + first, grain[a] + last, rollback_.grain[a].data() + first);
     const std::size_t k0 = list_.row_begin(first), k1 = list_.row_begin(last);
     double* shear[3] = {list_.shear_x(), list_.shear_y(), list_.shear_z()};
     for (int a = 0; a < 3; ++a)
-        std::copy(shear[a] + k0, shear[a] + k1, snapshot_.shear[a].data() + k0);
+        std::copy(shear[a] + k0, shear[a] + k1, rollback_.shear[a].data() + k0);
     for (std::size_t i = first; i < last; ++i) {
         const std::uint8_t bits = wall_shear_.touching[i];
-        snapshot_.touching[i] = bits;
+        rollback_.touching[i] = bits;
         if (bits == 0) continue;
         for (int w = 0; w < slots_; ++w) {
-            snapshot_.wall[3 * w][i] = wall_shear_.x[w][i];
-            snapshot_.wall[3 * w + 1][i] = wall_shear_.y[w][i];
-            snapshot_.wall[3 * w + 2][i] = wall_shear_.z[w][i];
+            rollback_.wall[3 * w][i] = wall_shear_.x[w][i];
+            rollback_.wall[3 * w + 1][i] = wall_shear_.y[w][i];
+            rollback_.wall[3 * w + 2][i] = wall_shear_.z[w][i];
         }
         if (slots_ > WallShear::kWalls)
             for (int b = 0; b < WallShear::kBaseSlots; ++b)
-                snapshot_.base_grain[b][i] = wall_shear_.base_grain[b][i];
+                rollback_.base_grain[b][i] = wall_shear_.base_grain[b][i];
     }
 }
 
-void Engine::restore_snapshot() {
+void Engine::roll_back() {
     const std::size_t n = p_.size();
     const auto grain = grain_arrays(p_);
     for (std::size_t a = 0; a < grain.size(); ++a)
-        std::copy(snapshot_.grain[a].begin(), snapshot_.grain[a].begin() + n, grain[a]);
+        std::copy(rollback_.grain[a].begin(), rollback_.grain[a].begin() + n, grain[a]);
     double* shear[3] = {list_.shear_x(), list_.shear_y(), list_.shear_z()};
     for (int a = 0; a < 3; ++a)
-        std::copy(snapshot_.shear[a].begin(), snapshot_.shear[a].begin() + list_.pairs(), shear[a]);
+        std::copy(rollback_.shear[a].begin(), rollback_.shear[a].begin() + list_.pairs(), shear[a]);
     for (std::size_t i = 0; i < n; ++i) {
-        const std::uint8_t bits = snapshot_.touching[i];
+        const std::uint8_t bits = rollback_.touching[i];
         wall_shear_.touching[i] = bits;
         for (int w = 0; w < slots_; ++w) {
             const bool set = (bits >> w) & 1u;
-            wall_shear_.x[w][i] = set ? snapshot_.wall[3 * w][i] : 0.0;
-            wall_shear_.y[w][i] = set ? snapshot_.wall[3 * w + 1][i] : 0.0;
-            wall_shear_.z[w][i] = set ? snapshot_.wall[3 * w + 2][i] : 0.0;
+            wall_shear_.x[w][i] = set ? rollback_.wall[3 * w][i] : 0.0;
+            wall_shear_.y[w][i] = set ? rollback_.wall[3 * w + 1][i] : 0.0;
+            wall_shear_.z[w][i] = set ? rollback_.wall[3 * w + 2][i] : 0.0;
         }
         // A free slot's glued-grain index is never read: only those in use are restored.
         for (int b = 0; b < slots_ - WallShear::kWalls; ++b)
             if ((bits >> (WallShear::kWalls + b)) & 1u)
-                wall_shear_.base_grain[b][i] = snapshot_.base_grain[b][i];
+                wall_shear_.base_grain[b][i] = rollback_.base_grain[b][i];
     }
     // A sweep starts on loads reset to gravity (the previous drift did it).
     reset_loads(0);
@@ -109,20 +109,21 @@ void Engine::restore_snapshot() {
 
 int Engine::multi_step(int fronts) {
     const std::size_t n = p_.size(), chunks = reach_.size();
-    for (auto& a : snapshot_.grain) a.resize(n);
-    for (auto& a : snapshot_.shear) a.resize(list_.pairs());
-    for (int w = 0; w < 3 * slots_; ++w) snapshot_.wall[w].resize(n);
+    for (auto& a : rollback_.grain) a.resize(n);
+    for (auto& a : rollback_.shear) a.resize(list_.pairs());
+    for (int w = 0; w < 3 * slots_; ++w) rollback_.wall[w].resize(n);
     if (slots_ > WallShear::kWalls)
-        for (auto& a : snapshot_.base_grain) a.resize(n);
-    snapshot_.touching.resize(n);
-    const Vec3 per_step = drift_ - previous_drift_;
+        for (auto& a : rollback_.base_grain) a.resize(n);
+    rollback_.touching.resize(n);
+    const Vec3 per_step = mean_displacement_ - previous_mean_displacement_;
     for (int m = 0; m < fronts; ++m) {
         Front& f = fronts_[m];
         f.loads.boundary = {};
         f.loads.max_overlap = 0.0;
         f.total = {};
         // Front 0's c is the single step's own; the others' a prediction.
-        f.reference = m == 0 ? drift_ : drift_ + static_cast<double>(m) * per_step;
+        f.reference =
+            m == 0 ? mean_displacement_ : mean_displacement_ + static_cast<double>(m) * per_step;
     }
 
     std::array<std::size_t, kMaxFronts> done{}; // chunks each front has drifted
@@ -144,20 +145,21 @@ int Engine::multi_step(int fronts) {
     // The single steps' decisions, where they can be told.
     const double limit = 0.5 * params_.skin;
     constexpr double kRounding = 1e-9; // relative margin for the rounding of |d - c|
-    // The mean drift after each front's drift, summed and rounded as combine_drift does.
+    // The mean drift after each front's drift, summed and rounded as combine_displacements does.
     std::array<Vec3, kMaxFronts> after{};
     for (int m = 0; m < fronts; ++m) {
         Vec3 sum{};
         sum += fronts_[m].total.sum;
-        after[m] = mean_drift(sum);
+        after[m] = mean_displacement(sum);
     }
     bool keep = true, stale = false;
     int good = 0; // fronts before the first that failed
     for (int m = 0; m < fronts && keep; ++m) {
         const Front& f = fronts_[m];
         // The single step tests front m's drift against the mean drift before it.
-        const Vec3 c = m == 0 ? drift_ : after[m - 1];
-        const bool drifted_far = !(norm2(after[m]) <= kMaxCommonDrift * kMaxCommonDrift);
+        const Vec3 c = m == 0 ? mean_displacement_ : after[m - 1];
+        const bool drifted_far =
+            !(norm2(after[m]) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
         const double error = std::sqrt(norm2(c - f.reference));
         const double largest = std::sqrt(f.total.excursion);
         const bool passed =
@@ -169,7 +171,7 @@ int Engine::multi_step(int fronts) {
         if (keep) good = m + 1;
     }
     if (!keep) {
-        restore_snapshot();
+        roll_back();
         ++rollbacks_;
         if (good < 2) {
             multi_from_ = step_ + static_cast<std::uint64_t>(fronts);
@@ -181,9 +183,9 @@ int Engine::multi_step(int fronts) {
         return taken;
     }
     const Front& last = fronts_[fronts - 1];
-    drift_parts_[0].total = last.total;
-    combine_drift(); // drift_ from the last front's sums
-    previous_drift_ = after[fronts - 2];
+    displacement_parts_[0].total = last.total;
+    combine_displacements(); // mean_displacement_ from the last front's sums
+    previous_mean_displacement_ = after[fronts - 2];
     stale_ = stale;
     boundary_ = last.loads.boundary;
     max_overlap_ = last.loads.max_overlap;

@@ -1,5 +1,7 @@
 #include "core/reference_stepper.hpp"
 
+#include "core/contact_kinematics.hpp"
+
 #include <cmath>
 
 namespace chuteflow::core {
@@ -75,14 +77,10 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
             Vec3& history = pairs[key];
             if (const auto old = pair_history_.find(key); old != pair_history_.end())
                 history = old->second;
-            const Vec3 nrm = (1.0 / r) * Vec3{dx, dy, dz};
-            const Vec3 wsum =
-                ri * Vec3{p.wx[i], p.wy[i], p.wz[i]} + rj * Vec3{p.wx[j], p.wy[j], p.wz[j]};
-            const Vec3 vrel = Vec3{p.vx[i], p.vy[i], p.vz[i]} - Vec3{p.vx[j], p.vy[j], p.vz[j]} -
-                              cross(wsum, nrm);
-            const double mi = p.mass[i], mj = p.mass[j];
-            const ContactLoad c = laws.grain.apply(
-                {nrm, ri + rj - r, vrel, mi * mj / (mi + mj), ri * rj / (ri + rj)}, history);
+            const ContactLoad c =
+                grain_pair_load(laws.grain, {dx, dy, dz}, r, ri, rj, {p.vx[i], p.vy[i], p.vz[i]},
+                                {p.wx[i], p.wy[i], p.wz[i]}, {p.vx[j], p.vy[j], p.vz[j]},
+                                {p.wx[j], p.wy[j], p.wz[j]}, p.mass[i], p.mass[j], history);
             add(i, c.force, ri * c.torque_per_radius);
             add(j, -c.force, rj * c.torque_per_radius);
         }
@@ -100,10 +98,9 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
             Vec3& history = wall_pairs[key];
             if (const auto old = wall_history_.find(key); old != wall_history_.end())
                 history = old->second;
-            const Vec3 vrel = Vec3{p.vx[i], p.vy[i], p.vz[i]} -
-                              r * cross(Vec3{p.wx[i], p.wy[i], p.wz[i]}, kNormal[w]);
             const ContactLoad c =
-                laws.wall.apply({kNormal[w], r - distance[w], vrel, p.mass[i], r}, history);
+                plane_load(laws.wall, kNormal[w], distance[w], r, {p.vx[i], p.vy[i], p.vz[i]},
+                           {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
             add(i, c.force, r * c.torque_per_radius);
             Vec3& on = w == 0 ? boundary_.base : w == 1 ? boundary_.left : boundary_.right;
             on += -c.force;
@@ -120,16 +117,14 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
             const double d2 = dx * dx + dy * dy + dz * dz;
             if (d2 >= (r + rb) * (r + rb)) continue;
             const double d = std::sqrt(d2);
-            const Vec3 nrm = (1.0 / d) * Vec3{dx, dy, dz};
-            const Vec3 vrel =
-                Vec3{p.vx[i], p.vy[i], p.vz[i]} - r * cross(Vec3{p.wx[i], p.wy[i], p.wz[i]}, nrm);
             // Keys 3, 4, ...: after the three walls.
             const auto key = std::make_pair(p.id[i], 3 + static_cast<int>(b));
             Vec3& history = wall_pairs[key];
             if (const auto old = wall_history_.find(key); old != wall_history_.end())
                 history = old->second;
             const ContactLoad c =
-                laws.wall.apply({nrm, r + rb - d, vrel, p.mass[i], r * rb / (r + rb)}, history);
+                glued_sphere_load(laws.wall, {dx, dy, dz}, d, r, rb, {p.vx[i], p.vy[i], p.vz[i]},
+                                  {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
             add(i, c.force, r * c.torque_per_radius);
             boundary_.base += -c.force;
         }
