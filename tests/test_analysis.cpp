@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -79,6 +81,43 @@ TEST(SteadyState, FluctuatingPlateauIsSteadyAndARampIsNot) {
     EXPECT_TRUE(analysis::kinetic_energy_steady(flat).steady);
     EXPECT_FALSE(analysis::kinetic_energy_steady(ramp).steady);
     EXPECT_FALSE(analysis::kinetic_energy_steady(std::vector<double>(10, 1.0)).steady); // too short
+}
+
+// run.stop_when_steady on a synthetic saturation from rest, as a sweep point meets it: the
+// kinetic energy of V(t) = V_L tanh(t / tau) (KE ~ V^2) with 1 % noise, sampled every 0.5,
+// tested every 5 as the run does, with the paper's 500 window. The first time the test
+// passes, t_s, the energy has saturated: the window [t_s, t_s + 500] the run then averages
+// holds a mean within 0.5 % of the saturated energy; and it passes within 500 + 5 tau of the
+// start (not long after). A ramp that never saturates never passes (the point runs to its
+// cap, run.duration).
+TEST(SteadyState, AStopWhenSteadyRunAveragesOnlyTheSaturatedFlow) {
+    for (const double tau : {30.0, 100.0, 200.0}) {
+        setup::Random rng(static_cast<std::uint64_t>(tau));
+        std::vector<double> t, ke, ramp;
+        double t_s = -1;
+        for (int k = 0; k <= 8000 && t_s < 0; ++k) {
+            t.push_back(0.5 * k);
+            const double v = std::tanh(t.back() / tau);
+            ke.push_back(v * v * (1.0 + 0.01 * rng.normal()));
+            if (k % 10 == 0 && analysis::steady_over_last(t, ke, 500.0)) t_s = t.back();
+        }
+        ASSERT_GT(t_s, 0.0) << tau;
+        double mean = 0;
+        for (double s = t_s; s <= t_s + 500.0; s += 0.5) {
+            const double v = std::tanh(s / tau);
+            mean += v * v / 1001.0;
+        }
+        std::cout << "tau " << tau << ": steady at t = " << t_s << ", the window's mean energy "
+                  << mean << " of the saturated\n";
+        EXPECT_GT(mean, 0.995) << tau;
+        EXPECT_LT(t_s, 500.0 + 5.0 * tau) << tau;
+    }
+    std::vector<double> t, ramp;
+    for (int k = 0; k <= 4000; ++k) {
+        t.push_back(0.5 * k);
+        ramp.push_back(1.0 + 0.001 * t.back());
+        EXPECT_FALSE(k % 10 == 0 && analysis::steady_over_last(t, ramp, 500.0)) << t.back();
+    }
 }
 
 TEST(Atmosphere, ScaleHeightOfAnExponentialAboveALiftedCore) {

@@ -113,6 +113,8 @@ TEST(Sweep, RunsTheGridThenRerunsWithoutRecomputing) {
               "angle_deg,mass_holdup,N,V_L,tau,mu_b,mu_w,com_z,median_z,wall_weight_ratio,"
               "regime,steady");
     EXPECT_EQ(count(table, ",finished,"), 4) << table;
+    // Without run.stop_when_steady every point ran its run.duration.
+    EXPECT_EQ(count(table, ",3,duration,finished,"), 4) << table;
     for (const char* name : {"theta25_H2", "theta25_H4", "theta40_H2", "theta40_H4"}) {
         EXPECT_TRUE(fs::exists(dir / "out" / name / "summary.json")) << name;
         EXPECT_NE(table.find(name), std::string::npos);

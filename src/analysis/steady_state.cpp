@@ -1,5 +1,7 @@
 #include "analysis/steady_state.hpp"
 
+#include <algorithm>
+
 #include "analysis/blocking.hpp"
 
 #include <cmath>
@@ -19,6 +21,12 @@ SteadyState kinetic_energy_steady(std::span<const double> ke) {
     s.steady =
         s.change_sigma <= kSteadySigmas || std::abs(s.relative_change) <= kSteadyRelativeTolerance;
     return s;
+}
+
+bool steady_over_last(std::span<const double> t, std::span<const double> ke, double window) {
+    if (t.empty() || t.back() < window) return false;
+    const auto first = std::lower_bound(t.begin(), t.end(), t.back() - window) - t.begin();
+    return kinetic_energy_steady(ke.subspan(static_cast<std::size_t>(first))).steady;
 }
 
 } // namespace chuteflow::analysis

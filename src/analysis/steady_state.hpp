@@ -23,4 +23,11 @@ inline constexpr double kAtRest = 1e-9; // mgD
 // Needs at least 32 samples; fewer are never steady.
 SteadyState kinetic_energy_steady(std::span<const double> kinetic_energy);
 
+// The test of run.stop_when_steady, on a time series (t increasing): whether the kinetic
+// energy of the last `window` of time is steady; never before t reaches `window`. A run that
+// passes it averages one more window and stops, so that its averaging window starts once
+// the energy has saturated (tested on a synthetic saturation, tests/test_analysis.cpp).
+bool steady_over_last(std::span<const double> t, std::span<const double> kinetic_energy,
+                      double window);
+
 } // namespace chuteflow::analysis

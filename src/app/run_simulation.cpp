@@ -87,11 +87,7 @@ public:
     const analysis::Columns& columns() const { return columns_; }
     // Kinetic energy over the last `window` of simulated time.
     bool steady_over(double window) const {
-        const auto& t = columns_.at("t");
-        const auto& ke = columns_.at("kinetic_energy");
-        if (t.empty() || t.back() < window) return false;
-        const auto first = std::lower_bound(t.begin(), t.end(), t.back() - window) - t.begin();
-        return analysis::kinetic_energy_steady(std::span<const double>(ke).subspan(first)).steady;
+        return analysis::steady_over_last(columns_.at("t"), columns_.at("kinetic_energy"), window);
     }
 
 private:

@@ -75,11 +75,23 @@ SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir,
     return t;
 }
 
+namespace {
+// Why a finished point stopped: "steady" when run.stop_when_steady ended it before its
+// run.duration (the energy steady over one window, then one more window averaged),
+// "duration" when it ran to its end (the cap).
+std::string stop_reason(const SweepPoint& p, const analysis::Summary& s,
+                        const std::string& status) {
+    if (status != "finished") return "";
+    const double duration = p.config.run.duration;
+    return s.window_end < duration * (1.0 - 1e-9) ? "steady" : "duration";
+}
+} // namespace
+
 std::string phase_diagram_csv(const SweepTables& t) {
     std::string out = "angle_deg,mass_holdup,N,V_L,tau,mu_b,mu_w,com_z,median_z,"
                       "wall_weight_ratio,regime,steady,V_L_err,tau_err,mu_b_err,mu_w_err,"
                       "com_z_err,median_z_err,wall_weight_ratio_err,regime_ambiguous,t_end,"
-                      "status,dir\n";
+                      "stop,status,dir\n";
     for (const PointRow& r : t.rows) {
         out += fmt::format("{},{},", r.point->angle_deg, r.point->mass_holdup);
         if (r.summary) {
@@ -92,8 +104,9 @@ std::string phase_diagram_csv(const SweepTables& t) {
                 num(s.fit.v_limit_err), num(s.fit.tau_err), num(s.mu_b.error), num(s.mu_w.error),
                 num(s.com_z.error), num(s.median_z.error), num(s.wall_weight_ratio.error),
                 s.regime && s.regime->ambiguous ? 1 : 0, num(s.window_end));
+            out += stop_reason(*r.point, s, r.status) + ",";
         } else {
-            out += std::string(19, ',');
+            out += std::string(20, ',');
         }
         // Statuses and names hold no commas or quotes.
         out += fmt::format("{},{}\n", r.status, r.point->name);
