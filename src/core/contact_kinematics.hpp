@@ -11,14 +11,18 @@ namespace chuteflow::core {
 
 // Grains i and j, separation d = x_i - x_j of length r < r_i + r_j: the normal points from j
 // to i and the relative velocity is that of i's contact point against j's.
-template <class Law>
-inline ContactLoad grain_pair_load(const Law& law, Vec3 d, double r, double ri, double rj, Vec3 vi,
-                                   Vec3 wi, Vec3 vj, Vec3 wj, double mi, double mj, Vec3& history) {
+inline ContactKinematics grain_pair_kinematics(Vec3 d, double r, double ri, double rj, Vec3 vi,
+                                               Vec3 wi, Vec3 vj, Vec3 wj, double mi, double mj) {
     const double contact = ri + rj;
     const Vec3 nrm = (1.0 / r) * d;
     const Vec3 wsum = ri * wi + rj * wj;
     const Vec3 vrel = vi - vj - cross(wsum, nrm);
-    return law.apply({nrm, contact - r, vrel, mi * mj / (mi + mj), ri * rj / contact}, history);
+    return {nrm, contact - r, vrel, mi * mj / (mi + mj), ri * rj / contact};
+}
+template <class Law>
+inline ContactLoad grain_pair_load(const Law& law, Vec3 d, double r, double ri, double rj, Vec3 vi,
+                                   Vec3 wi, Vec3 vj, Vec3 wj, double mi, double mj, Vec3& history) {
+    return law.apply(grain_pair_kinematics(d, r, ri, rj, vi, wi, vj, wj, mi, mj), history);
 }
 
 // A grain of radius r at `distance` < r from a flat wall of unit normal `normal` (into the
