@@ -56,6 +56,11 @@ TEST(BumpyBase, ARandomMonolayerCoversTheBaseWithoutOverlapsOrHoles) {
     std::cout << base.x.size() << " glued grains, closest pair " << closest
               << ", largest distance to a glued centre " << gap << "\n";
     EXPECT_LT(gap, 1.0);
+    // A channel 2.5 d_b wide cannot hold that coverage in one layer (two rows at most): the
+    // relaxation says so rather than leave disks overlapping.
+    for (const bool periodic : {false, true})
+        EXPECT_THROW(setup::random_monolayer({12.0, 2.5, periodic}, 1.0, 4), std::invalid_argument)
+            << periodic;
     // Another seed, another base; the same seed, the same base.
     EXPECT_NE(setup::random_monolayer(ch, 1.0, 8).x, base.x);
     EXPECT_EQ(setup::random_monolayer(ch, 1.0, 7).x, base.x);
