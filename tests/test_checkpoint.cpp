@@ -265,7 +265,10 @@ TEST(Checkpoint, SigtermMidIntervalIsAnsweredWithinASecond) {
     const int ms = milliseconds(r);
     EXPECT_GE(ms, 0) << r.output;
     EXPECT_LT(ms, 1000) << r.output;
-    EXPECT_NE(r.output.find("interrupted at t = 0.00"), std::string::npos) << r.output;
+    // Long before the interval's end (t = 0.01); the time may print as 9.2e-05.
+    const auto at = r.output.find("interrupted at t = ");
+    ASSERT_NE(at, std::string::npos) << r.output;
+    EXPECT_LT(std::stod(r.output.substr(at + 19)), 0.005) << r.output;
 }
 
 // The checkpoint of a stop between two samples holds the interval's time-series sums: the
