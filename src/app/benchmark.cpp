@@ -1,6 +1,8 @@
 #include "app/benchmark.hpp"
 
+#include "app/prepared_run.hpp"
 #include "core/engine.hpp"
+#include "io/config.hpp"
 #include "setup/orthorhombic_lattice.hpp"
 
 #include <fmt/format.h>
@@ -194,12 +196,27 @@ void run_flowing_scaling(int threads, double scale, std::vector<BenchResult>& re
     time_sizes("flowing", engines, 0.5 * scale, results, out);
 }
 
+// `steps` from each engine's state (one per thread count), in turns of 0.5 time units; the
+// engines are left at the end of their runs.
+void time_thread_counts(const std::string& name, const char* phase,
+                        std::vector<core::Engine>& engines, std::uint64_t steps,
+                        std::vector<BenchResult>& results, std::ostream& out) {
+    constexpr double kTurn = 0.5;
+    std::vector<Repeats> counts;
+    for (const core::Engine& e : engines)
+        counts.emplace_back(e, 1, steps, steps_of(kTurn, e.params()));
+    in_turns(counts);
+    for (std::size_t k = 0; k < engines.size(); ++k) {
+        results.push_back(counts[k].report(name, phase, out));
+        engines[k] = std::move(counts[k].run());
+    }
+}
+
 // The phases, one engine per thread count; a timed phase's thread counts in turns of 0.5
 // time units.
 void run_phases(const std::string& name, const std::vector<Phase>& phases,
                 const std::vector<int>& threads, double scale, std::vector<BenchResult>& results,
                 std::ostream& out) {
-    constexpr double kTurn = 0.5;
     double angle = phases.front().angle_deg;
     std::vector<core::Engine> engines;
     for (int t : threads) {
@@ -222,15 +239,28 @@ void run_phases(const std::string& name, const std::vector<Phase>& phases,
             for (core::Engine& e : engines) e.advance(steps);
             continue;
         }
-        std::vector<Repeats> counts;
-        for (const core::Engine& e : engines)
-            counts.emplace_back(e, 1, steps, steps_of(kTurn, params));
-        in_turns(counts);
-        for (std::size_t k = 0; k < engines.size(); ++k) {
-            results.push_back(counts[k].report(name, ph.name, out));
-            engines[k] = std::move(counts[k].run());
-        }
+        time_thread_counts(name, ph.name, engines, steps, results, out);
     }
+}
+
+// The deep bed (the LAMMPS anchor's): the run's own lattice start (`chuteflow run`'s
+// defaults: e 0.972 / 0.8, mu 0.33 / 0.596, k_n 2e5) at H = 20 (51,948 grains), theta = 35
+// deg, dt = 1e-4, 6 time units into its collapse on the most threads asked; from that state
+// (positions, velocities, spins: contact histories start afresh, as in a copy to LAMMPS) each
+// thread count is timed over 1 time unit.
+void run_deep(const std::vector<int>& threads, double scale, std::vector<BenchResult>& results,
+              std::ostream& out) {
+    const auto prepared = [](int t) {
+        return prepare_run(io::parse_config("", "bench deep", ".",
+                                            {"flow.angle_deg=35", "flow.mass_holdup=20",
+                                             "run.dt=1e-4", "run.threads=" + std::to_string(t)}));
+    };
+    const PreparedRun start = prepared(*std::max_element(threads.begin(), threads.end()));
+    core::Engine collapse(start.params, start.particles);
+    collapse.advance(steps_of(6.0 * scale, start.params));
+    std::vector<core::Engine> engines;
+    for (int t : threads) engines.emplace_back(prepared(t).params, collapse.particles());
+    time_thread_counts("deep", "bed", engines, steps_of(1.0 * scale, start.params), results, out);
 }
 
 } // namespace
@@ -245,6 +275,8 @@ std::vector<BenchResult> run_benchmark(const BenchOptions& o, std::ostream& out)
     } else if (o.name == "dense") {
         run_phases(o.name, {{"settle", 5.0, false, 0.0}, {"settled", 2.0, true, 0.0}}, o.threads,
                    o.time_scale, results, out);
+    } else if (o.name == "deep") {
+        run_deep(o.threads, o.time_scale, results, out);
     } else if (o.name == "scaling") {
         for (int threads : o.threads) {
             std::vector<core::Engine> engines;
@@ -259,7 +291,7 @@ std::vector<BenchResult> run_benchmark(const BenchOptions& o, std::ostream& out)
         }
     } else {
         throw std::invalid_argument("bench: unknown benchmark '" + o.name +
-                                    "' (protocol, dense or scaling)");
+                                    "' (protocol, dense, deep or scaling)");
     }
     return results;
 }

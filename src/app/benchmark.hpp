@@ -7,6 +7,10 @@
 //   k_n = 2e5, k_t = 2/7 k_n, e = 0.97 (grains and walls), mu = 0.33 / 0.596, dt = 1e-4,
 //   skin 0.1. Phase "collapse" times the first 10 time units, phase "flowing" the next 5.
 // "dense": the same grains settled at theta = 0 for 5 time units, then timed for 2.
+// "deep": the deep bed of the LAMMPS anchor (../shared/anchors/lammps/README.md): the run's own
+//   lattice start at H = 20 (51,948 grains), theta = 35 deg, the run's default materials,
+//   dt = 1e-4; 6 time units of its collapse (not timed), then 1 time unit timed from that
+//   state (positions, velocities and spins; histories afresh).
 // "scaling": phase "collapse": the protocol lattice widened f times (N = 12,987 f), the first
 //   0.5 time units timed, for f = 1, 8, 77 (N up to 10^6); phase "flowing": the protocol's
 //   flow after its 10 time units of collapse (not timed, nor scaled by time_scale), tiled

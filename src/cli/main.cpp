@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     export_cmd->add_option("file", export_file, "Init file to write (CSV)")->required();
     auto* bench = cli.add_subcommand("bench", "Throughput on a standard problem (grain-steps/s)");
     chuteflow::app::BenchOptions bench_options;
-    bench->add_option("name", bench_options.name, "protocol (default), dense or scaling");
+    bench->add_option("name", bench_options.name, "protocol (default), dense, deep or scaling");
     bench->add_option("--threads", bench_options.threads, "Thread counts to measure (default 1 2)")
         ->delimiter(',');
     bench

@@ -10,19 +10,22 @@
 namespace chuteflow::core {
 
 // Grains i and j, separation d = x_i - x_j of length r < r_i + r_j: the normal points from j
-// to i and the relative velocity is that of i's contact point against j's.
-inline ContactKinematics grain_pair_kinematics(Vec3 d, double r, double ri, double rj, Vec3 vi,
-                                               Vec3 wi, Vec3 vj, Vec3 wj, double mi, double mj) {
-    const double contact = ri + rj;
-    const Vec3 nrm = (1.0 / r) * d;
-    const Vec3 wsum = ri * wi + rj * wj;
-    const Vec3 vrel = vi - vj - cross(wsum, nrm);
+// to i and the relative velocity is that of i's contact point against j's. T: a double, or a
+// pack of contacts (core/lanes.hpp).
+template <class T>
+inline ContactKinematicsT<T> grain_pair_kinematics(Vec3T<T> d, T r, T ri, T rj, Vec3T<T> vi,
+                                                   Vec3T<T> wi, Vec3T<T> vj, Vec3T<T> wj, T mi,
+                                                   T mj) {
+    const T contact = ri + rj;
+    const Vec3T<T> nrm = (1.0 / r) * d;
+    const Vec3T<T> wsum = ri * wi + rj * wj;
+    const Vec3T<T> vrel = vi - vj - cross(wsum, nrm);
     return {nrm, contact - r, vrel, mi * mj / (mi + mj), ri * rj / contact};
 }
 template <class Law>
 inline ContactLoad grain_pair_load(const Law& law, Vec3 d, double r, double ri, double rj, Vec3 vi,
                                    Vec3 wi, Vec3 vj, Vec3 wj, double mi, double mj, Vec3& history) {
-    return law.apply(grain_pair_kinematics(d, r, ri, rj, vi, wi, vj, wj, mi, mj), history);
+    return law.apply(grain_pair_kinematics<double>(d, r, ri, rj, vi, wi, vj, wj, mi, mj), history);
 }
 
 // A grain of radius r at `distance` < r from a flat wall of unit normal `normal` (into the

@@ -4,35 +4,43 @@
 //
 // A law is a small value type chosen once per run (core/contact_laws.hpp): its parameters, the
 // size of its per-contact history (kHistory doubles), and
-//     ContactLoad apply(const ContactKinematics&, Vec3& history) const
-// which the grain-grain and grain-wall loops call for every touching pair. The loops are
-// generic over the law (one dispatch per chunk of rows, never a virtual call per contact);
-// the law knows nothing of lists, threads or walls.
+//     template <class T>
+//     ContactLoadT<T> apply(const ContactKinematicsT<T>&, Vec3T<T>& history) const
+// which the grain-grain and grain-wall loops call for every touching pair: T is a double, or
+// a pack of doubles (core/lanes.hpp) when the grain-grain loop evaluates several contacts at
+// once. A law is written once, branch-free (`choose`, `root`), so both give the same bits.
+// The loops are generic over the law (one dispatch per chunk of rows, never a virtual call
+// per contact); the law knows nothing of lists, threads or walls.
 //
 // Tangential (all laws): the shear displacement xi accumulates the tangential slip velocity,
 // is kept in the tangent plane as the contact rotates (projected, magnitude preserved), and
 // F_t = -k_t xi - g_t v_t is capped at mu F_n; on sliding xi is rescaled so that the spring
 // alone carries the Coulomb force. k_t and g_t are the law's (constant for the linear law,
 // growing with the overlap for Hertz-Mindlin).
+#include "core/lanes.hpp"
 #include "core/vec3.hpp"
 
 #include <cmath>
 
 namespace chuteflow::core {
 
-struct ContactKinematics {
-    Vec3 normal;            // unit vector pointing from the partner (grain j or wall) to grain i
-    double overlap;         // > 0 while in contact
-    Vec3 relative_velocity; // velocity of i's contact point relative to the partner's
-    double effective_mass;
-    double effective_radius; // r_i r_j / (r_i + r_j); r_i against a flat wall
+template <class T>
+struct ContactKinematicsT {
+    Vec3T<T> normal;            // unit vector pointing from the partner (grain j or wall) to i
+    T overlap;                  // > 0 while in contact
+    Vec3T<T> relative_velocity; // velocity of i's contact point relative to the partner's
+    T effective_mass;
+    T effective_radius; // r_i r_j / (r_i + r_j); r_i against a flat wall
 };
+using ContactKinematics = ContactKinematicsT<double>;
 
-struct ContactLoad {
-    Vec3 force;             // on grain i (the partner receives -force)
-    Vec3 torque_per_radius; // torque on a body = its radius times this (same sign for i and j)
-    double normal_force;    // F_n >= 0
+template <class T>
+struct ContactLoadT {
+    Vec3T<T> force;             // on grain i (the partner receives -force)
+    Vec3T<T> torque_per_radius; // torque on a body = its radius times this (same sign for i, j)
+    T normal_force;             // F_n >= 0
 };
+using ContactLoad = ContactLoadT<double>;
 
 enum class ContactModel { linear, hertz };
 
@@ -48,23 +56,25 @@ struct ContactMaterial {
 };
 
 // The tangential force for stiffness kt, damping gamma_t and Coulomb bound fmax, advancing
-// the history `shear` by the slip over dt (see the header comment).
-inline Vec3 tangential_force(const Vec3& n, const Vec3& vt, double kt, double gamma_t, double fmax,
-                             double dt, Vec3& shear) {
+// the history `shear` by the slip over dt (see the header comment). Branch-free: the scalar
+// form's tests (is there a history to turn? does the contact slide?) pick per lane.
+template <class T>
+inline Vec3T<T> tangential_force(const Vec3T<T>& n, const Vec3T<T>& vt, T kt, T gamma_t, T fmax,
+                                 double dt, Vec3T<T>& shear) {
     // Keep the shear history in the current tangent plane, with its magnitude.
-    const double s2 = norm2(shear);
-    if (s2 > 0.0) {
-        shear = shear - dot(shear, n) * n;
-        const double p2 = norm2(shear);
-        if (p2 > 0.0) shear = std::sqrt(s2 / p2) * shear;
-    }
+    const T s2 = norm2(shear);
+    const Vec3T<T> projected = shear - dot(shear, n) * n;
+    const T p2 = norm2(projected);
+    const auto turned = s2 > 0.0;
+    const auto rescaled = turned && p2 > 0.0; // (a history along n is only projected)
+    const Vec3T<T> kept = root(s2 / choose(rescaled, p2, T(1.0))) * projected;
+    shear = choose(rescaled, kept, choose(turned, projected, shear));
     shear += dt * vt;
-    Vec3 ft = -kt * shear - gamma_t * vt;
-    const double ft2 = norm2(ft);
-    if (ft2 > fmax * fmax) {
-        ft = (ft2 > 0.0 ? fmax / std::sqrt(ft2) : 0.0) * ft;
-        shear = (-1.0 / kt) * (ft + gamma_t * vt);
-    }
+    Vec3T<T> ft = -kt * shear - gamma_t * vt;
+    const T ft2 = norm2(ft);
+    const auto slides = ft2 > fmax * fmax; // (then ft2 > 0)
+    ft = choose(slides, (fmax / root(choose(slides, ft2, T(1.0)))) * ft, ft);
+    shear = choose(slides, (-1.0 / kt) * (ft + gamma_t * vt), shear);
     return ft;
 }
 

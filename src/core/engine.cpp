@@ -553,6 +553,17 @@ void Engine::contact_rows(std::size_t first, std::size_t last, std::size_t end, 
 template <class Law>
 void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size_t last,
                           std::size_t end, ThreadLoads& l) {
+    // The list keeps a 3-vector of history per pair (shear_x, _y, _z), as do the wall slots.
+    static_assert(Law::kHistory == 3, "the contact histories are stored as 3-vectors");
+    ContactBatch& batch = l.batch;
+    gather_contacts(first, last, batch);
+    l.max_overlap = std::max(l.max_overlap, batch.evaluate(laws.grain));
+    add_contact_loads(laws.wall, first, last, end, l);
+}
+
+// Pass 1 of the rows [first, last): the touching pairs' states into the batch (row by row,
+// in list order), the open pairs' histories forgotten.
+void Engine::gather_contacts(std::size_t first, std::size_t last, ContactBatch& batch) {
     // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the
     // compiler need not reload them for every pair.
     const double* __restrict x = p_.x.data();
@@ -571,6 +582,62 @@ void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size
     double* __restrict sx = list_.shear_x();
     double* __restrict sy = list_.shear_y();
     double* __restrict sz = list_.shear_z();
+    const Channel ch = params_.channel;
+    using B = ContactBatch;
+    constexpr std::size_t w = B::kWidth;
+    batch.reset(row_start[last] - row_start[first], last - first);
+    std::uint32_t* __restrict pair = batch.pair.data();
+    std::uint32_t* __restrict other = batch.partner.data();
+    // The count lives in a register (not the batch) while the rows are scanned.
+    std::size_t n = 0;
+    for (std::size_t i = first; i < last; ++i) {
+        const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i], mi = mass[i];
+        const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
+        const std::uint32_t row_end = row_start[i + 1];
+        for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
+            const std::uint32_t j = partner[k];
+            double dx = xi - x[j], dy = yi - y[j];
+            const double dz = zi - z[j];
+            ch.minimum_image(dx, dy);
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            const double rj = radius[j], contact = ri + rj;
+            if (r2 >= contact * contact) {
+                // Contact open: history forgotten, stored only if it is not already +0 (bit
+                // patterns: a -0 is reset too), so that the lines of a gas's open pairs are
+                // not written back every step.
+                if ((std::bit_cast<std::uint64_t>(sx[k]) | std::bit_cast<std::uint64_t>(sy[k]) |
+                     std::bit_cast<std::uint64_t>(sz[k])) != 0)
+                    sx[k] = sy[k] = sz[k] = 0.0;
+                continue;
+            }
+            pair[n] = k;
+            other[n] = j;
+            double* __restrict c = batch.at(n++);
+            c[B::dx * w] = dx, c[B::dy * w] = dy, c[B::dz * w] = dz, c[B::r2 * w] = r2;
+            c[B::ri * w] = ri, c[B::rj * w] = rj, c[B::mi * w] = mi, c[B::mj * w] = mass[j];
+            c[B::vix * w] = vi.x, c[B::viy * w] = vi.y, c[B::viz * w] = vi.z;
+            c[B::wix * w] = wi.x, c[B::wiy * w] = wi.y, c[B::wiz * w] = wi.z;
+            c[B::vjx * w] = vx[j], c[B::vjy * w] = vy[j], c[B::vjz * w] = vz[j];
+            c[B::wjx * w] = wx[j], c[B::wjy * w] = wy[j], c[B::wjz * w] = wz[j];
+            c[B::sx * w] = sx[k], c[B::sy * w] = sy[k], c[B::sz * w] = sz[k];
+        }
+        batch.end_row(n);
+    }
+}
+
+// Pass 3 of the rows [first, last): the batch's loads added row by row in list order (each
+// row followed by its grain's wall contacts: the grain's loads are complete for this thread
+// once its row is done, a half list's later rows never reaching it), the histories stored.
+// The loads on grains below `end` go to the particles, those past it to `l`'s interface.
+template <class Law>
+void Engine::add_contact_loads(const Law& wall_law, std::size_t first, std::size_t last,
+                               std::size_t end, ThreadLoads& l) {
+    const ContactBatch& batch = l.batch;
+    using B = ContactBatch;
+    const double* __restrict radius = p_.radius.data();
+    double* __restrict sx = list_.shear_x();
+    double* __restrict sy = list_.shear_y();
+    double* __restrict sz = list_.shear_z();
     // Loads on the block's own grains, and on the interface past it (index grain - end).
     double* __restrict fx = p_.fx.data();
     double* __restrict fy = p_.fy.data();
@@ -584,52 +651,34 @@ void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size
     double* __restrict ltx = l.tx.data();
     double* __restrict lty = l.ty.data();
     double* __restrict ltz = l.tz.data();
-    const Channel ch = params_.channel;
-    // The list keeps a 3-vector of history per pair (shear_x, _y, _z), as do the wall slots.
-    static_assert(Law::kHistory == 3, "the contact histories are stored as 3-vectors");
-    const Law law = laws.grain;
-    double max_overlap = 0.0;
+    constexpr std::size_t w = B::kWidth;
+    const std::uint32_t* __restrict pair = batch.pair.data();
+    const std::uint32_t* __restrict other = batch.partner.data();
+    double max_overlap = 0.0; // the walls'
+    std::size_t e = 0;
     for (std::size_t i = first; i < last; ++i) {
-        const Vec3 xi{x[i], y[i], z[i]};
         const double ri = radius[i];
+        const std::size_t row_end = batch.row_end(i - first);
+        // A row without contacts leaves its grain's loads as they are.
+        const bool touched = e < row_end;
         Vec3 fi{}, ti{};
-        bool touched = false; // a row without contacts leaves its grain's loads as they are
-        for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
-            const std::uint32_t j = partner[k];
-            double dx = xi.x - x[j], dy = xi.y - y[j];
-            const double dz = xi.z - z[j];
-            ch.minimum_image(dx, dy);
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            const double rj = radius[j], contact = ri + rj;
-            if (r2 >= contact * contact) {
-                // Contact open: history forgotten, stored only if it is not already +0 (bit
-                // patterns: a -0 is reset too), so that the lines of a gas's open pairs are
-                // not written back every step.
-                if ((std::bit_cast<std::uint64_t>(sx[k]) | std::bit_cast<std::uint64_t>(sy[k]) |
-                     std::bit_cast<std::uint64_t>(sz[k])) != 0)
-                    sx[k] = sy[k] = sz[k] = 0.0;
-                continue;
-            }
-            touched = true;
-            // Grain i's velocities and mass are loaded only for a contact (most listed
-            // pairs of a gas are open).
-            const double r = std::sqrt(r2);
-            Vec3 shear{sx[k], sy[k], sz[k]};
-            const ContactLoad c = grain_pair_load(
-                law, {dx, dy, dz}, r, ri, rj, {vx[i], vy[i], vz[i]}, {wx[i], wy[i], wz[i]},
-                {vx[j], vy[j], vz[j]}, {wx[j], wy[j], wz[j]}, mass[i], mass[j], shear);
-            sx[k] = shear.x;
-            sy[k] = shear.y;
-            sz[k] = shear.z;
-            fi += c.force;
-            ti += ri * c.torque_per_radius;
-            const Vec3 tj = rj * c.torque_per_radius;
+        for (; e < row_end; ++e) {
+            const std::uint32_t k = pair[e], j = other[e];
+            const double* __restrict c = batch.at(e);
+            sx[k] = c[B::sx * w];
+            sy[k] = c[B::sy * w];
+            sz[k] = c[B::sz * w];
+            const Vec3 force{c[B::fx * w], c[B::fy * w], c[B::fz * w]};
+            const Vec3 torque_per_radius{c[B::tx * w], c[B::ty * w], c[B::tz * w]};
+            fi += force;
+            ti += ri * torque_per_radius;
+            const Vec3 tj = c[B::rj * w] * torque_per_radius;
             // The reaction on j: into the block's loads, or past it into the interface.
             const auto react = [&](double* ax, double* ay, double* az, double* bx, double* by,
                                    double* bz, std::size_t q) {
-                ax[q] -= c.force.x;
-                ay[q] -= c.force.y;
-                az[q] -= c.force.z;
+                ax[q] -= force.x;
+                ay[q] -= force.y;
+                az[q] -= force.z;
                 bx[q] += tj.x;
                 by[q] += tj.y;
                 bz[q] += tj.z;
@@ -638,7 +687,6 @@ void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size
                 react(fx, fy, fz, tx, ty, tz, j);
             else
                 react(lfx, lfy, lfz, ltx, lty, ltz, j - end);
-            max_overlap = std::max(max_overlap, (contact - r) / (2.0 * std::min(ri, rj)));
         }
         const bool walls = near_walls(i);
         if (!touched && !walls) continue; // the grain's loads stay as they are
@@ -647,7 +695,7 @@ void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size
             force += fi;
             torque += ti;
         }
-        if (walls) wall_contacts(laws.wall, i, l, force, torque, max_overlap);
+        if (walls) wall_contacts(wall_law, i, l, force, torque, max_overlap);
         fx[i] = force.x;
         fy[i] = force.y;
         fz[i] = force.z;

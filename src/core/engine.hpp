@@ -4,6 +4,7 @@
 #include "core/bumpy_base.hpp"
 #include "core/cell_grid.hpp"
 #include "core/channel.hpp"
+#include "core/contact_batch.hpp"
 #include "core/contact_laws.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/observer.hpp"
@@ -156,6 +157,7 @@ private:
         std::vector<double> fx, fy, fz, tx, ty, tz;
         BoundaryForces boundary;
         double max_overlap = 0.0;
+        ContactBatch batch; // the closed contacts of the rows in progress
     };
     void contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l);
     // The rows' scheduling (restrict pointers, where each reaction goes); the physics of each
@@ -163,6 +165,10 @@ private:
     template <class Law>
     void contact_rows(const LawPair<Law>& laws, std::size_t first, std::size_t last,
                       std::size_t end, ThreadLoads& l);
+    void gather_contacts(std::size_t first, std::size_t last, ContactBatch& batch);
+    template <class Law>
+    void add_contact_loads(const Law& wall_law, std::size_t first, std::size_t last,
+                           std::size_t end, ThreadLoads& l);
     std::size_t row_reach(std::size_t first, std::size_t last) const;
     bool near_walls(std::size_t i) const;
     void set_up_base();

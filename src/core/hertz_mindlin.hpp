@@ -42,15 +42,16 @@ public:
     const ContactMaterial& material() const { return material_; }
     double effective_modulus() const { return e_star_; }
 
-    ContactLoad apply(const ContactKinematics& c, Vec3& shear) const {
-        const Vec3 n = c.normal;
-        const double vn = dot(c.relative_velocity, n); // < 0 while approaching
-        const Vec3 vt = c.relative_velocity - vn * n;
-        const double kn = 2.0 * e_star_ * std::sqrt(c.effective_radius * c.overlap);
-        const double gamma_n = alpha_ * std::sqrt(c.effective_mass * kn);
-        double fn = (2.0 / 3.0) * kn * c.overlap - gamma_n * vn;
-        if (fn < 0.0) fn = 0.0;
-        const Vec3 ft =
+    template <class T>
+    ContactLoadT<T> apply(const ContactKinematicsT<T>& c, Vec3T<T>& shear) const {
+        const Vec3T<T> n = c.normal;
+        const T vn = dot(c.relative_velocity, n); // < 0 while approaching
+        const Vec3T<T> vt = c.relative_velocity - vn * n;
+        const T kn = 2.0 * e_star_ * root(c.effective_radius * c.overlap);
+        const T gamma_n = alpha_ * root(c.effective_mass * kn);
+        T fn = (2.0 / 3.0) * kn * c.overlap - gamma_n * vn;
+        fn = choose(fn < 0.0, T(0.0), fn);
+        const Vec3T<T> ft =
             tangential_force(n, vt, kt_ratio_ * kn, material_.tangential_damping_ratio * gamma_n,
                              material_.friction * fn, dt_, shear);
         return {fn * n + ft, -cross(n, ft), fn};

@@ -30,20 +30,23 @@ public:
     static double clamped_restitution(double restitution);
     static double clamped_contact_time(double stiffness, double restitution, double effective_mass);
 
-    double normal_damping(double effective_mass) const {
-        return damping_factor_ * std::sqrt(effective_mass);
+    template <class T>
+    T normal_damping(T effective_mass) const {
+        return damping_factor_ * root(effective_mass);
     }
     const ContactMaterial& material() const { return material_; }
 
-    ContactLoad apply(const ContactKinematics& c, Vec3& shear) const {
-        const Vec3 n = c.normal;
-        const double vn = dot(c.relative_velocity, n); // < 0 while approaching
-        const Vec3 vt = c.relative_velocity - vn * n;
-        const double gamma_n = normal_damping(c.effective_mass);
-        double fn = kn_ * c.overlap - gamma_n * vn;
-        if (fn < 0.0) fn = 0.0;
-        const Vec3 ft = tangential_force(n, vt, kt_, material_.tangential_damping_ratio * gamma_n,
-                                         material_.friction * fn, dt_, shear);
+    template <class T>
+    ContactLoadT<T> apply(const ContactKinematicsT<T>& c, Vec3T<T>& shear) const {
+        const Vec3T<T> n = c.normal;
+        const T vn = dot(c.relative_velocity, n); // < 0 while approaching
+        const Vec3T<T> vt = c.relative_velocity - vn * n;
+        const T gamma_n = normal_damping(c.effective_mass);
+        T fn = kn_ * c.overlap - gamma_n * vn;
+        fn = choose(fn < 0.0, T(0.0), fn);
+        const Vec3T<T> ft =
+            tangential_force(n, vt, T(kt_), material_.tangential_damping_ratio * gamma_n,
+                             material_.friction * fn, dt_, shear);
         return {fn * n + ft, -cross(n, ft), fn};
     }
 

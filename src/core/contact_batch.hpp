@@ -1,0 +1,149 @@
+#pragma once
+// The closed grain-grain contacts of a chunk of rows, laid out for the law in lanes.
+//
+// The grain-grain loop works in three passes over a chunk of rows: it finds the touching
+// pairs and copies their two grains' states here (scalar: which pairs touch is a branch per
+// pair), `evaluate` runs the law over them a pack of contacts at a time (core/lanes.hpp), and
+// the loop then adds the loads in the rows' order. A lane takes the operations of a scalar
+// evaluation, so the loads, their order of summation and the trajectory are bitwise those
+// of one contact at a time, whatever the pack's width.
+#include "core/contact_kinematics.hpp"
+#include "core/lanes.hpp"
+#include "core/staggered_allocator.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace chuteflow::core {
+
+class ContactBatch {
+public:
+    // The fields of a contact: inputs, then the law's outputs (the shear history is both).
+    // Stored pack by pack (a pack's kWidth contacts, field after field), so that a contact's
+    // fields lie at fixed offsets from one pointer (`at`) and a field of a pack is one
+    // aligned load.
+    enum Field : int {
+        dx,
+        dy,
+        dz,
+        r2, // separation x_i - x_j (minimum image) and its square
+        ri,
+        rj,
+        mi,
+        mj, // radii and masses
+        vix,
+        viy,
+        viz,
+        wix,
+        wiy,
+        wiz, // grain i's velocity and spin
+        vjx,
+        vjy,
+        vjz,
+        wjx,
+        wjy,
+        wjz, // grain j's
+        sx,
+        sy,
+        sz, // shear history (updated in place)
+        fx,
+        fy,
+        fz, // force on i
+        tx,
+        ty,
+        tz, // torque per radius (see ContactLoad)
+        kFields
+    };
+
+    // Empties the batch and makes room for n contacts in `rows` rows.
+    void reset(std::size_t n, std::size_t rows) {
+        size_ = 0;
+        row_end_.clear();
+        row_end_.reserve(rows);
+        const std::size_t padded = round_up(n);
+        if (padded > capacity_) {
+            capacity_ = round_up(padded + padded / 2);
+            data_.assign(kFields * capacity_, 0.0);
+            pair.resize(capacity_);
+            partner.resize(capacity_);
+        }
+    }
+    std::size_t size() const { return size_; }
+    // Closes the current row with the batch's first `size` contacts filled (within the room
+    // `reset` made): the row's are those since the previous row's end.
+    void end_row(std::size_t size) {
+        size_ = size;
+        row_end_.push_back(size);
+    }
+    std::size_t row_end(std::size_t row) const { return row_end_[row]; }
+    // Contact e's fields: field f at at(e)[f * kWidth].
+    double* at(std::size_t e) {
+        return data_.data() + (e / kWidth * kFields) * kWidth + e % kWidth;
+    }
+    const double* at(std::size_t e) const {
+        return data_.data() + (e / kWidth * kFields) * kWidth + e % kWidth;
+    }
+    static constexpr std::size_t kWidth = Lanes::size();
+
+    std::vector<std::uint32_t> pair;    // the contact's index in the neighbour list
+    std::vector<std::uint32_t> partner; // grain j
+
+    // The law over every contact (forces, torques per radius, histories); returns the
+    // largest overlap relative to the smaller diameter.
+    template <class Law>
+    double evaluate(const Law& law);
+
+private:
+    static std::size_t round_up(std::size_t n) { return (n + kWidth - 1) / kWidth * kWidth; }
+    // The last pack's unused lanes hold a contact just touching (zero overlap and velocity),
+    // so that they compute finite loads that are never read.
+    void pad();
+
+    std::size_t size_ = 0, capacity_ = 0;
+    std::vector<std::size_t> row_end_;
+    GrainVector<double> data_; // line-aligned; each field's array is a whole number of packs
+};
+
+inline void ContactBatch::pad() {
+    for (std::size_t e = size_; e < round_up(size_); ++e) {
+        double* c = at(e);
+        for (int f = 0; f < kFields; ++f) c[f * kWidth] = 0.0;
+        c[dx * kWidth] = c[r2 * kWidth] = 1.0;
+        c[ri * kWidth] = c[rj * kWidth] = 0.5;
+        c[mi * kWidth] = c[mj * kWidth] = 1.0;
+    }
+}
+
+// GCC 12's AVX-512 square root starts from _mm512_undefined_pd(), which -Wmaybe-uninitialized
+// reports wherever it is inlined (GCC bug 105593, fixed in GCC 13).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+template <class Law>
+double ContactBatch::evaluate(const Law& law) {
+    pad();
+    Lanes largest = 0.0;
+    for (std::size_t e = 0; e < size_; e += kWidth) {
+        double* pack = at(e);
+        const auto in = [&](Field f) { return Lanes(pack + f * kWidth, stdx::vector_aligned); };
+        const auto out = [&](Field f, const Lanes& v) {
+            v.copy_to(pack + f * kWidth, stdx::vector_aligned);
+        };
+        const Lanes r_i = in(ri), r_j = in(rj);
+        const ContactKinematicsT<Lanes> c = grain_pair_kinematics<Lanes>(
+            {in(dx), in(dy), in(dz)}, root(in(r2)), r_i, r_j, {in(vix), in(viy), in(viz)},
+            {in(wix), in(wiy), in(wiz)}, {in(vjx), in(vjy), in(vjz)}, {in(wjx), in(wjy), in(wjz)},
+            in(mi), in(mj));
+        Vec3T<Lanes> shear{in(sx), in(sy), in(sz)};
+        const ContactLoadT<Lanes> load = law.apply(c, shear);
+        out(sx, shear.x), out(sy, shear.y), out(sz, shear.z);
+        out(fx, load.force.x), out(fy, load.force.y), out(fz, load.force.z);
+        out(tx, load.torque_per_radius.x), out(ty, load.torque_per_radius.y);
+        out(tz, load.torque_per_radius.z);
+        largest = stdx::max(largest, c.overlap / (2.0 * stdx::min(r_i, r_j)));
+    }
+    return stdx::hmax(largest);
+}
+#pragma GCC diagnostic pop
+
+} // namespace chuteflow::core
