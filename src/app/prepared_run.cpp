@@ -24,10 +24,9 @@ void refuse_grains_in_the_base(const core::Particles& p, const core::BaseGrains&
     const core::BaseLookup lookup(channel, base, r_max + base.radius);
     for (std::size_t i = 0; i < p.size(); ++i) {
         lookup.for_each_candidate(p.x[i], p.y[i], [&](std::uint32_t b) {
-            double dx = p.x[i] - base.x[b], dy = p.y[i] - base.y[b];
-            const double dz = p.z[i] - base.radius, reach = p.radius[i] + base.radius;
-            channel.minimum_image(dx, dy);
-            if (dx * dx + dy * dy + dz * dz < reach * reach)
+            const double reach = p.radius[i] + base.radius;
+            if (core::norm2(core::glued_separation(channel, base, b, p.x[i], p.y[i], p.z[i])) <
+                reach * reach)
                 throw io::ConfigError(fmt::format(
                     "init.file: {}: grain {} (row {}) overlaps the bumpy base's glued grain at "
                     "({:.3f}, {:.3f}); the grains must start above z = {}",

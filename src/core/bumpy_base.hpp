@@ -5,6 +5,7 @@
 // least one contact reach (r_max + r_b) wide, so that a grain's candidates are in the 3 x 3
 // cells around it.
 #include "core/channel.hpp"
+#include "core/vec3.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -17,6 +18,15 @@ struct BaseGrains {
     double radius = 0.0;
     bool empty() const { return x.empty(); }
 };
+
+// The separation of a point (x, y, z) from glued grain b's centre (minimum-imaged): a grain
+// of radius r there touches b while its squared length is below (r + base.radius)^2.
+inline Vec3 glued_separation(const Channel& channel, const BaseGrains& base, std::uint32_t b,
+                             double x, double y, double z) {
+    double dx = x - base.x[b], dy = y - base.y[b];
+    channel.minimum_image(dx, dy);
+    return {dx, dy, z - base.radius};
+}
 
 class BaseLookup {
 public:

@@ -778,18 +778,15 @@ void Engine::base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& l, 
     std::uint8_t& touching = wall_shear_.touching[i];
     // The contact with glued grain b, history in slot s (or none): false if it is open.
     const auto contact = [&](std::uint32_t b, int s) {
-        double dx = p.x[i] - base.x[b], dy = p.y[i] - base.y[b];
-        const double dz = p.z[i] - rb;
-        params_.channel.minimum_image(dx, dy);
-        const double d2 = dx * dx + dy * dy + dz * dz;
+        const Vec3 sep = glued_separation(params_.channel, base, b, p.x[i], p.y[i], p.z[i]);
+        const double d2 = norm2(sep);
         if (d2 >= reach * reach) return false;
         const double d = std::sqrt(d2);
         Vec3 shear{};
         const int slot = WallShear::kWalls + s;
         if (s >= 0)
             shear = {wall_shear_.x[slot][i], wall_shear_.y[slot][i], wall_shear_.z[slot][i]};
-        const ContactLoad c =
-            glued_sphere_load(law, {dx, dy, dz}, d, r, rb, v, w, p.mass[i], shear);
+        const ContactLoad c = glued_sphere_load(law, sep, d, r, rb, v, w, p.mass[i], shear);
         if (s >= 0) {
             wall_shear_.x[slot][i] = shear.x;
             wall_shear_.y[slot][i] = shear.y;
