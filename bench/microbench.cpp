@@ -1,6 +1,7 @@
 // Google Benchmark micro-benchmarks of the engine's pieces. Items are grain-steps (or
 // contacts): the reported items_per_second is the throughput on one core.
 #include "core/cell_grid.hpp"
+#include "core/contact_batch.hpp"
 #include "core/engine.hpp"
 #include "core/linear_spring_dashpot.hpp"
 #include "core/neighbor_list.hpp"
@@ -50,6 +51,35 @@ static void BM_ContactLaw(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ContactLaw);
+
+// The same law on a batch of 256 touching pairs in lanes (core/contact_batch.hpp): the
+// contacts are independent, as in the engine's grain-grain rows.
+static void BM_ContactBatch(benchmark::State& state) {
+    using B = core::ContactBatch;
+    const core::LinearSpringDashpot law({2e5, 2.0 / 7.0, 0.972, 0.33, 0.0}, 1e-4);
+    constexpr std::size_t kContacts = 256;
+    B batch;
+    batch.reset(kContacts, 1);
+    for (std::size_t e = 0; e < kContacts; ++e) {
+        double* c = batch.at(e);
+        const double a = 0.1 * static_cast<double>(e); // directions around a cone
+        const double d[] = {0.6 * std::cos(a), 0.6 * std::sin(a), 0.8 * 0.9999};
+        for (int f = 0; f < B::kFields; ++f) c[f * B::kWidth] = 0.0;
+        c[B::dx * B::kWidth] = d[0], c[B::dy * B::kWidth] = d[1], c[B::dz * B::kWidth] = d[2];
+        c[B::r2 * B::kWidth] = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        c[B::ri * B::kWidth] = c[B::rj * B::kWidth] = 0.5;
+        c[B::mi * B::kWidth] = c[B::mj * B::kWidth] = 1.0;
+        c[B::vix * B::kWidth] = 0.1, c[B::viy * B::kWidth] = -0.2, c[B::wjz * B::kWidth] = 0.3;
+        c[B::sx * B::kWidth] = 1e-5;
+    }
+    batch.end_row(kContacts);
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(batch.evaluate(law));
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * kContacts);
+}
+BENCHMARK(BM_ContactBatch);
 
 static void BM_EngineStep(benchmark::State& state) {
     core::Engine engine =
