@@ -115,10 +115,6 @@ inline void ContactBatch::pad() {
     }
 }
 
-// GCC 12's AVX-512 square root starts from _mm512_undefined_pd(), which -Wmaybe-uninitialized
-// reports wherever it is inlined (GCC bug 105593, fixed in GCC 13).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 template <class Law>
 double ContactBatch::evaluate(const Law& law) {
     pad();
@@ -144,6 +140,5 @@ double ContactBatch::evaluate(const Law& law) {
     }
     return stdx::hmax(largest);
 }
-#pragma GCC diagnostic pop
 
 } // namespace chuteflow::core

@@ -33,9 +33,16 @@ inline Vec3T<T> choose(M m, Vec3T<T> a, Vec3T<T> b) {
 inline double root(double a) {
     return std::sqrt(a);
 }
+// GCC 12's AVX-512 square root starts from _mm512_undefined_pd(), which -W(maybe-)uninitialized
+// reports wherever it is inlined (GCC bug 105593, fixed in GCC 13); this call is on every such
+// inlining path.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 template <class Abi>
 inline stdx::simd<double, Abi> root(stdx::simd<double, Abi> a) {
     return stdx::sqrt(a);
 }
+#pragma GCC diagnostic pop
 
 } // namespace chuteflow::core
