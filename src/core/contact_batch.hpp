@@ -23,38 +23,18 @@ public:
     // Stored pack by pack (a pack's kWidth contacts, field after field), so that a contact's
     // fields lie at fixed offsets from one pointer (`at`) and a field of a pack is one
     // aligned load.
+    // clang-format off
     enum Field : int {
-        dx,
-        dy,
-        dz,
-        r2, // separation x_i - x_j (minimum image) and its square
-        ri,
-        rj,
-        mi,
-        mj, // radii and masses
-        vix,
-        viy,
-        viz,
-        wix,
-        wiy,
-        wiz, // grain i's velocity and spin
-        vjx,
-        vjy,
-        vjz,
-        wjx,
-        wjy,
-        wjz, // grain j's
-        sx,
-        sy,
-        sz, // shear history (updated in place)
-        fx,
-        fy,
-        fz, // force on i
-        tx,
-        ty,
-        tz, // torque per radius (see ContactLoad)
+        dx, dy, dz, r2,               // separation x_i - x_j (minimum image) and its square
+        ri, rj, mi, mj,               // radii and masses
+        vix, viy, viz, wix, wiy, wiz, // grain i's velocity and spin
+        vjx, vjy, vjz, wjx, wjy, wjz, // grain j's
+        sx, sy, sz,                   // shear history (updated in place)
+        fx, fy, fz,                   // force on i
+        tx, ty, tz,                   // torque per radius (see ContactLoad)
         kFields
     };
+    // clang-format on
 
     // Empties the batch and makes room for n contacts in `rows` rows.
     void reset(std::size_t n, std::size_t rows) {
