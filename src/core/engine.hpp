@@ -160,8 +160,9 @@ private:
         ContactBatch batch; // the closed contacts of the rows in progress
     };
     void contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l);
-    // The rows' scheduling (restrict pointers, where each reaction goes); the physics of each
-    // contact is core/contact_kinematics.hpp's and the law's.
+    // The rows' scheduling in three passes (gather the touching pairs, the law in lanes on
+    // the batch, add the loads where each reaction goes); the physics of each contact is
+    // core/contact_kinematics.hpp's and the law's.
     template <class Law>
     void contact_rows(const LawPair<Law>& laws, std::size_t first, std::size_t last,
                       std::size_t end, ThreadLoads& l);
