@@ -250,16 +250,19 @@ void run_phases(const std::string& name, const std::vector<Phase>& phases,
 // thread count is timed over 1 time unit.
 void run_deep(const std::vector<int>& threads, double scale, std::vector<BenchResult>& results,
               std::ostream& out) {
-    const auto prepared = [](int t) {
-        return prepare_run(io::parse_config("", "bench deep", ".",
-                                            {"flow.angle_deg=35", "flow.mass_holdup=20",
-                                             "run.dt=1e-4", "run.threads=" + std::to_string(t)}));
-    };
-    const PreparedRun start = prepared(*std::max_element(threads.begin(), threads.end()));
+    const int most = *std::max_element(threads.begin(), threads.end());
+    const PreparedRun start =
+        prepare_run(io::parse_config("", "bench deep", ".",
+                                     {"flow.angle_deg=35", "flow.mass_holdup=20", "run.dt=1e-4",
+                                      "run.threads=" + std::to_string(most)}));
     core::Engine collapse(start.params, start.particles);
     collapse.advance(steps_of(6.0 * scale, start.params));
     std::vector<core::Engine> engines;
-    for (int t : threads) engines.emplace_back(prepared(t).params, collapse.particles());
+    for (int t : threads) {
+        core::EngineParams params = start.params;
+        params.threads = t;
+        engines.emplace_back(params, collapse.particles());
+    }
     time_thread_counts("deep", "bed", engines, steps_of(1.0 * scale, start.params), results, out);
 }
 

@@ -58,12 +58,8 @@ public:
     }
     std::size_t row_end(std::size_t row) const { return row_end_[row]; }
     // Contact e's fields: field f at at(e)[f * kWidth].
-    double* at(std::size_t e) {
-        return data_.data() + (e / kWidth * kFields) * kWidth + e % kWidth;
-    }
-    const double* at(std::size_t e) const {
-        return data_.data() + (e / kWidth * kFields) * kWidth + e % kWidth;
-    }
+    double* at(std::size_t e) { return data_.data() + offset(e); }
+    const double* at(std::size_t e) const { return data_.data() + offset(e); }
     static constexpr std::size_t kWidth = Lanes::size();
 
     std::vector<std::uint32_t> pair;    // the contact's index in the neighbour list
@@ -75,6 +71,9 @@ public:
     double evaluate(const Law& law);
 
 private:
+    static std::size_t offset(std::size_t e) {
+        return (e / kWidth * kFields) * kWidth + e % kWidth;
+    }
     static std::size_t round_up(std::size_t n) { return (n + kWidth - 1) / kWidth * kWidth; }
     // The last pack's unused lanes hold a contact just touching (zero overlap and velocity),
     // so that they compute finite loads that are never read.
