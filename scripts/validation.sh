@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The validation set (docs/validation.md): full-scale points of the paper's channel.
 #
-#   bash scripts/validation.sh run THETA H DURATION WINDOW [THREADS]
+#   bash scripts/validation.sh run THETA H DURATION WINDOW [THREADS [--set KEY=VALUE ...]]
 #       runs (or continues: same command again) the point from the lattice start into
-#       runs/validation/theta<THETA>_H<H>/, averaging over its last WINDOW sqrt(D/g)
+#       runs/validation/theta<THETA>_H<H>/, averaging over its last WINDOW sqrt(D/g); the
+#       --set options are passed on (e.g. run.skin=0.3: numerics only, docs/performance.md)
 #   bash scripts/validation.sh collect THETA H
 #       copies the point's small files into validation/theta<THETA>_H<H>/, rewrites its
 #       summary.json with this build's analysis (`chuteflow analyze`: the run may have been
@@ -21,13 +22,14 @@ bin=./build/src/chuteflow
 python=${CHUTEFLOW_PYTHON:-/usr/bin/python3}
 case "${1:-}" in
 run)
-    [ $# -ge 5 ] || { echo "usage: $0 run THETA H DURATION WINDOW [THREADS]" >&2; exit 2; }
-    name="theta$2_H$3"
+    [ $# -ge 5 ] || { echo "usage: $0 run THETA H DURATION WINDOW [THREADS [--set K=V ...]]" >&2; exit 2; }
+    name="theta$2_H$3" theta=$2 holdup=$3 duration=$4 window=$5 threads=${6:-1}
+    shift $(($# >= 6 ? 6 : 5))
     mkdir -p runs/validation
     exec "$bin" run examples/default.toml --out "runs/validation/$name" \
-        --set flow.angle_deg="$2" --set flow.mass_holdup="$3" --set run.duration="$4" \
-        --set output.field_window="$5" --set run.threads="${6:-1}" \
-        --set output.sample_interval=0.5
+        --set flow.angle_deg="$theta" --set flow.mass_holdup="$holdup" \
+        --set run.duration="$duration" --set output.field_window="$window" \
+        --set run.threads="$threads" --set output.sample_interval=0.5 "$@"
     ;;
 collect)
     [ $# -eq 3 ] || { echo "usage: $0 collect THETA H" >&2; exit 2; }

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(chuteflow_tests
   test_contact_law.cpp
   test_contact_batch.cpp
+  test_skin_choice.cpp
   test_benchmark.cpp
   test_collisions.cpp
   test_bumpy_base.cpp

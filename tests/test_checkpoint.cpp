@@ -321,6 +321,19 @@ TEST(CheckpointFormat, TheIntervalSumsRoundTrip) {
 // Checkpoints of older builds still read: version 2 (taken at samples, without the interval
 // sums) and 3 (without the bumpy base's slots) with those empty; a version from the future is
 // refused by name.
+TEST(CheckpointFormat, TheAutomaticSkinRoundTrips) {
+    chuteflow::app::RunCheckpoint c = small_checkpoint();
+    c.engine.list_skin = 0.287;
+    c.engine.built_at = 1200;
+    const auto back = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c));
+    EXPECT_EQ(back.engine.list_skin, 0.287);
+    EXPECT_EQ(back.engine.built_at, 1200u);
+    // A version 4 checkpoint (a fixed skin's run) reads with the run's skin, built now.
+    const auto v4 = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c, 4));
+    EXPECT_EQ(v4.engine.list_skin, 0.0);
+    EXPECT_EQ(v4.engine.built_at, v4.engine.step);
+}
+
 TEST(CheckpointFormat, OlderVersionsReadWithTheirMissingPartsEmpty) {
     for (std::uint32_t version : {2u, 3u}) {
         const auto c = chuteflow::app::decode_checkpoint(

@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <random>
 
 using namespace chuteflow;
 using namespace chuteflow::testing;
@@ -77,6 +78,18 @@ Gap compare(const core::Particles& fast, const core::Particles& reference,
     return g;
 }
 
+// Grains with random velocities of 10 sqrt(gD) per component added: a hot gas.
+core::Particles stirred(core::Particles p) {
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> kick(0.0, 10.0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        p.vx[i] += kick(rng);
+        p.vy[i] += kick(rng);
+        p.vz[i] += kick(rng);
+    }
+    return p;
+}
+
 } // namespace
 
 TEST(ReferenceStepper, TheEngineFollowsTheSpecificationToRounding) {
@@ -109,4 +122,63 @@ TEST(ReferenceStepper, TheEngineFollowsTheSpecificationToRounding) {
                 EXPECT_LT(b.base.z, -100.0); // the base carries the packing (400 grains)
             }
         }
+}
+
+// An automatic skin (EngineParams::skin = 0) changes from list to list: every list must still
+// hold every touching pair. The collapsed packing, stirred (random velocities of 10 sqrt(gD)
+// per component): its lists of 0.1 D wear out within ~15 steps, so the skin grows (and
+// shrinks back as the gas cools).
+TEST(ReferenceStepper, AnAutomaticSkinFollowsTheSpecificationToRounding) {
+    for (const bool bumpy : {false, true}) {
+        core::EngineParams params = params_for(core::ContactModel::linear, bumpy, 1);
+        const core::Particles start = stirred(collapsed(params));
+        core::ReferenceStepper reference(params, start);
+        for (int s = 0; s < 2000; ++s) reference.step();
+        params.skin = 0.0;
+        for (int threads : {1, 2}) {
+            params.threads = threads;
+            core::Engine engine(params, start);
+            double thickest = 0.0;
+            for (int piece = 0; piece < 100; ++piece) {
+                engine.advance(20);
+                thickest = std::max(thickest, engine.list_skin());
+            }
+            const Gap g = compare(engine.particles(), reference.particles(), params.channel);
+            std::cout << (bumpy ? "bumpy" : "flat") << " base, " << threads
+                      << " thread(s), automatic skin (up to " << thickest << " D, "
+                      << engine.rebuilds() << " lists): largest gap to the reference: position "
+                      << g.position << ", velocity " << g.velocity << ", spin " << g.spin << "\n";
+            EXPECT_GT(thickest, 1.5 * core::SkinBounds::kInitial);
+            // A hot gas amplifies the rounding's differences (summation order) faster than
+            // the settled packing above: 1e-8 after 2000 steps; a pair missing from a list
+            // would lose a whole collision's impulse, ~10 sqrt(gD).
+            EXPECT_LT(g.position, 1e-8);
+            EXPECT_LT(g.velocity, 1e-6);
+            EXPECT_LT(g.spin, 1e-6);
+        }
+    }
+}
+
+// The automatic skin's state (the list's skin and build step) is part of the engine's: an
+// engine continued from its state mid-run chooses the same skins and ends bitwise where the
+// uninterrupted one does.
+TEST(ReferenceStepper, AnAutomaticSkinContinuesBitwiseFromTheEnginesState) {
+    core::EngineParams params = params_for(core::ContactModel::linear, false, 1);
+    params.skin = 0.0;
+    const core::Particles start = stirred(collapsed(params));
+    for (int threads : {1, 2}) {
+        params.threads = threads;
+        core::Engine whole(params, start);
+        whole.advance(600);
+        core::Engine first(params, start);
+        first.advance(300);
+        EXPECT_GT(first.list_skin(), core::SkinBounds::kInitial); // mid-choice
+        core::Engine continued(params, first.state());
+        continued.advance(300);
+        EXPECT_EQ(continued.list_skin(), whole.list_skin());
+        EXPECT_EQ(continued.rebuilds(), whole.rebuilds());
+        EXPECT_EQ(continued.particles().x, whole.particles().x);
+        EXPECT_EQ(continued.particles().vz, whole.particles().vz);
+        EXPECT_EQ(continued.particles().wy, whole.particles().wy);
+    }
 }

@@ -25,13 +25,13 @@ struct Phase {
     double angle_deg;
 };
 
-core::EngineParams protocol_params(double width, int threads) {
+core::EngineParams protocol_params(double width, int threads, double skin) {
     core::EngineParams p;
     p.channel = {20.0, width, false};
     p.grain_contact = {2e5, 2.0 / 7.0, 0.97, 0.33, 0.0};
     p.wall_contact = {2e5, 2.0 / 7.0, 0.97, 0.596, 0.0};
     p.dt = 1e-4;
-    p.skin = 0.1;
+    p.skin = skin;
     p.threads = threads;
     return p;
 }
@@ -72,14 +72,15 @@ core::Particles tiled_across(const core::Particles& p, int copies, double width)
 // `rebuilds` and `multi` (steps taken in multi-step sweeps) over the measured steps.
 void print(const BenchResult& r, const core::Engine& engine, std::uint64_t rebuilds,
            std::uint64_t multi, std::ostream& out) {
-    out << fmt::format("{:<9} {:<9} threads {}  N {:>8}  {:>7} steps  {:8.2f} s  {:6.2f} M "
-                       "grain-steps/s  ({:.2f} M per thread)  {:.2f} listed pairs/grain, "
-                       "rebuild every {:.0f} steps, {:.0f} % of steps in multi-step sweeps\n",
-                       r.name, r.phase, r.threads, r.grains, r.steps, r.seconds,
-                       r.grain_steps_per_s() / 1e6, r.grain_steps_per_s() / 1e6 / r.threads,
-                       static_cast<double>(engine.neighbor_pairs()) / r.grains,
-                       rebuilds ? static_cast<double>(r.steps) / rebuilds : INFINITY,
-                       100.0 * static_cast<double>(multi) / static_cast<double>(r.steps))
+    out << fmt::format(
+               "{:<9} {:<9} threads {}  N {:>8}  {:>7} steps  {:8.2f} s  {:6.2f} M "
+               "grain-steps/s  ({:.2f} M per thread)  {:.2f} listed pairs/grain, skin {:.2f}, "
+               "rebuild every {:.0f} steps, {:.0f} % of steps in multi-step sweeps\n",
+               r.name, r.phase, r.threads, r.grains, r.steps, r.seconds,
+               r.grain_steps_per_s() / 1e6, r.grain_steps_per_s() / 1e6 / r.threads,
+               static_cast<double>(engine.neighbor_pairs()) / r.grains, engine.list_skin(),
+               rebuilds ? static_cast<double>(r.steps) / rebuilds : INFINITY,
+               100.0 * static_cast<double>(multi) / static_cast<double>(r.steps))
         << std::flush;
 }
 
@@ -180,9 +181,9 @@ void time_sizes(const char* phase, const std::vector<core::Engine>& engines, dou
 
 // The protocol's flow after its 10 time units of collapse, tiled across the channel 1, 8 and
 // 77 times (W up to 5,236, N up to 10^6), each timed for 0.5 time units of flowing.
-void run_flowing_scaling(int threads, double scale, std::vector<BenchResult>& results,
+void run_flowing_scaling(int threads, double scale, double skin, std::vector<BenchResult>& results,
                          std::ostream& out) {
-    core::EngineParams params = protocol_params(68.0, threads);
+    core::EngineParams params = protocol_params(68.0, threads, skin);
     params.gravity = gravity(35.0);
     core::Engine collapse(params, protocol_lattice(1.0));
     collapse.advance(steps_of(10.0, params));
@@ -215,12 +216,12 @@ void time_thread_counts(const std::string& name, const char* phase,
 // The phases, one engine per thread count; a timed phase's thread counts in turns of 0.5
 // time units.
 void run_phases(const std::string& name, const std::vector<Phase>& phases,
-                const std::vector<int>& threads, double scale, std::vector<BenchResult>& results,
-                std::ostream& out) {
+                const std::vector<int>& threads, double scale, double skin,
+                std::vector<BenchResult>& results, std::ostream& out) {
     double angle = phases.front().angle_deg;
     std::vector<core::Engine> engines;
     for (int t : threads) {
-        core::EngineParams params = protocol_params(68.0, t);
+        core::EngineParams params = protocol_params(68.0, t, skin);
         params.gravity = gravity(angle);
         engines.emplace_back(params, protocol_lattice(1.0));
     }
@@ -248,13 +249,13 @@ void run_phases(const std::string& name, const std::vector<Phase>& phases,
 // deg, dt = 1e-4, 6 time units into its collapse on the most threads asked; from that state
 // (positions, velocities, spins: contact histories start afresh, as in a copy to LAMMPS) each
 // thread count is timed over 1 time unit.
-void run_deep(const std::vector<int>& threads, double scale, std::vector<BenchResult>& results,
-              std::ostream& out) {
+void run_deep(const std::vector<int>& threads, double scale, double skin,
+              std::vector<BenchResult>& results, std::ostream& out) {
     const int most = *std::max_element(threads.begin(), threads.end());
-    const PreparedRun start =
-        prepare_run(io::parse_config("", "bench deep", ".",
-                                     {"flow.angle_deg=35", "flow.mass_holdup=20", "run.dt=1e-4",
-                                      "run.threads=" + std::to_string(most)}));
+    const PreparedRun start = prepare_run(io::parse_config(
+        "", "bench deep", ".",
+        {"flow.angle_deg=35", "flow.mass_holdup=20", "run.dt=1e-4",
+         "run.threads=" + std::to_string(most), fmt::format("run.skin={}", skin)}));
     core::Engine collapse(start.params, start.particles);
     collapse.advance(steps_of(6.0 * scale, start.params));
     std::vector<core::Engine> engines;
@@ -274,23 +275,23 @@ std::vector<BenchResult> run_benchmark(const BenchOptions& o, std::ostream& out)
         if (threads < 1) throw std::invalid_argument("bench: thread counts must be at least 1");
     if (o.name == "protocol") {
         run_phases(o.name, {{"collapse", 10.0, true, 35.0}, {"flowing", 5.0, true, 35.0}},
-                   o.threads, o.time_scale, results, out);
+                   o.threads, o.time_scale, o.skin, results, out);
     } else if (o.name == "dense") {
         run_phases(o.name, {{"settle", 5.0, false, 0.0}, {"settled", 2.0, true, 0.0}}, o.threads,
-                   o.time_scale, results, out);
+                   o.time_scale, o.skin, results, out);
     } else if (o.name == "deep") {
-        run_deep(o.threads, o.time_scale, results, out);
+        run_deep(o.threads, o.time_scale, o.skin, results, out);
     } else if (o.name == "scaling") {
         for (int threads : o.threads) {
             std::vector<core::Engine> engines;
             for (double widen : {1.0, 8.0, 77.0}) {
-                core::EngineParams params = protocol_params(widened_width(widen), threads);
+                core::EngineParams params = protocol_params(widened_width(widen), threads, o.skin);
                 params.gravity = gravity(35.0);
                 engines.emplace_back(params, protocol_lattice(widen));
             }
             time_sizes("collapse", engines, 0.5 * o.time_scale, results, out);
             engines.clear();
-            run_flowing_scaling(threads, o.time_scale, results, out);
+            run_flowing_scaling(threads, o.time_scale, o.skin, results, out);
         }
     } else {
         throw std::invalid_argument("bench: unknown benchmark '" + o.name +

@@ -5,7 +5,8 @@
 //   an orthorhombic lattice (20/19, 1.09, 1.1) in 0.5 <= y <= 67.5, 0.5 <= z <= 13 with
 //   1,149 sites deleted at random, Gaussian velocities of temperature 0.1, theta = 35 deg,
 //   k_n = 2e5, k_t = 2/7 k_n, e = 0.97 (grains and walls), mu = 0.33 / 0.596, dt = 1e-4,
-//   skin 0.1. Phase "collapse" times the first 10 time units, phase "flowing" the next 5.
+//   the run's automatic skin (--skin 0.1: LAMMPS' fixed one). Phase "collapse" times the first 10
+//   time units, phase "flowing" the next 5.
 // "dense": the same grains settled at theta = 0 for 5 time units, then timed for 2.
 // "deep": the deep bed of the LAMMPS anchor (../shared/anchors/lammps/README.md): the run's own
 //   lattice start at H = 20 (51,948 grains), theta = 35 deg, the run's default materials,
@@ -29,6 +30,7 @@ struct BenchOptions {
     std::string name = "protocol";
     std::vector<int> threads{1, 2};
     double time_scale = 1.0; // multiplies every phase's duration (quick checks)
+    double skin = 0.0;       // the Verlet skin (D) of every benchmark; 0: automatic (as runs)
 };
 
 struct BenchResult {

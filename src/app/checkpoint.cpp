@@ -82,6 +82,10 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
     put(w, e.boundary.left);
     put(w, e.boundary.right);
     w.value(e.max_overlap);
+    if (version >= 5) {
+        w.value(e.list_skin);
+        w.value(e.built_at);
+    }
     std::vector<std::uint64_t> block(e.block.begin(), e.block.end());
     w.vector(block);
     w.value<std::uint64_t>(c.fields.samples);
@@ -130,6 +134,12 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         e.boundary.left = get_vec3(r);
         e.boundary.right = get_vec3(r);
         e.max_overlap = r.value<double>();
+        if (version >= 5) {
+            e.list_skin = r.value<double>();
+            e.built_at = r.value<std::uint64_t>();
+        } else { // a fixed skin's list (the run's): no choice to carry on
+            e.built_at = e.step;
+        }
         const auto block = r.vector<std::uint64_t>();
         e.block.assign(block.begin(), block.end());
         c.fields.samples = r.value<std::uint64_t>();

@@ -1,13 +1,14 @@
 #pragma once
 // Checkpoints of a run: everything needed to continue it exactly where it stopped.
 //
-// Format (version 4): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
+// Format (version 5): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
 // accumulated fields, the run loop's state, the length of timeseries.csv at the
 // checkpoint, the time series' sums of the interval in progress), and a 64-bit FNV-1a checksum of
 // all that precedes it. Values are in the machine's native layout. Writing is atomic and keeps the
 // previous checkpoint: the new one is written and synced under a temporary name, then the current
 // one becomes checkpoint.prev.bin and the new one checkpoint.bin.
 //
+// Versions up to 4 had a fixed skin only: they read with the list's skin the run's.
 // Versions up to 3 had no bumpy base: they read with its wall slots empty. Version 2
 // checkpoints were taken at samples only: they read with empty interval sums.
 // Version 1 (builds before the temperature blocks) held field sums of another kind: such a
@@ -28,7 +29,7 @@ namespace chuteflow::app {
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
-inline constexpr std::uint32_t kCheckpointVersion = 4;
+inline constexpr std::uint32_t kCheckpointVersion = 5;
 
 struct RunCheckpoint {
     core::EngineState engine;

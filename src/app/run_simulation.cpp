@@ -110,6 +110,7 @@ std::string performance_json(const PreparedRun& run, const core::Engine& engine,
     j.number("elapsed_s", r.elapsed_s);
     j.number("grain_steps_per_s", r.grain_steps_per_s);
     j.integer("neighbor_rebuilds", engine.rebuilds());
+    j.number("list_skin", engine.list_skin()); // the last list's (run.skin 0: automatic)
     j.number("dt", run.params.dt);
     j.number("contact_time", run.contact_time);
     const Provenance& b = build_provenance();

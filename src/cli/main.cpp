@@ -121,6 +121,10 @@ int main(int argc, char** argv) {
         ->add_option("--time-scale", bench_options.time_scale,
                      "Multiply every phase's duration (default 1)")
         ->check(CLI::PositiveNumber);
+    bench
+        ->add_option("--skin", bench_options.skin,
+                     "Verlet skin in D (default 0: automatic, as run.skin; LAMMPS' anchor: 0.1)")
+        ->check(CLI::NonNegativeNumber);
 
     try {
         cli.parse(argc, argv);

@@ -59,18 +59,23 @@ Engine::Engine(const EngineParams& params, Particles initial)
       laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)) {
     if (params_.threads < 1) throw std::invalid_argument("threads must be at least 1");
     if (!(params_.dt > 0.0)) throw std::invalid_argument("dt must be positive");
-    if (!(params_.skin > 0.0)) throw std::invalid_argument("skin must be positive");
+    if (!(params_.skin >= 0.0))
+        throw std::invalid_argument("skin must be positive (or 0: automatic)");
     if (p_.size() == 0) throw std::invalid_argument("no grains");
     if (p_.size() >= UINT32_MAX) throw std::invalid_argument("too many grains");
     max_radius_ = *std::max_element(p_.radius.begin(), p_.radius.end());
-    const double range = 2.0 * max_radius_ + params_.skin;
-    // A pair must see a single periodic image of its partner.
+    // A pair must see a single periodic image of its partner (an automatic skin needs room
+    // for its smallest).
+    const bool automatic = params_.skin == 0.0;
+    const double range = 2.0 * max_radius_ + (automatic ? SkinBounds::kMin : params_.skin);
     if (params_.channel.length < 2.0 * range)
         throw std::invalid_argument("channel length must be at least twice the largest "
                                     "diameter plus skin");
     if (params_.channel.periodic_y && params_.channel.width < 2.0 * range)
         throw std::invalid_argument("periodic width must be at least twice the largest "
                                     "diameter plus skin");
+    skin_bounds_.max = std::min(SkinBounds::kMax, widest_skin());
+    list_skin_ = automatic ? std::min(SkinBounds::kInitial, skin_bounds_.max) : params_.skin;
 
     set_up_base();
     const std::size_t n = p_.size();
@@ -86,6 +91,14 @@ Engine::Engine(const EngineParams& params, Particles initial)
     displacement_parts_.resize(params_.threads);
     rebuild();
     compute_forces();
+}
+
+// A pair must see a single periodic image of its partner: the skin stays below this.
+double Engine::widest_skin() const {
+    double widest = 0.5 * params_.channel.length - 2.0 * max_radius_;
+    if (params_.channel.periodic_y)
+        widest = std::min(widest, 0.5 * params_.channel.width - 2.0 * max_radius_);
+    return widest;
 }
 
 void Engine::check_positions() const {
@@ -112,8 +125,14 @@ void Engine::check_positions() const {
 void Engine::rebuild() {
     check_positions();
     const std::size_t n = p_.size();
+    // An automatic skin follows the list that wore out; one rebuilt because the flow as a
+    // whole drifted far (still valid) says nothing about its skin.
+    const bool drifted_far =
+        !(norm2(mean_displacement_) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
+    if (params_.skin == 0.0 && rebuilds_ > 0 && !drifted_far)
+        list_skin_ = next_skin(list_skin_, step_ - built_at_, skin_bounds_);
     for (std::size_t i = 0; i < n; ++i) params_.channel.wrap(p_.x[i], p_.y[i]);
-    grid_.bin(p_, params_.channel, 2.0 * max_radius_ + params_.skin);
+    grid_.bin(p_, params_.channel, 2.0 * max_radius_ + list_skin_);
     const auto& order = grid_.order();
     p_.permute(order);
     GrainVector<double> scratch;
@@ -128,12 +147,13 @@ void Engine::rebuild() {
     }
     GrainVector<std::uint8_t> scratch_bits;
     apply_order(wall_shear_.touching, order, scratch_bits);
-    list_.rebuild(p_, grid_, params_.channel, params_.skin, order, params_.threads);
+    list_.rebuild(p_, grid_, params_.channel, list_skin_, order, params_.threads);
     x0_ = p_.x;
     y0_ = p_.y;
     z0_ = p_.z;
     mean_displacement_ = previous_mean_displacement_ = {}; // displacements now count from here
     balance_threads();
+    built_at_ = step_;
     ++rebuilds_;
 }
 
@@ -276,7 +296,7 @@ template <bool kPendingKick, bool kExcursion>
 [[gnu::noinline]] Engine::DisplacementSum Engine::kick_drift(std::size_t first, std::size_t last,
                                                              Vec3 c) {
     const double dt = params_.dt, half = 0.5 * dt;
-    const double limit2 = 0.25 * params_.skin * params_.skin;
+    const double limit2 = 0.25 * list_skin_ * list_skin_;
     const Vec3 g = params_.gravity;
     const KickArrays k(p_);
     double* __restrict x = p_.x.data();
@@ -358,6 +378,8 @@ EngineState Engine::state() const {
     EngineState s;
     s.step = step_;
     s.rebuilds = rebuilds_;
+    s.list_skin = list_skin_;
+    s.built_at = built_at_;
     s.particles = p_;
     s.wall_shear = wall_shear_;
     s.row_start = list_.row_starts();
@@ -379,15 +401,19 @@ Engine::Engine(const EngineParams& params, EngineState s)
     : params_(params), p_(std::move(s.particles)),
       laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)),
       wall_shear_(std::move(s.wall_shear)), x0_(std::move(s.x0)), y0_(std::move(s.y0)),
-      z0_(std::move(s.z0)), mean_displacement_(s.mean_displacement), boundary_(s.boundary),
+      z0_(std::move(s.z0)), list_skin_(s.list_skin > 0.0 ? s.list_skin : params.skin),
+      built_at_(s.built_at), mean_displacement_(s.mean_displacement), boundary_(s.boundary),
       max_overlap_(s.max_overlap), step_(s.step), rebuilds_(s.rebuilds) {
     const std::size_t n = p_.size();
     const auto sized = [n](std::size_t size) { return size == n; };
-    bool ok = n > 0 && s.row_start.size() == n + 1 && sized(x0_.size()) && sized(y0_.size()) &&
-              sized(z0_.size()) && sized(wall_shear_.touching.size()) &&
-              s.partner.size() == s.shear_x.size() && s.partner.size() == s.shear_y.size() &&
-              s.partner.size() == s.shear_z.size() && s.row_start.back() == s.partner.size();
+    bool ok = n > 0 && list_skin_ > 0.0 && built_at_ <= step_ && s.row_start.size() == n + 1 &&
+              sized(x0_.size()) && sized(y0_.size()) && sized(z0_.size()) &&
+              sized(wall_shear_.touching.size()) && s.partner.size() == s.shear_x.size() &&
+              s.partner.size() == s.shear_y.size() && s.partner.size() == s.shear_z.size() &&
+              s.row_start.back() == s.partner.size();
     max_radius_ = n > 0 ? *std::max_element(p_.radius.begin(), p_.radius.end()) : 0.0;
+    skin_bounds_.max = std::min(SkinBounds::kMax, widest_skin());
+    ok = ok && list_skin_ <= widest_skin();
     set_up_base();
     for (int w = 0; w < slots_; ++w)
         ok = ok && sized(wall_shear_.x[w].size()) && sized(wall_shear_.y[w].size()) &&

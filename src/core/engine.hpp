@@ -9,6 +9,7 @@
 #include "core/neighbor_list.hpp"
 #include "core/observer.hpp"
 #include "core/particles.hpp"
+#include "core/skin_choice.hpp"
 #include "core/vec3.hpp"
 
 #include <array>
@@ -26,7 +27,10 @@ struct EngineParams {
     ContactMaterial wall_contact;  // grain-base and grain-side wall
     Vec3 gravity{0.0, 0.0, -1.0};  // (sin theta, 0, -cos theta) for the incline
     double dt = 1e-4;
-    double skin = 0.1; // Verlet skin (D); the list is rebuilt once a grain moved skin/2
+    // Verlet skin (D); the list is rebuilt once a grain moved skin/2 relative to the mean
+    // flow. 0: automatic, chosen at each rebuild from how long the last list lasted
+    // (core/skin_choice.hpp).
+    double skin = 0.1;
     int threads = 1;
     // The run is stopped if an overlap exceeds this fraction of the smaller diameter.
     double max_overlap_fraction = 0.2;
@@ -64,6 +68,8 @@ struct EngineState {
     GrainVector<double> shear_x, shear_y, shear_z; // its shear histories
     GrainVector<double> x0, y0, z0;                // positions at the last rebuild
     Vec3 mean_displacement;                        // of the grains since the last rebuild
+    double list_skin = 0;                          // the list's skin (0: params' skin)
+    std::uint64_t built_at = 0;                    // the step the list was built at
     BoundaryForces boundary;
     double max_overlap = 0;
     std::vector<std::size_t> block; // rows per thread
@@ -98,6 +104,7 @@ public:
     std::uint64_t multi_steps() const { return multi_steps_; }
     std::uint64_t multi_step_rollbacks() const { return rollbacks_; }
     std::size_t neighbor_pairs() const { return list_.pairs(); }
+    double list_skin() const { return list_skin_; } // the current list's (see EngineParams::skin)
     // Grain-grain contacts (overlapping pairs) of each grain at the current positions: the
     // coordination number of snapshots. Walls are not counted.
     std::vector<std::uint32_t> contact_counts() const;
@@ -106,6 +113,7 @@ public:
 
 private:
     void rebuild();
+    double widest_skin() const; // the channel's bound on the skin
     void balance_threads();
     void size_thread_buffers();
     void step_once(bool finish); // finish: end on whole-step velocities (see advance)
@@ -237,6 +245,9 @@ private:
     std::vector<SharedChunk> shared_chunks_; // every block's, in block order
     std::vector<double> work_;               // cumulative work estimate (balance_threads)
     GrainVector<double> x0_, y0_, z0_;       // positions at the last rebuild
+    double list_skin_ = 0.0;                 // the skin the list was built with
+    SkinBounds skin_bounds_;                 // an automatic skin's range (this channel's)
+    std::uint64_t built_at_ = 0;             // the step the list was built at
     Vec3 mean_displacement_{};               // mean displacement since then (see kick_drift)
     bool stale_ = false;
     // Within `advance`: the grains were already kicked and drifted past the last force

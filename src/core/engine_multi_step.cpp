@@ -143,7 +143,7 @@ int Engine::multi_step(int fronts) {
     }
 
     // The single steps' decisions, where they can be told.
-    const double limit = 0.5 * params_.skin;
+    const double limit = 0.5 * list_skin_;
     constexpr double kRounding = 1e-9; // relative margin for the rounding of |d - c|
     // The mean drift after each front's drift, summed and rounded as combine_displacements does.
     std::array<Vec3, kMaxFronts> after{};

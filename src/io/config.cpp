@@ -1,5 +1,7 @@
 #include "io/config.hpp"
 
+#include "core/skin_choice.hpp"
+
 #include "io/toml_document.hpp"
 
 #include <fmt/format.h>
@@ -89,7 +91,7 @@ std::vector<Binding> bindings(Config& c) {
         {"wall", "friction", &c.wall.friction, non_negative()},
         {"run", "duration", &c.run.duration, positive()},
         {"run", "dt", &c.run.dt, non_negative()},
-        {"run", "skin", &c.run.skin, positive()},
+        {"run", "skin", &c.run.skin, non_negative()},
         {"run", "seed", &c.run.seed, non_negative()},
         {"run", "threads", &c.run.threads, non_negative()},
         {"run", "stop_when_steady", &c.run.stop_when_steady, any()},
@@ -243,7 +245,10 @@ void cross_checks(Config& c) {
                                       "flow.{}",
                                       c.flow.mass_holdup ? "mass_holdup" : "particles"));
     const double d_max = c.grains.diameter * (1.0 + c.grains.polydispersity);
-    const double range = 2.0 * (d_max + c.run.skin);
+    // An automatic skin starts at (and may shrink to) core::SkinBounds::kMin where the channel
+    // is short.
+    const double skin = c.run.skin > 0.0 ? c.run.skin : core::SkinBounds::kMin;
+    const double range = 2.0 * (d_max + skin);
     if (c.geometry.length < range)
         throw ConfigError(fmt::format(
             "geometry.length: must be at least 2 (largest diameter + run.skin) = {}, got {}", range,

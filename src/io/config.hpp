@@ -52,8 +52,8 @@ struct Config {
     } wall;
     struct Run {
         double duration = 2000.0;
-        double dt = 0.0; // 0: automatic
-        double skin = 0.1;
+        double dt = 0.0;   // 0: automatic
+        double skin = 0.0; // Verlet skin (D); 0: automatic (core/skin_choice.hpp)
         std::int64_t seed = 1;
         std::int64_t threads = 0; // 0: all cores
         bool stop_when_steady = false;
