@@ -173,6 +173,20 @@ TEST(Checkpoint, AFinishedRunExtendedWithALongerDurationContinues) {
     EXPECT_NE(shell(run_cmd(dir, "--set run.duration=1")).status, 0); // shorter: refused
 }
 
+TEST(Checkpoint, AnotherSkinContinuesLikeAnotherThreadCount) {
+    // Numerics only: a run started with a fixed skin (the default before the automatic one)
+    // continues with the automatic skin; its trajectory then differs from the reference only
+    // by rounding (the lists change), so only its continuation is checked.
+    const fs::path dir = kRoot / "skin";
+    fs::remove_all(dir);
+    ASSERT_EQ(shell(run_cmd(dir, "--set run.duration=2 --set run.skin=0.1")).status, 0);
+    const Result r = shell(run_cmd(dir));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("continuing from the checkpoint at t = 2"), std::string::npos)
+        << r.output;
+    EXPECT_NE(slurp(dir / "config.toml").find("skin = 0\n"), std::string::npos);
+}
+
 TEST(Checkpoint, AnotherFieldWindowIsAcceptedOnlyWithAnotherDuration) {
     // The window moves with the duration (its sums start over), so it may be resized then;
     // at the same duration a new window would need sums the run never kept.

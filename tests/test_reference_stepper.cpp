@@ -180,5 +180,11 @@ TEST(ReferenceStepper, AnAutomaticSkinContinuesBitwiseFromTheEnginesState) {
         EXPECT_EQ(continued.particles().x, whole.particles().x);
         EXPECT_EQ(continued.particles().vz, whole.particles().vz);
         EXPECT_EQ(continued.particles().wy, whole.particles().wy);
+        // A state that does not say its list's skin (an older checkpoint's) is rebuilt at once.
+        core::EngineState unknown = first.state();
+        unknown.list_skin = 0.0;
+        core::Engine guessed(params, std::move(unknown));
+        guessed.advance(1);
+        EXPECT_EQ(guessed.rebuilds(), first.rebuilds() + 1);
     }
 }

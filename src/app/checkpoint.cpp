@@ -137,7 +137,7 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         if (version >= 5) {
             e.list_skin = r.value<double>();
             e.built_at = r.value<std::uint64_t>();
-        } else { // a fixed skin's list (the run's): no choice to carry on
+        } else { // the list's skin unknown (0): the engine rebuilds it before its first step
             e.built_at = e.step;
         }
         const auto block = r.vector<std::uint64_t>();

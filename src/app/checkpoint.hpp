@@ -8,7 +8,8 @@
 // previous checkpoint: the new one is written and synced under a temporary name, then the current
 // one becomes checkpoint.prev.bin and the new one checkpoint.bin.
 //
-// Versions up to 4 had a fixed skin only: they read with the list's skin the run's.
+// Versions up to 4 do not give the list's skin: they read with it 0 (unknown), and the
+// engine rebuilds the list before its first step.
 // Versions up to 3 had no bumpy base: they read with its wall slots empty. Version 2
 // checkpoints were taken at samples only: they read with empty interval sums.
 // Version 1 (builds before the temperature blocks) held field sums of another kind: such a

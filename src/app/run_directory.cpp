@@ -39,6 +39,10 @@ std::string continuation_difference(io::Config stored, const io::Config& request
         stored.output.field_window = requested.output.field_window;
     stored.run.duration = requested.run.duration;
     stored.run.threads = requested.run.threads;
+    // The skin is numerics only, like the thread count (runs started before the automatic
+    // skin, with the then default 0.1, continue with today's default): the engine keeps the
+    // checkpointed list's own skin until its next rebuild (core::Engine).
+    stored.run.skin = requested.run.skin;
     stored.output.checkpoint_interval = requested.output.checkpoint_interval;
     return first_difference(io::to_toml(stored), io::to_toml(requested));
 }

@@ -129,7 +129,9 @@ void Engine::rebuild() {
     // whole drifted far (still valid) says nothing about its skin.
     const bool drifted_far =
         !(norm2(mean_displacement_) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
-    if (params_.skin == 0.0 && rebuilds_ > 0 && !drifted_far)
+    if (params_.skin > 0.0)
+        list_skin_ = params_.skin; // (a continued state's list may have had another)
+    else if (rebuilds_ > 0 && !drifted_far)
         list_skin_ = next_skin(list_skin_, step_ - built_at_, skin_bounds_);
     for (std::size_t i = 0; i < n; ++i) params_.channel.wrap(p_.x[i], p_.y[i]);
     grid_.bin(p_, params_.channel, 2.0 * max_radius_ + list_skin_);
@@ -154,6 +156,7 @@ void Engine::rebuild() {
     mean_displacement_ = previous_mean_displacement_ = {}; // displacements now count from here
     balance_threads();
     built_at_ = step_;
+    list_unknown_ = false;
     ++rebuilds_;
 }
 
@@ -272,7 +275,7 @@ void Engine::step_once(bool finish) {
         kick_drift_pass(omp_get_thread_num());
         combine_displacements();
     }
-    if (stale_) rebuild();
+    if (stale_ || list_unknown_) rebuild();
     const double kick = finish ? 0.5 * params_.dt : 0.0;
 #pragma omp parallel num_threads(params_.threads)
     force_pass(omp_get_thread_num(), kick, !finish);
@@ -401,18 +404,24 @@ Engine::Engine(const EngineParams& params, EngineState s)
     : params_(params), p_(std::move(s.particles)),
       laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)),
       wall_shear_(std::move(s.wall_shear)), x0_(std::move(s.x0)), y0_(std::move(s.y0)),
-      z0_(std::move(s.z0)), list_skin_(s.list_skin > 0.0 ? s.list_skin : params.skin),
-      built_at_(s.built_at), mean_displacement_(s.mean_displacement), boundary_(s.boundary),
-      max_overlap_(s.max_overlap), step_(s.step), rebuilds_(s.rebuilds) {
+      z0_(std::move(s.z0)), list_skin_(s.list_skin), built_at_(s.built_at),
+      mean_displacement_(s.mean_displacement), boundary_(s.boundary), max_overlap_(s.max_overlap),
+      step_(s.step), rebuilds_(s.rebuilds) {
     const std::size_t n = p_.size();
     const auto sized = [n](std::size_t size) { return size == n; };
-    bool ok = n > 0 && list_skin_ > 0.0 && built_at_ <= step_ && s.row_start.size() == n + 1 &&
+    bool ok = n > 0 && list_skin_ >= 0.0 && built_at_ <= step_ && s.row_start.size() == n + 1 &&
               sized(x0_.size()) && sized(y0_.size()) && sized(z0_.size()) &&
               sized(wall_shear_.touching.size()) && s.partner.size() == s.shear_x.size() &&
               s.partner.size() == s.shear_y.size() && s.partner.size() == s.shear_z.size() &&
               s.row_start.back() == s.partner.size();
     max_radius_ = n > 0 ? *std::max_element(p_.radius.begin(), p_.radius.end()) : 0.0;
     skin_bounds_.max = std::min(SkinBounds::kMax, widest_skin());
+    if (!(list_skin_ > 0.0)) {
+        // A state that does not say its list's skin (checkpoints before version 5): the
+        // list is rebuilt before the first step, so that no test relies on a guessed skin.
+        list_skin_ = params_.skin > 0.0 ? params_.skin : SkinBounds::kInitial;
+        list_unknown_ = true;
+    }
     ok = ok && list_skin_ <= widest_skin();
     set_up_base();
     for (int w = 0; w < slots_; ++w)

@@ -68,7 +68,7 @@ struct EngineState {
     GrainVector<double> shear_x, shear_y, shear_z; // its shear histories
     GrainVector<double> x0, y0, z0;                // positions at the last rebuild
     Vec3 mean_displacement;                        // of the grains since the last rebuild
-    double list_skin = 0;                          // the list's skin (0: params' skin)
+    double list_skin = 0;                          // the list's skin (0: unknown, rebuilt)
     std::uint64_t built_at = 0;                    // the step the list was built at
     BoundaryForces boundary;
     double max_overlap = 0;
@@ -248,6 +248,7 @@ private:
     double list_skin_ = 0.0;                 // the skin the list was built with
     SkinBounds skin_bounds_;                 // an automatic skin's range (this channel's)
     std::uint64_t built_at_ = 0;             // the step the list was built at
+    bool list_unknown_ = false;              // a restored list of unknown skin: rebuild it
     Vec3 mean_displacement_{};               // mean displacement since then (see kick_drift)
     bool stale_ = false;
     // Within `advance`: the grains were already kicked and drifted past the last force

@@ -27,7 +27,8 @@ namespace chuteflow::core {
 
 int Engine::fronts_for(std::uint64_t s, std::uint64_t steps,
                        std::span<Observer* const> observers) const {
-    if (params_.threads != 1 || !drifted_ || stale_ || step_ < multi_from_) return 1;
+    if (params_.threads != 1 || !drifted_ || stale_ || list_unknown_ || step_ < multi_from_)
+        return 1;
     int fronts = 0;
     // Every step of the sweep must be one nobody looks at (see advance).
     while (fronts < kMaxFronts && s + fronts + 1 < steps) {
