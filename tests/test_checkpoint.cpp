@@ -160,14 +160,23 @@ TEST(Checkpoint, AnotherConfigurationIsRefusedNamingTheKey) {
               0);
 }
 
-TEST(Checkpoint, AFinishedRunExtendedWithALongerDurationContinues) {
-    const fs::path dir = kRoot / "extend";
+namespace {
+// Runs into `dir` to t = 2 with `first` options, then continues it with the test's
+// configuration (to t = 4); true when the continuation ran from t = 2 and ended well.
+bool continued_from_t2(const fs::path& dir, const std::string& first) {
     fs::remove_all(dir);
-    ASSERT_EQ(shell(run_cmd(dir, "--set run.duration=2")).status, 0);
+    if (shell(run_cmd(dir, "--set run.duration=2 " + first)).status != 0) return false;
     const Result r = shell(run_cmd(dir));
-    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("continuing from the checkpoint at t = 2"), std::string::npos)
         << r.output;
+    return r.status == 0;
+}
+} // namespace
+
+TEST(Checkpoint, AFinishedRunExtendedWithALongerDurationContinues) {
+    const fs::path dir = kRoot / "extend";
+    ASSERT_TRUE(continued_from_t2(dir, ""));
     // The trajectory is the same; the averaging window moved with the end of the run.
     EXPECT_EQ(slurp(dir / "timeseries.csv"), slurp(reference() / "timeseries.csv"));
     EXPECT_NE(shell(run_cmd(dir, "--set run.duration=1")).status, 0); // shorter: refused
@@ -178,12 +187,7 @@ TEST(Checkpoint, AnotherSkinContinuesLikeAnotherThreadCount) {
     // continues with the automatic skin; its trajectory then differs from the reference only
     // by rounding (the lists change), so only its continuation is checked.
     const fs::path dir = kRoot / "skin";
-    fs::remove_all(dir);
-    ASSERT_EQ(shell(run_cmd(dir, "--set run.duration=2 --set run.skin=0.1")).status, 0);
-    const Result r = shell(run_cmd(dir));
-    ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_NE(r.output.find("continuing from the checkpoint at t = 2"), std::string::npos)
-        << r.output;
+    ASSERT_TRUE(continued_from_t2(dir, "--set run.skin=0.1"));
     EXPECT_NE(slurp(dir / "config.toml").find("skin = 0\n"), std::string::npos);
 }
 

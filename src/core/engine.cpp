@@ -74,8 +74,7 @@ Engine::Engine(const EngineParams& params, Particles initial)
     if (params_.channel.periodic_y && params_.channel.width < 2.0 * range)
         throw std::invalid_argument("periodic width must be at least twice the largest "
                                     "diameter plus skin");
-    skin_bounds_.max = std::min(SkinBounds::kMax, widest_skin());
-    list_skin_ = automatic ? std::min(SkinBounds::kInitial, skin_bounds_.max) : params_.skin;
+    list_skin_ = automatic ? std::min(SkinBounds::kInitial, widest_skin()) : params_.skin;
 
     set_up_base();
     const std::size_t n = p_.size();
@@ -132,7 +131,8 @@ void Engine::rebuild() {
     if (params_.skin > 0.0)
         list_skin_ = params_.skin; // (a continued state's list may have had another)
     else if (rebuilds_ > 0 && !drifted_far)
-        list_skin_ = next_skin(list_skin_, step_ - built_at_, skin_bounds_);
+        list_skin_ =
+            next_skin(list_skin_, step_ - built_at_, {std::min(SkinBounds::kMax, widest_skin())});
     for (std::size_t i = 0; i < n; ++i) params_.channel.wrap(p_.x[i], p_.y[i]);
     grid_.bin(p_, params_.channel, 2.0 * max_radius_ + list_skin_);
     const auto& order = grid_.order();
@@ -415,7 +415,6 @@ Engine::Engine(const EngineParams& params, EngineState s)
               s.partner.size() == s.shear_y.size() && s.partner.size() == s.shear_z.size() &&
               s.row_start.back() == s.partner.size();
     max_radius_ = n > 0 ? *std::max_element(p_.radius.begin(), p_.radius.end()) : 0.0;
-    skin_bounds_.max = std::min(SkinBounds::kMax, widest_skin());
     if (!(list_skin_ > 0.0)) {
         // A state that does not say its list's skin (checkpoints before version 5): the
         // list is rebuilt before the first step, so that no test relies on a guessed skin.

@@ -246,7 +246,6 @@ private:
     std::vector<double> work_;               // cumulative work estimate (balance_threads)
     GrainVector<double> x0_, y0_, z0_;       // positions at the last rebuild
     double list_skin_ = 0.0;                 // the skin the list was built with
-    SkinBounds skin_bounds_;                 // an automatic skin's range (this channel's)
     std::uint64_t built_at_ = 0;             // the step the list was built at
     bool list_unknown_ = false;              // a restored list of unknown skin: rebuild it
     Vec3 mean_displacement_{};               // mean displacement since then (see kick_drift)

@@ -245,8 +245,7 @@ void cross_checks(Config& c) {
                                       "flow.{}",
                                       c.flow.mass_holdup ? "mass_holdup" : "particles"));
     const double d_max = c.grains.diameter * (1.0 + c.grains.polydispersity);
-    // An automatic skin starts at (and may shrink to) core::SkinBounds::kMin where the channel
-    // is short.
+    // An automatic skin needs room for its smallest, core::SkinBounds::kMin.
     const double skin = c.run.skin > 0.0 ? c.run.skin : core::SkinBounds::kMin;
     const double range = 2.0 * (d_max + skin);
     if (c.geometry.length < range)
