@@ -9,6 +9,9 @@ fields.csv, fields_final.csv):
                    median (circle) marked
   velocity.png     Fig. 7a: V(t) of each point with its fitted saturation
   temperature.png  Fig. 3: the T map of (33°, 5) (bins with too few grains masked)
+  centre_of_mass.png  Fig. 2b and 4b: C_M and the core's altitude against tan θ, one series
+                   per holdup, with the paper's slope a = 54.6 D drawn through each holdup's
+                   supported points (a reference line, not a fit)
   maps_<point>.png Fig. 5's panels: window-mean ν and v_y, and ν at the run's last sample
 """
 import argparse
@@ -20,6 +23,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import chuteflow_report as cr  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+# The paper's C_M = a tan(theta) + b(H): a = 54.6 D for every holdup (section 3).
+PAPER_COM_SLOPE = 54.6
 
 
 def load(d):
@@ -92,6 +98,38 @@ def main():
     ax.legend(fontsize=8)
     ax.set_title("V(t) and its fitted saturation (dashed)")
     cr.save(fig, out, "velocity.png", figures)
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5), sharex=True)
+    holdups = sorted({round(p["summary"]["mass_holdup"]) for p in points})
+    for h in holdups:
+        series = sorted((p["summary"] for p in points
+                         if round(p["summary"]["mass_holdup"]) == h), key=lambda s: s["angle_deg"])
+        tan = np.tan(np.radians([s["angle_deg"] for s in series]))
+        sup = np.array([s.get("regime") in ("C", "A") for s in series])
+        com = np.array([s["com_z"] for s in series])
+        err = np.array([s.get("com_z_err") or 0.0 for s in series])
+        core = np.array([s.get("z_core") if s.get("dense_core") else np.nan for s in series],
+                        dtype=float)
+        line = a1.errorbar(tan, com, err, ls="-", lw=0.8, marker="o", mfc="none",
+                           label=f"H̃ = {h}")[0]
+        a1.plot(tan[sup], com[sup], "o", color=line.get_color())
+        a2.plot(tan, core, "-", lw=0.8, color=line.get_color())
+        a2.plot(tan[sup], core[sup], "o", color=line.get_color(), label=f"H̃ = {h}")
+        a2.plot(tan[~sup], core[~sup], "o", mfc="none", color=line.get_color())
+        if sup.any():
+            x = np.array([tan[sup].min() - 0.05, tan[sup].max() + 0.05])
+            a1.plot(x, com[sup].mean() + PAPER_COM_SLOPE * (x - tan[sup].mean()), "--",
+                    color=line.get_color(), lw=0.8)
+    a1.plot([], [], "k--", lw=0.8, label=f"slope {PAPER_COM_SLOPE:g} D (the paper's a)")
+    a1.set_xlabel("tan θ")
+    a2.set_xlabel("tan θ")
+    a1.set_ylabel("C_M  [D]")
+    a2.set_ylabel("core altitude: z of the centre profile's ν maximum  [D]")
+    a2.set_ylim(bottom=0)
+    a1.legend(fontsize=8)
+    a2.legend(fontsize=8)
+    fig.suptitle("centre of mass and core altitude (filled: supported, C or A)")
+    cr.save(fig, out, "centre_of_mass.png", figures)
 
     for p in points:
         s, ys, zs, g = p["summary"], p["ys"], p["zs"], p["g"]
