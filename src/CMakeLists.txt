@@ -44,6 +44,7 @@ add_library(chuteflow_setup
   setup/init_file.cpp
   setup/orthorhombic_lattice.cpp
   setup/packing_helpers.cpp
+  setup/random_packing.cpp
 )
 target_link_libraries(chuteflow_setup PUBLIC chuteflow_core PRIVATE fmt::fmt)
 

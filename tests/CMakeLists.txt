@@ -16,6 +16,7 @@ add_executable(chuteflow_tests
   test_engine_boundaries.cpp
   test_config.cpp
   test_setup.cpp
+  test_random_packing.cpp
   test_run.cpp
   test_cli.cpp
   test_fields.cpp

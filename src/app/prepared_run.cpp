@@ -5,6 +5,7 @@
 #include "setup/holdup.hpp"
 #include "setup/init_file.hpp"
 #include "setup/lattice_packing.hpp"
+#include "setup/random_packing.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -73,7 +74,8 @@ PreparedRun prepare_run(const io::Config& config) {
                                 static_cast<std::uint64_t>(c.run.seed),
                                 floor};
         try {
-            r.particles = setup::lattice_packing(spec);
+            r.particles = c.init.packing == "random" ? setup::random_packing(spec)
+                                                     : setup::lattice_packing(spec);
         } catch (const std::invalid_argument& e) {
             throw io::ConfigError(std::string("geometry: ") + e.what());
         }

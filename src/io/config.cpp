@@ -97,6 +97,7 @@ std::vector<Binding> bindings(Config& c) {
         {"run", "stop_when_steady", &c.run.stop_when_steady, any()},
         {"init", "file", &c.init.file, any()},
         {"init", "temperature", &c.init.temperature, non_negative()},
+        {"init", "packing", &c.init.packing, any()},
         {"output", "sample_interval", &c.output.sample_interval, positive()},
         {"output", "field_window", &c.output.field_window, non_negative()},
         {"output", "field_bin", &c.output.field_bin, positive()},
@@ -240,6 +241,11 @@ void cross_checks(Config& c) {
     resolve_base(c);
     if (c.flow.mass_holdup && c.flow.particles)
         throw ConfigError("flow.mass_holdup and flow.particles: give one of them, not both");
+    if (c.init.packing != "lattice" && c.init.packing != "random")
+        throw ConfigError(fmt::format("init.packing: must be \"lattice\" or \"random\", got \"{}\"",
+                                      c.init.packing));
+    if (!c.init.file.empty() && c.init.packing != "lattice")
+        throw ConfigError("init.packing: the grains come from init.file; remove init.packing");
     if (!c.init.file.empty() && (c.flow.mass_holdup || c.flow.particles))
         throw ConfigError(fmt::format("init.file: the grain count comes from the file; remove "
                                       "flow.{}",

@@ -61,6 +61,7 @@ struct Config {
     struct Init {
         std::string file; // absolute once loaded
         double temperature = 0.1;
+        std::string packing = "lattice"; // without a file: "lattice" or "random"
     } init;
     struct Output {
         double sample_interval = 0.1;

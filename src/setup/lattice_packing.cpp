@@ -49,11 +49,10 @@ core::Particles lattice_packing(const PackingSpec& spec) {
     core::Particles p;
     const double z0 = spec.floor + (0.5 + kMargin) * d_max, dz = kSpacing * d_max;
     auto place = [&](std::size_t layer, std::size_t site) {
-        const double d = spec.diameter * (1.0 + spec.polydispersity * (2.0 * rng.uniform() - 1.0));
-        const double sigma = std::sqrt(spec.temperature);
-        const double vx = sigma * rng.normal(), vy = sigma * rng.normal(),
-                     vz = sigma * rng.normal();
-        p.add(xs[site % xs.size()], ys[site / xs.size()], z0 + layer * dz, vx, vy, vz, 0, 0, 0, d);
+        const double d = draw_diameter(spec, rng);
+        const core::Vec3 v = draw_velocity(spec, rng);
+        p.add(xs[site % xs.size()], ys[site / xs.size()], z0 + layer * dz, v.x, v.y, v.z, 0, 0, 0,
+              d);
     };
     for (std::size_t layer = 0; layer < full_layers; ++layer)
         for (std::size_t site = 0; site < per_layer; ++site) place(layer, site);

@@ -1,6 +1,7 @@
 #include "setup/packing_helpers.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <unordered_map>
 
 namespace chuteflow::setup {
@@ -23,6 +24,19 @@ std::vector<std::size_t> random_subset(std::size_t n, std::size_t k, Random& rng
     }
     std::sort(chosen.begin(), chosen.end());
     return chosen;
+}
+
+double draw_diameter(const PackingSpec& spec, Random& rng) {
+    return spec.diameter * (1.0 + spec.polydispersity * (2.0 * rng.uniform() - 1.0));
+}
+
+core::Vec3 draw_velocity(const PackingSpec& spec, Random& rng) {
+    const double sigma = std::sqrt(spec.temperature);
+    // One draw per statement: the sequence of draws is part of the seed's contract.
+    const double vx = sigma * rng.normal();
+    const double vy = sigma * rng.normal();
+    const double vz = sigma * rng.normal();
+    return {vx, vy, vz};
 }
 
 void remove_mean_velocity(core::Particles& p) {

@@ -1,6 +1,8 @@
 #pragma once
 // Pieces shared by the initial packings.
 #include "core/particles.hpp"
+#include "core/vec3.hpp"
+#include "setup/packing_spec.hpp"
 #include "setup/random.hpp"
 
 #include <cstddef>
@@ -10,6 +12,12 @@ namespace chuteflow::setup {
 
 // A seeded random choice of `k` of the indices [0, n), in increasing order.
 std::vector<std::size_t> random_subset(std::size_t n, std::size_t k, Random& rng);
+
+// A grain's diameter, uniform in [d (1 - p), d (1 + p)].
+double draw_diameter(const PackingSpec& spec, Random& rng);
+
+// A grain's velocity, each component Gaussian of variance spec.temperature.
+core::Vec3 draw_velocity(const PackingSpec& spec, Random& rng);
 
 // Removes the mass-weighted mean velocity: the packing starts from rest as a whole.
 void remove_mean_velocity(core::Particles& p);
