@@ -10,6 +10,10 @@
 #       summary.json with this build's analysis (`chuteflow analyze`: the run may have been
 #       started by an older one) and checks that `chuteflow analyze` on a copy of the
 #       committed files reproduces it
+#   POINT=NAME bash scripts/validation.sh run|collect ...
+#       the same into runs/validation/NAME/ and validation/NAME/ (a variant of a point, e.g.
+#       POINT=initial_state_theta33_H5 ... --set init.packing=random; a NAME not of the form
+#       theta*_H* stays out of the report and the table)
 #   bash scripts/validation.sh report
 #       draws validation/report/ from the committed points
 #
@@ -23,7 +27,7 @@ python=${CHUTEFLOW_PYTHON:-/usr/bin/python3}
 case "${1:-}" in
 run)
     [ $# -ge 5 ] || { echo "usage: $0 run THETA H DURATION WINDOW [THREADS [--set K=V ...]]" >&2; exit 2; }
-    name="theta$2_H$3" theta=$2 holdup=$3 duration=$4 window=$5 threads=${6:-1}
+    name="${POINT:-theta$2_H$3}" theta=$2 holdup=$3 duration=$4 window=$5 threads=${6:-1}
     shift $(($# >= 6 ? 6 : 5))
     mkdir -p runs/validation
     exec "$bin" run examples/default.toml --out "runs/validation/$name" \
@@ -33,7 +37,7 @@ run)
     ;;
 collect)
     [ $# -eq 3 ] || { echo "usage: $0 collect THETA H" >&2; exit 2; }
-    name="theta$2_H$3"
+    name="${POINT:-theta$2_H$3}"
     src="runs/validation/$name" dst="validation/$name"
     [ -f "$src/performance.json" ] || { echo "$src: not finished" >&2; exit 2; }
     mkdir -p "$dst"
