@@ -125,7 +125,7 @@ def main():
     a2.set_xlabel("tan θ")
     a1.set_ylabel("C_M  [D]")
     a2.set_ylabel("core altitude: z of the centre profile's ν maximum  [D]")
-    a2.set_ylim(bottom=0)
+    a2.set_ylim(0, 1.25 * a2.get_ylim()[1])
     a1.legend(fontsize=8)
     a2.legend(fontsize=8)
     fig.suptitle("centre of mass and core altitude (filled: supported, C or A)")
