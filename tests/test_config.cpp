@@ -1,6 +1,7 @@
 // Configuration parsing: defaults, overrides, and every refusal names its key.
 #include "app/prepared_run.hpp"
 #include "io/config.hpp"
+#include "setup/random_packing.hpp"
 
 #include <gtest/gtest.h>
 
@@ -159,6 +160,18 @@ TEST(Config, RefusesUnknownKeysWrongTypesAndImpossibleValues) {
               "flow.mass_holdup and flow.particles: give one of them, not both");
     EXPECT_EQ(refusal("", {"flowangle=3"}), "--set flowangle=3: expected section.key=value");
     EXPECT_EQ(refusal("", {"run.bogus=3"}), "run.bogus: unknown key");
+}
+
+TEST(Config, InitPackingChoosesTheStartAndNamesAWrongChoice) {
+    const std::string small = "[geometry]\nlength = 10\nwidth = 10\n[flow]\nparticles = 200\n";
+    const app::PreparedRun r = app::prepare_run(parse(small + "[init]\npacking = \"random\"\n"));
+    const core::Particles expected =
+        setup::random_packing({{10.0, 10.0, false}, 200, 1.0, 0.0, 0.1, 1});
+    EXPECT_EQ(r.particles.z, expected.z);
+    EXPECT_EQ(refusal(small + "[init]\npacking = \"hexagonal\"\n"),
+              "init.packing: must be \"lattice\" or \"random\", got \"hexagonal\"");
+    EXPECT_EQ(refusal("[init]\nfile = \"/tmp/x.csv\"\npacking = \"random\"\n"),
+              "init.packing: the grains come from init.file; remove init.packing");
 }
 
 TEST(Config, RefusesGrainsThatDoNotFit) {

@@ -1,7 +1,6 @@
 // The random initial state (init.packing = "random"): no two grains within the gap, every
 // grain clear of the walls and the base, the box filled at the declared fraction, seeded.
-#include "app/prepared_run.hpp"
-#include "io/config.hpp"
+// (Its configuration key: tests/test_config.cpp.)
 #include "setup/random_packing.hpp"
 
 #include <gtest/gtest.h>
@@ -114,28 +113,4 @@ TEST(RandomPacking, SameSeedSamePackingOtherSeedOther) {
 TEST(RandomPacking, AChannelNarrowerThanAGrainIsRefused) {
     EXPECT_THROW(setup::random_packing({{10.0, 1.02, false}, 10, 1.0, 0.0, 0.1, 1}),
                  std::invalid_argument);
-}
-
-namespace {
-std::string refusal(const std::string& text) {
-    try {
-        app::prepare_run(io::parse_config(text, "test.toml", "/tmp", {}));
-    } catch (const io::ConfigError& e) {
-        return e.what();
-    }
-    return {};
-}
-} // namespace
-
-TEST(RandomPacking, TheConfigChoosesItAndNamesAWrongChoice) {
-    const std::string small = "[geometry]\nlength = 10\nwidth = 10\n[flow]\nparticles = 200\n";
-    const app::PreparedRun r = app::prepare_run(
-        io::parse_config(small + "[init]\npacking = \"random\"\n", "test.toml", "/tmp", {}));
-    const core::Particles expected =
-        setup::random_packing({{10.0, 10.0, false}, 200, 1.0, 0.0, 0.1, 1});
-    EXPECT_EQ(r.particles.z, expected.z);
-    EXPECT_EQ(refusal(small + "[init]\npacking = \"hexagonal\"\n"),
-              "init.packing: must be \"lattice\" or \"random\", got \"hexagonal\"");
-    EXPECT_EQ(refusal("[init]\nfile = \"/tmp/x.csv\"\npacking = \"random\"\n"),
-              "init.packing: the grains come from init.file; remove init.packing");
 }
