@@ -1,6 +1,7 @@
 // The random initial state (init.packing = "random"): no two grains within the gap, every
 // grain clear of the walls and the base, the box filled at the declared fraction, seeded.
-// (Its configuration key: tests/test_config.cpp.)
+// (Its seed: tests/test_setup.cpp, with the lattice; its configuration key:
+// tests/test_config.cpp.)
 #include "setup/random_packing.hpp"
 
 #include <gtest/gtest.h>
@@ -96,18 +97,6 @@ TEST(RandomPacking, FillsItsBoxAtTheDeclaredFractionUniformly) {
     for (std::size_t i = 0; i < p.size(); ++i)
         sum2 += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
     EXPECT_NEAR(sum2 / 9000, 0.1, 0.1 * 5 * std::sqrt(2.0 / 9000));
-}
-
-TEST(RandomPacking, SameSeedSamePackingOtherSeedOther) {
-    const core::Channel ch{10.0, 12.0, false};
-    const auto a = setup::random_packing({ch, 500, 1.0, 0.1, 0.1, 1});
-    const auto b = setup::random_packing({ch, 500, 1.0, 0.1, 0.1, 1});
-    const auto c = setup::random_packing({ch, 500, 1.0, 0.1, 0.1, 2});
-    EXPECT_EQ(a.x, b.x);
-    EXPECT_EQ(a.z, b.z);
-    EXPECT_EQ(a.radius, b.radius);
-    EXPECT_EQ(a.vx, b.vx);
-    EXPECT_NE(a.x, c.x);
 }
 
 TEST(RandomPacking, AChannelNarrowerThanAGrainIsRefused) {

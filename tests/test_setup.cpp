@@ -1,8 +1,10 @@
-// Initial states: holdup arithmetic, the lattice packing and init files.
+// Initial states: holdup arithmetic, the lattice packing, both packings' seeds and init
+// files.
 #include "setup/holdup.hpp"
 #include "setup/init_file.hpp"
 #include "setup/lattice_packing.hpp"
 #include "setup/packing_helpers.hpp"
+#include "setup/random_packing.hpp"
 
 #include <gtest/gtest.h>
 
@@ -53,13 +55,19 @@ TEST(LatticePacking, PlacesEveryGrainInsideTheChannelWithoutOverlap) {
     EXPECT_NEAR(px / m, 0.0, 1e-12); // starts from rest
 }
 
-TEST(LatticePacking, SameSeedSamePackingOtherSeedOther) {
+TEST(Packings, SameSeedSamePackingOtherSeedOther) {
     const core::Channel ch{10.0, 12.0, false};
-    const auto a = setup::lattice_packing({ch, 500, 1.0, 0.0, 0.1, 1});
-    const auto b = setup::lattice_packing({ch, 500, 1.0, 0.0, 0.1, 1});
-    const auto c = setup::lattice_packing({ch, 500, 1.0, 0.0, 0.1, 2});
-    EXPECT_EQ(a.vx, b.vx);
-    EXPECT_NE(a.vx, c.vx);
+    for (const auto packing : {&setup::lattice_packing, &setup::random_packing}) {
+        const auto a = packing({ch, 500, 1.0, 0.1, 0.1, 1});
+        const auto b = packing({ch, 500, 1.0, 0.1, 0.1, 1});
+        const auto c = packing({ch, 500, 1.0, 0.1, 0.1, 2});
+        EXPECT_EQ(a.x, b.x);
+        EXPECT_EQ(a.z, b.z);
+        EXPECT_EQ(a.radius, b.radius);
+        EXPECT_EQ(a.vx, b.vx);
+        EXPECT_NE(a.vx, c.vx);
+        if (packing == &setup::random_packing) EXPECT_NE(a.x, c.x); // the lattice's sites stay
+    }
 }
 
 namespace {
