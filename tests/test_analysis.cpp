@@ -89,19 +89,21 @@ TEST(SteadyState, FluctuatingPlateauIsSteadyAndARampIsNot) {
 // passes, t_s, the energy has saturated: the window [t_s, t_s + 500] the run then averages
 // holds a mean within 0.5 % of the saturated energy; and it passes within 500 + 5 tau of the
 // start (not long after). A ramp that never saturates never passes (the point runs to its
-// cap, run.duration).
+// cap, run.duration). first_steady_time, read off the whole series afterwards, finds the
+// time the run's test found as it went.
 TEST(SteadyState, AStopWhenSteadyRunAveragesOnlyTheSaturatedFlow) {
     for (const double tau : {30.0, 100.0, 200.0}) {
         setup::Random rng(static_cast<std::uint64_t>(tau));
         std::vector<double> t, ke, ramp;
         double t_s = -1;
-        for (int k = 0; k <= 8000 && t_s < 0; ++k) {
+        for (int k = 0; k <= 8000; ++k) {
             t.push_back(0.5 * k);
             const double v = std::tanh(t.back() / tau);
             ke.push_back(v * v * (1.0 + 0.01 * rng.normal()));
-            if (k % 10 == 0 && analysis::steady_over_last(t, ke, 500.0)) t_s = t.back();
+            if (t_s < 0 && k % 10 == 0 && analysis::steady_over_last(t, ke, 500.0)) t_s = t.back();
         }
         ASSERT_GT(t_s, 0.0) << tau;
+        EXPECT_EQ(analysis::first_steady_time(t, ke, 500.0), t_s) << tau;
         double mean = 0;
         for (double s = t_s; s <= t_s + 500.0; s += 0.5) {
             const double v = std::tanh(s / tau);
@@ -118,6 +120,7 @@ TEST(SteadyState, AStopWhenSteadyRunAveragesOnlyTheSaturatedFlow) {
         ramp.push_back(1.0 + 0.001 * t.back());
         EXPECT_FALSE(k % 10 == 0 && analysis::steady_over_last(t, ramp, 500.0)) << t.back();
     }
+    EXPECT_TRUE(std::isnan(analysis::first_steady_time(t, ramp, 500.0)));
 }
 
 TEST(Atmosphere, ScaleHeightOfAnExponentialAboveALiftedCore) {

@@ -84,6 +84,8 @@ TEST(Measurements, StopWhenSteadyEndsTheRunOneWindowAfterSteadiness) {
     // fields average over [1, 2] and the run ends at t = 2.
     EXPECT_NEAR(s.window_end, 2.0, 1e-9);
     EXPECT_NEAR(s.window_start, 1.0, 1e-9);
+    // The summary, read off the series afterwards, finds the time the run stopped on.
+    EXPECT_NEAR(s.steady_seen_at, 1.0, 1e-9);
 }
 
 TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {
@@ -108,7 +110,7 @@ TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {
     for (const char* k :
          {"\"N\"", "\"mass_holdup\"", "\"angle_deg\"", "\"V_L\"", "\"V_0\"", "\"tau\"", "\"mu_b\"",
           "\"mu_w\"", "\"com_z\"", "\"median_z\"", "\"wall_weight_ratio\"", "\"steady\"",
-          "\"regime\"", "\"mu_b_err\"", "\"com_z_err\""})
+          "\"regime\"", "\"mu_b_err\"", "\"com_z_err\"", "\"steady_seen_at\""})
         EXPECT_NE(summary.find(k), std::string::npos) << k;
     app::analyze_run_directory(dir.string());
     EXPECT_EQ(slurp(dir / "summary.json"), summary);

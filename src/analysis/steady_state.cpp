@@ -1,9 +1,8 @@
 #include "analysis/steady_state.hpp"
 
-#include <algorithm>
-
 #include "analysis/blocking.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace chuteflow::analysis {
@@ -27,6 +26,13 @@ bool steady_over_last(std::span<const double> t, std::span<const double> ke, dou
     if (t.empty() || t.back() < window) return false;
     const auto first = std::lower_bound(t.begin(), t.end(), t.back() - window) - t.begin();
     return kinetic_energy_steady(ke.subspan(static_cast<std::size_t>(first))).steady;
+}
+
+double first_steady_time(std::span<const double> t, std::span<const double> ke, double window) {
+    const std::size_t n = std::min(t.size(), ke.size());
+    for (std::size_t k = 0; k < n; k += kSteadyTestEvery)
+        if (steady_over_last(t.first(k + 1), ke.first(k + 1), window)) return t[k];
+    return NAN;
 }
 
 } // namespace chuteflow::analysis

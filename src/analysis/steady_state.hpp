@@ -6,6 +6,7 @@
 // or by less than 2 % of their mean, or when both means are below kAtRest (grains at rest,
 // whose energy is round-off). A flow still accelerating fails all three; a steady flow
 // with large slow fluctuations (regime A's swinging core) passes the first.
+#include <cstddef>
 #include <span>
 
 namespace chuteflow::analysis {
@@ -29,5 +30,16 @@ SteadyState kinetic_energy_steady(std::span<const double> kinetic_energy);
 // the energy has saturated (tested on a synthetic saturation, tests/test_analysis.cpp).
 bool steady_over_last(std::span<const double> t, std::span<const double> kinetic_energy,
                       double window);
+
+// How often a run makes that test: every kSteadyTestEvery samples (rows of the series).
+inline constexpr std::size_t kSteadyTestEvery = 10;
+
+// The first time at which a run with run.stop_when_steady would have found its energy
+// steady: the first row k (k a multiple of kSteadyTestEvery) whose series up to it passes
+// steady_over_last; NaN when none does. Such a run then averages one more window and
+// stops, so this time plus the window is where it would have ended (docs/performance.md's
+// time to solution, measured on runs made without the stop).
+double first_steady_time(std::span<const double> t, std::span<const double> kinetic_energy,
+                         double window);
 
 } // namespace chuteflow::analysis

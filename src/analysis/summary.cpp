@@ -44,6 +44,7 @@ Summary summarize(const SummaryInputs& in) {
     s.com_y = mean_with_error(win("com_y"));
     s.kinetic_energy = mean_with_error(win("kinetic_energy"));
     s.steady = kinetic_energy_steady(win("kinetic_energy"));
+    s.steady_seen_at = first_steady_time(t, column(ts, "kinetic_energy"), in.field_window);
     // Effective frictions: tangential over normal force, of the window-averaged forces.
     s.mu_b = function_of_means({win("base_fx"), win("base_fy"), win("base_fz")}, [](const auto& m) {
         return std::hypot(m[0], m[1]) / std::abs(m[2]);

@@ -44,6 +44,9 @@ struct Summary {
     bool saturation_seen = false;
     Estimate mu_b, mu_w, com_z, median_z, com_y, wall_weight_ratio, kinetic_energy, vx_mean;
     SteadyState steady;
+    // When run.stop_when_steady would have found the energy steady (NaN: never over this
+    // series); with it the run would have stopped one field_window later.
+    double steady_seen_at = 0;
     ProfileStructure profile;
     bool has_profile = false;
     std::optional<Regime> regime;

@@ -260,7 +260,8 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
             result.interrupted = true;
             break;
         }
-        if (c.run.stop_when_steady && !steady_seen && step % (10 * run.sample_every) == 0 &&
+        if (c.run.stop_when_steady && !steady_seen &&
+            step % (analysis::kSteadyTestEvery * run.sample_every) == 0 &&
             sink.steady_over(c.output.field_window)) {
             // Steady: average the fields over one more window, then stop.
             steady_seen = true;

@@ -72,6 +72,7 @@ std::string summary_json(const analysis::Summary& s) {
     j.estimate("vx_mean", s.vx_mean);
     j.boolean("steady", s.steady.steady);
     j.number("steady_relative_change", s.steady.relative_change);
+    j.number("steady_seen_at", s.steady_seen_at); // NaN is written as null
     if (s.regime) {
         const analysis::RegimeFeatures& f = s.regime->features;
         j.string("regime", std::string(1, s.regime->label));
