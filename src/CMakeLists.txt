@@ -55,6 +55,7 @@ add_library(chuteflow_io
   io/csv_writer.cpp
   io/fields_hdf5.cpp
   io/json_writer.cpp
+  io/provenance.cpp
   io/run_files.cpp
   io/sweep_file.cpp
   io/vtp_writer.cpp

@@ -1,10 +1,12 @@
 // What the paper measures, through whole runs: boundary frictions, the wall weight ratio,
 // the files of the run directory and `analyze`.
 #include "app/prepared_run.hpp"
+#include "app/provenance.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_simulation.hpp"
 #include "io/config.hpp"
 #include "io/csv_reader.hpp"
+#include "io/provenance.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -114,6 +116,24 @@ TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {
         EXPECT_NE(summary.find(k), std::string::npos) << k;
     app::analyze_run_directory(dir.string());
     EXPECT_EQ(slurp(dir / "summary.json"), summary);
+    // The summary names the build that ran the run, read from config.toml's comment: a
+    // run made by another build keeps that build's name when this one analyzes it, and a
+    // run whose config.toml has no comment (an older run) gets nulls.
+    EXPECT_NE(summary.find("\"chuteflow_commit\": \"" + app::build_provenance().commit + "\""),
+              std::string::npos);
+    const std::string config = slurp(dir / "config.toml");
+    const std::string body = config.substr(0, config.find("\n# written by chuteflow"));
+    const io::Provenance other{"0.0.9", "0123456789ab-dirty", "Clang 17.0.1, libc++", " -O2",
+                               "aarch64"};
+    std::ofstream(dir / "config.toml") << body << io::provenance_comment(other);
+    app::analyze_run_directory(dir.string());
+    const std::string by_other = slurp(dir / "summary.json");
+    EXPECT_NE(by_other.find("\"chuteflow_commit\": \"0123456789ab-dirty\""), std::string::npos);
+    EXPECT_NE(by_other.find("\"build_compiler\": \"Clang 17.0.1, libc++\""), std::string::npos);
+    std::ofstream(dir / "config.toml") << body;
+    app::analyze_run_directory(dir.string());
+    EXPECT_NE(slurp(dir / "summary.json").find("\"chuteflow_commit\": null"), std::string::npos);
+    std::ofstream(dir / "config.toml") << config;
 
     // fields.h5 holds the same map as fields.csv.
     const hid_t file = H5Fopen((dir / "fields.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -131,4 +151,17 @@ TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {
     H5Fclose(file);
     EXPECT_EQ(dims[1], 12u); // y bins of the 12 D wide channel
     EXPECT_EQ(nu, fields.at("nu"));
+}
+
+// config.toml's provenance comment reads back as the build that wrote it, whatever its
+// compiler's name holds; text without it, or a mangled one, reads as none.
+TEST(Provenance, TheCommentOfConfigTomlReadsBack) {
+    const io::Provenance built = app::build_provenance();
+    EXPECT_EQ(io::provenance_from_comment("[run]\nseed = 1\n" + io::provenance_comment(built)),
+              built);
+    const io::Provenance odd{"1.2.3", "abc (x)", "GNU 12.2.0, ISA-like, name", " -O3 -march=native",
+                             "x86-64 AVX2 FMA"};
+    EXPECT_EQ(io::provenance_from_comment(io::provenance_comment(odd)), odd);
+    EXPECT_FALSE(io::provenance_from_comment("[run]\nseed = 1\n"));
+    EXPECT_FALSE(io::provenance_from_comment("# written by chuteflow 0.1.0\n# flags: -O3\n"));
 }

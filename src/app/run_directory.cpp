@@ -7,6 +7,8 @@
 #include "io/run_files.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace chuteflow::app {
@@ -82,7 +84,12 @@ analysis::Summary summarize_run(const PreparedRun& run, const analysis::Columns&
 }
 
 void write_summary(const std::string& dir, const analysis::Summary& summary) {
-    io::write_file_atomically((fs::path(dir) / kSummaryFile).string(), io::summary_json(summary));
+    // The run's provenance, from its config.toml (written when the run, or its last
+    // segment, began): the same whichever build writes the summary.
+    std::ifstream config(fs::path(dir) / kConfigFile);
+    const std::string text{std::istreambuf_iterator<char>(config), {}};
+    io::write_file_atomically((fs::path(dir) / kSummaryFile).string(),
+                              io::summary_json(summary, io::provenance_from_comment(text)));
 }
 
 analysis::Summary summarize_run_directory(const std::string& dir) {

@@ -95,13 +95,6 @@ private:
     io::CsvWriter csv_;
 };
 
-// The build that wrote the run, as comment lines for config.toml.
-std::string provenance_comment() {
-    const Provenance& b = build_provenance();
-    return fmt::format("\n# written by chuteflow {} (commit {}), {}, ISA {}\n# flags: {}\n",
-                       b.version, b.commit, b.compiler, b.isa, b.flags);
-}
-
 std::string performance_json(const PreparedRun& run, const core::Engine& engine,
                              const RunResult& r) {
     io::JsonObject j;
@@ -113,12 +106,7 @@ std::string performance_json(const PreparedRun& run, const core::Engine& engine,
     j.number("list_skin", engine.list_skin()); // the last list's (run.skin 0: automatic)
     j.number("dt", run.params.dt);
     j.number("contact_time", run.contact_time);
-    const Provenance& b = build_provenance();
-    j.string("chuteflow_version", b.version);
-    j.string("chuteflow_commit", b.commit);
-    j.string("build_compiler", b.compiler);
-    j.string("build_flags", b.flags);
-    j.string("build_isa", b.isa);
+    io::provenance_json(j, build_provenance());
     return j.text();
 }
 
@@ -150,7 +138,8 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     writing = true;
     fs::remove(d / kPerformanceFile);
     io::write_file_atomically((d / kConfigFile).string(),
-                              io::to_toml(run.config, run.derived_comment) + provenance_comment());
+                              io::to_toml(run.config, run.derived_comment) +
+                                  io::provenance_comment(build_provenance()));
 
     std::optional<SnapshotSeries> snapshots;
     if (run.snapshot_every) {

@@ -47,7 +47,20 @@ std::string profile_csv(const analysis::Profile& p) {
     return out;
 }
 
-std::string summary_json(const analysis::Summary& s) {
+void provenance_json(JsonObject& j, const std::optional<Provenance>& p) {
+    for (const auto& [key, field] : {std::pair{"chuteflow_version", &Provenance::version},
+                                     {"chuteflow_commit", &Provenance::commit},
+                                     {"build_compiler", &Provenance::compiler},
+                                     {"build_flags", &Provenance::flags},
+                                     {"build_isa", &Provenance::isa}}) {
+        if (p)
+            j.string(key, (*p).*field);
+        else
+            j.null(key);
+    }
+}
+
+std::string summary_json(const analysis::Summary& s, const std::optional<Provenance>& run) {
     JsonObject j;
     j.integer("N", s.grains);
     j.number("mass_holdup", s.mass_holdup);
@@ -115,6 +128,7 @@ std::string summary_json(const analysis::Summary& s) {
         j.number("H_C", s.profile.scale_height);
         j.number("H_C_err", s.profile.scale_height_err);
     }
+    provenance_json(j, run);
     return j.text();
 }
 

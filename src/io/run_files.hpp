@@ -3,7 +3,10 @@
 // profile.csv and summary.json. Writing goes through write_file_atomically.
 #include "analysis/fields.hpp"
 #include "analysis/summary.hpp"
+#include "io/json_writer.hpp"
+#include "io/provenance.hpp"
 
+#include <optional>
 #include <string>
 
 namespace chuteflow::io {
@@ -13,6 +16,11 @@ std::string fields_csv(const analysis::FieldMaps& maps);
 // if the rows do not form a full grid.
 analysis::FieldMaps field_maps_from_columns(const analysis::Columns& columns);
 std::string profile_csv(const analysis::Profile& profile);
-std::string summary_json(const analysis::Summary& s);
+// The run's provenance (the build that ran it; none for a run written before config.toml
+// recorded it) ends the summary: chuteflow_version, chuteflow_commit, build_compiler,
+// build_flags, build_isa (null without one), as in performance.json.
+std::string summary_json(const analysis::Summary& s, const std::optional<Provenance>& run);
+// Those five keys (null without a provenance), in summary.json and performance.json.
+void provenance_json(JsonObject& j, const std::optional<Provenance>& p);
 
 } // namespace chuteflow::io
