@@ -47,11 +47,10 @@ def series(directory):
     return [float(r["t"]) for r in rows], [float(r["vx_mean"]) for r in rows]
 
 
-def drift(directory, blocks=10):
+def drift(t, v, blocks=10):
     """vx_mean's slope over the run (√(gD) per √(D/g)), fitted to `blocks` block means (a
     block of 10 √(D/g) is longer than the speed's correlation time), with its standard
-    error."""
-    t, v = series(directory)
+    error; t, v: the run's series."""
     size = len(t) // blocks
     bt = [sum(t[k * size:(k + 1) * size]) / size for k in range(blocks)]
     bv = [sum(v[k * size:(k + 1) * size]) / size for k in range(blocks)]
@@ -62,8 +61,7 @@ def drift(directory, blocks=10):
     return slope, math.sqrt(residual / (blocks - 2) / sxx)
 
 
-def velocity_at(directory, time):
-    t, v = series(directory)
+def velocity_at(t, v, time):
     k = min(range(len(t)), key=lambda i: abs(t[i] - time))
     return v[k] if abs(t[k] - time) <= 1.0 else None
 
@@ -72,12 +70,13 @@ def table(runs, at=(), drift_tau=None, rows=ROWS + SATURATION):
     """runs: [(label, directory)]; prints the table."""
     dirs = [pathlib.Path(d) for _, d in runs]
     summaries = [json.loads((d / "summary.json").read_text()) for d in dirs]
+    speeds = [series(d) for d in dirs] if at or drift_tau else []
     print("| quantity | " + " | ".join(label for label, _ in runs) + " |")
     print("|---" * (len(runs) + 1) + "|")
     for label, key, err, fmt in rows:
         print(f"| {label} | " + " | ".join(cell(s, key, err, fmt) for s in summaries) + " |")
     for time in at:
-        values = [velocity_at(d, time) for d in dirs]
+        values = [velocity_at(t, v, time) for t, v in speeds]
         print(f"| V(t = {time:g}) | " +
               " | ".join("—" if v is None else f"{v:.2f}" for v in values) + " |")
     if drift_tau is None:
@@ -85,7 +84,7 @@ def table(runs, at=(), drift_tau=None, rows=ROWS + SATURATION):
     # A state that is not the new numerics' steady state relaxes towards it with the flow's
     # saturation time (tau of the validation point): V_inf ~ vx_mean + slope * tau.
     tau = json.loads(pathlib.Path(drift_tau).read_text())["tau"]
-    slopes = [drift(d) for d in dirs]
+    slopes = [drift(t, v) for t, v in speeds]
     print("| v_x drift (√(gD) per √(D/g)) | " +
           " | ".join(f"{a:.4f} ± {e:.4f}" for a, e in slopes) + " |")
     print(f"| v_x it tends to, v_x + drift × τ (τ = {tau:.0f}) | " +
