@@ -8,6 +8,9 @@ fields.csv, fields_final.csv):
   profiles.png     Fig. 2: ν(z) and v_x(z) at the channel centre, C_M (triangle) and the
                    median (circle) marked
   velocity.png     Fig. 7a: V(t) of each point with its fitted saturation
+  variants.png     V(t) of each variant of a point (a directory <name>_theta<θ>_H<H̃>, e.g.
+                   initial_state_theta33_H5: another start) against the point's own, and
+                   their difference at the samples both have
   temperature.png  Fig. 3: the T map of (33°, 5) (bins with too few grains masked)
   centre_of_mass.png  Fig. 2b and 4b: C_M and the core's altitude against tan θ, one series
                    per holdup, with the paper's slope a = 54.6 D drawn through each holdup's
@@ -98,6 +101,30 @@ def main():
     ax.legend(fontsize=8)
     ax.set_title("V(t) and its fitted saturation (dashed)")
     cr.save(fig, out, "velocity.png", figures)
+
+    by_name = {p["dir"].name: p for p in points}
+    variants = [(d, by_name[d.name.split("_", 2)[-1]]) for d in
+                sorted(args.validation.glob("*_theta*_H*")) if d.is_dir() and
+                d.name.split("_", 2)[-1] in by_name and not d.name.startswith("theta")]
+    if variants:
+        fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True,
+                                     gridspec_kw={"height_ratios": [2, 1]})
+        for d, point in variants:
+            ts = cr.read_columns(d / "timeseries.csv")
+            line, = a1.plot(point["ts"]["t"], point["ts"]["vx_mean"], lw=1,
+                            label=f"{label(point)}, {point['dir'].name}")
+            a1.plot(ts["t"], ts["vx_mean"], "--", lw=1, color=line.get_color(), label=d.name)
+            t0, v0 = point["ts"]["t"], point["ts"]["vx_mean"]
+            both = np.isin(np.round(ts["t"], 6), np.round(t0, 6))
+            a2.plot(ts["t"][both], ts["vx_mean"][both] - np.interp(ts["t"][both], t0, v0),
+                    lw=0.8, color=line.get_color(), label=f"{d.name} − {point['dir'].name}")
+        a2.axhline(0, color="k", lw=0.5)
+        a1.set_ylabel("V  [√(gD)]")
+        a2.set_ylabel("difference  [√(gD)]")
+        a2.set_xlabel("t  [√(D/g)]")
+        a1.legend(fontsize=8)
+        a1.set_title("a point and its variants (another start)")
+        cr.save(fig, out, "variants.png", figures)
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5), sharex=True)
     holdups = sorted({round(p["summary"]["mass_holdup"]) for p in points})
