@@ -19,6 +19,7 @@ fields.csv, fields_final.csv):
 """
 import argparse
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -103,9 +104,11 @@ def main():
     cr.save(fig, out, "velocity.png", figures)
 
     by_name = {p["dir"].name: p for p in points}
-    variants = [(d, by_name[d.name.split("_", 2)[-1]]) for d in
-                sorted(args.validation.glob("*_theta*_H*")) if d.is_dir() and
-                d.name.split("_", 2)[-1] in by_name and not d.name.startswith("theta")]
+    variants = []
+    for d in sorted(args.validation.glob("*_theta*_H*")):
+        m = re.fullmatch(r".+_(theta[^_]+_H[^_]+)", d.name)
+        if d.is_dir() and m and m.group(1) in by_name:
+            variants.append((d, by_name[m.group(1)]))
     if variants:
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True,
                                      gridspec_kw={"height_ratios": [2, 1]})
