@@ -107,7 +107,8 @@ def main():
     variants = []
     for d in sorted(args.validation.glob("*_theta*_H*")):
         m = re.fullmatch(r".+_(theta[^_]+_H[^_]+)", d.name)
-        if d.is_dir() and m and m.group(1) in by_name:
+        # (a directory of several runs of a point, as numerics_theta33_H5, is no variant)
+        if m and m.group(1) in by_name and (d / "timeseries.csv").is_file():
             variants.append((d, by_name[m.group(1)]))
     if variants:
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True,
