@@ -8,8 +8,9 @@ fields.csv, fields_final.csv):
   profiles.png     Fig. 2: ν(z) and v_x(z) at the channel centre, C_M (triangle) and the
                    median (circle) marked
   velocity.png     Fig. 7a: V(t) of each point with its fitted saturation
-  variants.png     V(t) of each variant of a point (a directory <name>_theta<θ>_H<H̃>, e.g.
-                   initial_state_theta33_H5: another start) against the point's own, and
+  variants.png     V(t) of each variant of a point (a directory <name>_theta<θ>_H<H̃> with a
+                   time series, e.g. initial_state_theta33_H5: another start) against the
+                   point's own, and
                    their difference at the samples both have
   temperature.png  Fig. 3: the T map of (33°, 5) (bins with too few grains masked)
   centre_of_mass.png  Fig. 2b and 4b: C_M and the core's altitude against tan θ, one series
@@ -123,6 +124,7 @@ def main():
             a2.plot(ts["t"][both], ts["vx_mean"][both] - np.interp(ts["t"][both], t0, v0),
                     lw=0.8, color=line.get_color(), label=f"{d.name} − {point['dir'].name}")
         a2.axhline(0, color="k", lw=0.5)
+        a2.legend(fontsize=8)
         a1.set_ylabel("V  [√(gD)]")
         a2.set_ylabel("difference  [√(gD)]")
         a2.set_xlabel("t  [√(D/g)]")
