@@ -10,8 +10,7 @@ fields.csv, fields_final.csv):
   velocity.png     Fig. 7a: V(t) of each point with its fitted saturation
   variants.png     V(t) of each variant of a point (a directory <name>_theta<θ>_H<H̃> with a
                    time series, e.g. initial_state_theta33_H5: another start) against the
-                   point's own, and
-                   their difference at the samples both have
+                   point's own, and their difference at the samples both have
   temperature.png  Fig. 3: the T map of (33°, 5) (bins with too few grains masked)
   centre_of_mass.png  Fig. 2b and 4b: C_M and the core's altitude against tan θ, one series
                    per holdup, with the paper's slope a = 54.6 D drawn through each holdup's
@@ -106,7 +105,7 @@ def main():
 
     by_name = {p["dir"].name: p for p in points}
     variants = []
-    for d in sorted(args.validation.glob("*_theta*_H*")):
+    for d in sorted(args.validation.iterdir()):
         m = re.fullmatch(r".+_(theta[^_]+_H[^_]+)", d.name)
         # (a directory of several runs of a point, as numerics_theta33_H5, is no variant)
         if m and m.group(1) in by_name and (d / "timeseries.csv").is_file():
@@ -116,10 +115,9 @@ def main():
                                      gridspec_kw={"height_ratios": [2, 1]})
         for d, point in variants:
             ts = cr.read_columns(d / "timeseries.csv")
-            line, = a1.plot(point["ts"]["t"], point["ts"]["vx_mean"], lw=1,
-                            label=f"{label(point)}, {point['dir'].name}")
-            a1.plot(ts["t"], ts["vx_mean"], "--", lw=1, color=line.get_color(), label=d.name)
             t0, v0 = point["ts"]["t"], point["ts"]["vx_mean"]
+            line, = a1.plot(t0, v0, lw=1, label=f"{label(point)}, {point['dir'].name}")
+            a1.plot(ts["t"], ts["vx_mean"], "--", lw=1, color=line.get_color(), label=d.name)
             both = np.isin(np.round(ts["t"], 6), np.round(t0, 6))
             a2.plot(ts["t"][both], ts["vx_mean"][both] - np.interp(ts["t"][both], t0, v0),
                     lw=0.8, color=line.get_color(), label=f"{d.name} − {point['dir'].name}")
