@@ -123,6 +123,40 @@ TEST(SteadyState, AStopWhenSteadyRunAveragesOnlyTheSaturatedFlow) {
     EXPECT_TRUE(std::isnan(analysis::first_steady_time(t, ramp, 500.0)));
 }
 
+// A bed coming to rest: its energy decays by orders of magnitude (e-folding every 3), so the
+// halves of a window never agree (tested every 10 samples, as a run does), but once every sample of
+// kRestWindow is below kAtRest the bed is at rest: run.stop_when_steady passes then, long before a
+// field window of rest exists, and the window it averages is at rest. A bed creeping above kAtRest
+// (its energy falling by a third over 500, no noise) is not at rest and never passes, and neither
+// does one whose energy dips below kAtRest for less than kRestWindow.
+TEST(SteadyState, ABedComingToRestPassesOnceAtRestForTheRestWindow) {
+    std::vector<double> t, decay, creep, dip;
+    double t_rest = -1, t_below = -1;
+    for (int k = 0; k <= 4000; ++k) {
+        t.push_back(0.5 * k);
+        decay.push_back(100.0 * std::exp(-t.back() / 3.0));
+        creep.push_back(1e-6 * std::exp(-t.back() / 1200.0));
+        dip.push_back(t.back() >= 100.0 && t.back() < 140.0 ? 1e-12 : 1.0);
+        if (t_below < 0 && decay.back() < analysis::kAtRest) t_below = t.back();
+        if (t_rest < 0 && k % 10 == 0 && analysis::steady_over_last(t, decay, 500.0))
+            t_rest = t.back();
+        EXPECT_FALSE(analysis::steady_over_last(t, creep, 500.0)) << t.back();
+        EXPECT_FALSE(analysis::at_rest_over_last(t, dip)) << t.back();
+    }
+    // 100 exp(-t/3) < 1e-9 from t = 3 ln 1e11 = 76.0 on, the rest window's first sample;
+    // tested every 10 samples (5 time units), as a run does.
+    EXPECT_NEAR(t_below, 76.0, 0.5);
+    EXPECT_GE(t_rest, t_below + analysis::kRestWindow);
+    EXPECT_LT(t_rest, t_below + analysis::kRestWindow + 5.0);
+    EXPECT_TRUE(analysis::at_rest_over_last(t, decay));
+    EXPECT_EQ(analysis::first_steady_time(t, decay, 500.0), t_rest);
+    EXPECT_TRUE(std::isnan(analysis::first_steady_time(t, creep, 500.0)));
+    // The window after that is at rest: steady by its halves' means below kAtRest.
+    const std::vector<double> window(decay.begin() + static_cast<long>(2 * t_rest),
+                                     decay.begin() + static_cast<long>(2 * (t_rest + 500.0)));
+    EXPECT_TRUE(analysis::kinetic_energy_steady(window).steady);
+}
+
 TEST(Atmosphere, ScaleHeightOfAnExponentialAboveALiftedCore) {
     std::vector<double> z, nu;
     for (int k = 0; k < 80; ++k) {

@@ -1,5 +1,6 @@
 // What the paper measures, through whole runs: boundary frictions, the wall weight ratio,
 // the files of the run directory and `analyze`.
+#include "analysis/steady_state.hpp"
 #include "app/prepared_run.hpp"
 #include "app/provenance.hpp"
 #include "app/run_directory.hpp"
@@ -88,6 +89,26 @@ TEST(Measurements, StopWhenSteadyEndsTheRunOneWindowAfterSteadiness) {
     EXPECT_NEAR(s.window_start, 1.0, 1e-9);
     // The summary, read off the series afterwards, finds the time the run stopped on.
     EXPECT_NEAR(s.steady_seen_at, 1.0, 1e-9);
+}
+
+// Grains dropped from 0.1 D onto a horizontal base bounce (e = 0.8: heights x0.64 a bounce)
+// and come to rest within a few time units: their energy falls below kAtRest and stays
+// there, so run.stop_when_steady takes them for grains at rest once a kRestWindow of that
+// exists, averages one field window and stops, without first waiting a field window (200)
+// for the halves' test.
+TEST(Measurements, StopWhenSteadyEndsARunWhoseGrainsCameToRest) {
+    std::string grains;
+    for (int k = 0; k < 10; ++k) grains += std::to_string(1.0 + 2.0 * k) + ",5,0.6,0,0,0\n";
+    const auto s = run_with_grains("rest", grains,
+                                   {"run.duration=1000", "output.field_window=200",
+                                    "output.sample_interval=0.05", "run.stop_when_steady=true"});
+    EXPECT_TRUE(s.steady.steady);
+    EXPECT_LT(s.kinetic_energy.value, analysis::kAtRest);
+    // At rest from a few time units on: the test passes at kRestWindow plus those.
+    EXPECT_GT(s.steady_seen_at, analysis::kRestWindow);
+    EXPECT_LT(s.steady_seen_at, analysis::kRestWindow + 10.0);
+    EXPECT_NEAR(s.window_start, s.steady_seen_at, 0.05 + 1e-9);
+    EXPECT_NEAR(s.window_end, s.steady_seen_at + 200.0, 1e-6);
 }
 
 TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {

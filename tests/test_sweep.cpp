@@ -2,6 +2,7 @@
 #include "io/config.hpp"
 #include "io/sweep_file.hpp"
 #include "process.hpp"
+#include "sweep/phase_diagram.hpp"
 
 #include <gtest/gtest.h>
 
@@ -102,6 +103,32 @@ TEST(Sweep, BaseWithAFixedGrainCountIsRefusedBeforeAnythingRuns) {
     EXPECT_NE(r.output.find("flow.particles: a sweep sets flow.mass_holdup"), std::string::npos)
         << r.output;
     EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// phase_diagram.csv's `stop`: a finished point whose averaging window ends before its
+// run.duration stopped when steady, or at rest when the window's energy is below kAtRest;
+// one whose window ends at its duration ran to the cap; an unfinished one has none.
+TEST(Sweep, StopColumnSaysWhyAFinishedPointEnded) {
+    sweep::SweepPoint point;
+    point.config.run.duration = 2000;
+    const auto row = [&](double window_end, double energy, const char* status) {
+        analysis::Summary s;
+        s.window_end = window_end;
+        s.kinetic_energy.value = energy;
+        const sweep::SweepTables t{.rows = {{&point, status, s}}};
+        const std::string csv = sweep::phase_diagram_csv(t);
+        const std::string line = csv.substr(csv.find('\n') + 1);
+        // stop is the third field from the end (stop, status, dir).
+        std::vector<std::string> cells;
+        std::stringstream cs(line);
+        for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+        return cells.at(cells.size() - 3);
+    };
+    EXPECT_EQ(row(1460, 3.2e3, "finished"), "steady");
+    EXPECT_EQ(row(600, 1e-14, "finished"), "rest");
+    EXPECT_EQ(row(2000, 1e-14, "finished"), "duration");
+    EXPECT_EQ(row(2000, 3.2e3, "finished"), "duration");
+    EXPECT_EQ(row(600, 3.2e3, "unfinished"), "");
 }
 
 TEST(Sweep, RunsTheGridThenRerunsWithoutRecomputing) {

@@ -17,15 +17,30 @@ SteadyState kinetic_energy_steady(std::span<const double> ke) {
     const double sigma = std::sqrt(a.error * a.error + b.error * b.error);
     s.relative_change = mean != 0.0 ? change / mean : 0.0;
     s.change_sigma = sigma > 0.0 ? std::abs(change) / sigma : (change == 0.0 ? 0.0 : INFINITY);
-    s.steady =
-        s.change_sigma <= kSteadySigmas || std::abs(s.relative_change) <= kSteadyRelativeTolerance;
+    s.steady = s.change_sigma <= kSteadySigmas ||
+               std::abs(s.relative_change) <= kSteadyRelativeTolerance ||
+               (a.value < kAtRest && b.value < kAtRest);
     return s;
 }
 
-bool steady_over_last(std::span<const double> t, std::span<const double> ke, double window) {
-    if (t.empty() || t.back() < window) return false;
+namespace {
+// The samples of the last `window` of time.
+std::span<const double> last(std::span<const double> t, std::span<const double> ke, double window) {
     const auto first = std::lower_bound(t.begin(), t.end(), t.back() - window) - t.begin();
-    return kinetic_energy_steady(ke.subspan(static_cast<std::size_t>(first))).steady;
+    return ke.subspan(static_cast<std::size_t>(first));
+}
+} // namespace
+
+bool at_rest_over_last(std::span<const double> t, std::span<const double> ke) {
+    if (t.empty() || t.back() < kRestWindow) return false;
+    const auto window = last(t, ke, kRestWindow);
+    return std::all_of(window.begin(), window.end(), [](double e) { return e < kAtRest; });
+}
+
+bool steady_over_last(std::span<const double> t, std::span<const double> ke, double window) {
+    if (t.empty()) return false;
+    if (t.back() >= window && kinetic_energy_steady(last(t, ke, window)).steady) return true;
+    return at_rest_over_last(t, ke);
 }
 
 double first_steady_time(std::span<const double> t, std::span<const double> ke, double window) {

@@ -77,13 +77,15 @@ SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir,
 
 namespace {
 // Why a finished point stopped: "steady" when run.stop_when_steady ended it before its
-// run.duration (the energy steady over one window, then one more window averaged),
-// "duration" when it ran to its end (the cap).
+// run.duration (the energy steady over one window, then one more window averaged), "rest"
+// when so ended with its grains at rest over that window (analysis::kAtRest), "duration"
+// when it ran to its end (the cap).
 std::string stop_reason(const SweepPoint& p, const analysis::Summary& s,
                         const std::string& status) {
     if (status != "finished") return "";
     const double duration = p.config.run.duration;
-    return s.window_end < duration * (1.0 - 1e-9) ? "steady" : "duration";
+    if (s.window_end >= duration * (1.0 - 1e-9)) return "duration";
+    return s.kinetic_energy.value < analysis::kAtRest ? "rest" : "steady";
 }
 } // namespace
 
