@@ -94,16 +94,18 @@ TEST(SteadyState, FluctuatingPlateauIsSteadyAndARampIsNot) {
 TEST(SteadyState, AStopWhenSteadyRunAveragesOnlyTheSaturatedFlow) {
     for (const double tau : {30.0, 100.0, 200.0}) {
         setup::Random rng(static_cast<std::uint64_t>(tau));
-        std::vector<double> t, ke, ramp;
+        std::vector<double> t, ke, vx;
         double t_s = -1;
         for (int k = 0; k <= 8000; ++k) {
             t.push_back(0.5 * k);
             const double v = std::tanh(t.back() / tau);
             ke.push_back(v * v * (1.0 + 0.01 * rng.normal()));
-            if (t_s < 0 && k % 10 == 0 && analysis::steady_over_last(t, ke, 500.0)) t_s = t.back();
+            vx.push_back(v);
+            if (t_s < 0 && k % 10 == 0 && analysis::steady_over_last({t, ke, vx, 1}, 500.0))
+                t_s = t.back();
         }
         ASSERT_GT(t_s, 0.0) << tau;
-        EXPECT_EQ(analysis::first_steady_time(t, ke, 500.0), t_s) << tau;
+        EXPECT_EQ(analysis::first_steady_time({t, ke, vx, 1}, 500.0), t_s) << tau;
         double mean = 0;
         for (double s = t_s; s <= t_s + 500.0; s += 0.5) {
             const double v = std::tanh(s / tau);
@@ -118,43 +120,54 @@ TEST(SteadyState, AStopWhenSteadyRunAveragesOnlyTheSaturatedFlow) {
     for (int k = 0; k <= 4000; ++k) {
         t.push_back(0.5 * k);
         ramp.push_back(1.0 + 0.001 * t.back());
-        EXPECT_FALSE(k % 10 == 0 && analysis::steady_over_last(t, ramp, 500.0)) << t.back();
+        EXPECT_FALSE(k % 10 == 0 && analysis::steady_over_last({t, ramp, ramp, 1}, 500.0))
+            << t.back();
     }
-    EXPECT_TRUE(std::isnan(analysis::first_steady_time(t, ramp, 500.0)));
+    EXPECT_TRUE(std::isnan(analysis::first_steady_time({t, ramp, ramp, 1}, 500.0)));
 }
 
-// A bed coming to rest: its energy decays by orders of magnitude (e-folding every 3), so the
-// halves of a window never agree (tested every 10 samples, as a run does), but once every sample of
-// kRestWindow is below kAtRest the bed is at rest: run.stop_when_steady passes then, long before a
-// field window of rest exists, and the window it averages is at rest. A bed creeping above kAtRest
-// (its energy falling by a third over 500, no noise) is not at rest and never passes, and neither
-// does one whose energy dips below kAtRest for less than kRestWindow.
+// A bed of 1000 grains coming to rest: its speed decays as exp(-t/3) from 10 and its
+// energy, 500 v^2 (1 + a vibration's 1e-8 mgD a grain, never decaying), by orders of
+// magnitude, so the halves of a window never agree (tested every 10 samples, as a run
+// does). It is at rest once, over kRestWindow, every sample's energy is below
+// kRestEnergyPerGrain a grain and the centre of mass moved less than kRestDisplacement:
+// run.stop_when_steady passes then, long before a field window exists. Not at rest: a bed
+// creeping at 1e-4 sqrt(gD) with no energy to speak of (5e-3 D over the window), one
+// whose energy is a vibration's but 10x kRestEnergyPerGrain, and one whose energy dips
+// below the bound for less than kRestWindow.
 TEST(SteadyState, ABedComingToRestPassesOnceAtRestForTheRestWindow) {
-    std::vector<double> t, decay, creep, dip;
-    double t_rest = -1, t_below = -1;
+    constexpr std::size_t grains = 1000;
+    std::vector<double> t, vx, ke, creep_vx, creep_ke, hot_ke, dip_ke;
+    double t_rest = -1;
+    const auto series = [&](const std::vector<double>& e, const std::vector<double>& v) {
+        return analysis::EnergySeries{t, e, v, grains};
+    };
     for (int k = 0; k <= 4000; ++k) {
         t.push_back(0.5 * k);
-        decay.push_back(100.0 * std::exp(-t.back() / 3.0));
-        creep.push_back(1e-6 * std::exp(-t.back() / 1200.0));
-        dip.push_back(t.back() >= 100.0 && t.back() < 140.0 ? 1e-12 : 1.0);
-        if (t_below < 0 && decay.back() < analysis::kAtRest) t_below = t.back();
-        if (t_rest < 0 && k % 10 == 0 && analysis::steady_over_last(t, decay, 500.0))
+        const double v = 10.0 * std::exp(-t.back() / 3.0);
+        vx.push_back(v);
+        ke.push_back(0.5 * grains * v * v + 1e-8 * grains);
+        creep_vx.push_back(1e-4);
+        creep_ke.push_back(1e-8 * grains);
+        hot_ke.push_back(1e-5 * grains);
+        dip_ke.push_back(t.back() >= 100.0 && t.back() < 140.0 ? 0.0 : 1.0 * grains);
+        if (t_rest < 0 && k % 10 == 0 && analysis::steady_over_last(series(ke, vx), 500.0))
             t_rest = t.back();
-        EXPECT_FALSE(analysis::steady_over_last(t, creep, 500.0)) << t.back();
-        EXPECT_FALSE(analysis::at_rest_over_last(t, dip)) << t.back();
+        EXPECT_FALSE(analysis::at_rest_over_last(series(creep_ke, creep_vx))) << t.back();
+        EXPECT_FALSE(analysis::at_rest_over_last(series(hot_ke, std::vector<double>(t.size()))))
+            << t.back();
+        EXPECT_FALSE(analysis::at_rest_over_last(series(dip_ke, std::vector<double>(t.size()))))
+            << t.back();
     }
-    // 100 exp(-t/3) < 1e-9 from t = 3 ln 1e11 = 76.0 on, the rest window's first sample;
-    // tested every 10 samples (5 time units), as a run does.
-    EXPECT_NEAR(t_below, 76.0, 0.5);
-    EXPECT_GE(t_rest, t_below + analysis::kRestWindow);
-    EXPECT_LT(t_rest, t_below + analysis::kRestWindow + 5.0);
-    EXPECT_TRUE(analysis::at_rest_over_last(t, decay));
-    EXPECT_EQ(analysis::first_steady_time(t, decay, 500.0), t_rest);
-    EXPECT_TRUE(std::isnan(analysis::first_steady_time(t, creep, 500.0)));
-    // The window after that is at rest: steady by its halves' means below kAtRest.
-    const std::vector<double> window(decay.begin() + static_cast<long>(2 * t_rest),
-                                     decay.begin() + static_cast<long>(2 * (t_rest + 500.0)));
-    EXPECT_TRUE(analysis::kinetic_energy_steady(window).steady);
+    // The energy per grain is below 1e-6 from v^2 / 2 < 1e-6 - 1e-8, t = 3 ln(10 / 1.407e-3)
+    // = 26.6 on, so over all of [t - 50, t] from t = 76.6; the centre of mass moves less
+    // than 1e-3 over [t - 50, t] once 3 (v(t - 50) - v(t)) < 1e-3, t = 50 + 3 ln(3e4) = 80.9:
+    // the later one decides, then the first test at a multiple of 5.
+    EXPECT_EQ(t_rest, 85.0);
+    EXPECT_TRUE(analysis::at_rest_over_last(series(ke, vx)));
+    EXPECT_EQ(analysis::first_steady_time(series(ke, vx), 500.0), t_rest);
+    // The creep's energy is steady: it passes by its halves once a window of it exists.
+    EXPECT_EQ(analysis::first_steady_time(series(creep_ke, creep_vx), 500.0), 500.0);
 }
 
 TEST(Atmosphere, ScaleHeightOfAnExponentialAboveALiftedCore) {

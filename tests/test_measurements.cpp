@@ -92,10 +92,10 @@ TEST(Measurements, StopWhenSteadyEndsTheRunOneWindowAfterSteadiness) {
 }
 
 // Grains dropped from 0.1 D onto a horizontal base bounce (e = 0.8: heights x0.64 a bounce)
-// and come to rest within a few time units: their energy falls below kAtRest and stays
-// there, so run.stop_when_steady takes them for grains at rest once a kRestWindow of that
-// exists, averages one field window and stops, without first waiting a field window (200)
-// for the halves' test.
+// and come to rest within a few time units: their energy falls below kRestEnergyPerGrain
+// and stays there, they do not move along x, so run.stop_when_steady takes them for grains
+// at rest once a kRestWindow of that exists, averages one field window and stops, without
+// first waiting a field window (200) for the halves' test.
 TEST(Measurements, StopWhenSteadyEndsARunWhoseGrainsCameToRest) {
     std::string grains;
     for (int k = 0; k < 10; ++k) grains += std::to_string(1.0 + 2.0 * k) + ",5,0.6,0,0,0\n";
@@ -103,7 +103,8 @@ TEST(Measurements, StopWhenSteadyEndsARunWhoseGrainsCameToRest) {
                                    {"run.duration=1000", "output.field_window=200",
                                     "output.sample_interval=0.05", "run.stop_when_steady=true"});
     EXPECT_TRUE(s.steady.steady);
-    EXPECT_LT(s.kinetic_energy.value, analysis::kAtRest);
+    EXPECT_TRUE(s.steady_at_rest);
+    EXPECT_LT(s.kinetic_energy.value, analysis::kRestEnergyPerGrain * 10);
     // At rest from a few time units on: the test passes at kRestWindow plus those.
     EXPECT_GT(s.steady_seen_at, analysis::kRestWindow);
     EXPECT_LT(s.steady_seen_at, analysis::kRestWindow + 10.0);

@@ -106,15 +106,15 @@ TEST(Sweep, BaseWithAFixedGrainCountIsRefusedBeforeAnythingRuns) {
 }
 
 // phase_diagram.csv's `stop`: a finished point whose averaging window ends before its
-// run.duration stopped when steady, or at rest when the window's energy is below kAtRest;
+// run.duration stopped when steady, or at rest when the test passed for the bed's rest;
 // one whose window ends at its duration ran to the cap; an unfinished one has none.
 TEST(Sweep, StopColumnSaysWhyAFinishedPointEnded) {
     sweep::SweepPoint point;
     point.config.run.duration = 2000;
-    const auto row = [&](double window_end, double energy, const char* status) {
+    const auto row = [&](double window_end, bool at_rest, const char* status) {
         analysis::Summary s;
         s.window_end = window_end;
-        s.kinetic_energy.value = energy;
+        s.steady_at_rest = at_rest;
         const sweep::SweepTables t{.rows = {{&point, status, s}}};
         const std::string csv = sweep::phase_diagram_csv(t);
         const std::string line = csv.substr(csv.find('\n') + 1);
@@ -124,11 +124,11 @@ TEST(Sweep, StopColumnSaysWhyAFinishedPointEnded) {
         for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
         return cells.at(cells.size() - 3);
     };
-    EXPECT_EQ(row(1460, 3.2e3, "finished"), "steady");
-    EXPECT_EQ(row(600, 1e-14, "finished"), "rest");
-    EXPECT_EQ(row(2000, 1e-14, "finished"), "duration");
-    EXPECT_EQ(row(2000, 3.2e3, "finished"), "duration");
-    EXPECT_EQ(row(600, 3.2e3, "unfinished"), "");
+    EXPECT_EQ(row(1460, false, "finished"), "steady");
+    EXPECT_EQ(row(600, true, "finished"), "rest");
+    EXPECT_EQ(row(2000, true, "finished"), "duration");
+    EXPECT_EQ(row(2000, false, "finished"), "duration");
+    EXPECT_EQ(row(600, false, "unfinished"), "");
 }
 
 TEST(Sweep, RunsTheGridThenRerunsWithoutRecomputing) {

@@ -23,30 +23,43 @@ SteadyState kinetic_energy_steady(std::span<const double> ke) {
     return s;
 }
 
+EnergySeries EnergySeries::first(std::size_t rows) const {
+    return {t.first(rows), kinetic_energy.first(rows), vx_mean.first(rows), grains};
+}
+
 namespace {
-// The samples of the last `window` of time.
-std::span<const double> last(std::span<const double> t, std::span<const double> ke, double window) {
-    const auto first = std::lower_bound(t.begin(), t.end(), t.back() - window) - t.begin();
-    return ke.subspan(static_cast<std::size_t>(first));
+// The first row of the last `window` of time.
+std::size_t first_row_of_last(std::span<const double> t, double window) {
+    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - window) -
+                                    t.begin());
 }
 } // namespace
 
-bool at_rest_over_last(std::span<const double> t, std::span<const double> ke) {
+bool at_rest_over_last(const EnergySeries& s) {
+    const auto& t = s.t;
     if (t.empty() || t.back() < kRestWindow) return false;
-    const auto window = last(t, ke, kRestWindow);
-    return std::all_of(window.begin(), window.end(), [](double e) { return e < kAtRest; });
+    const std::size_t first = first_row_of_last(t, kRestWindow);
+    const double most = kRestEnergyPerGrain * static_cast<double>(s.grains);
+    double displacement = 0; // trapezoids of vx_mean between the window's samples
+    for (std::size_t k = first; k < t.size(); ++k) {
+        if (!(s.kinetic_energy[k] < most)) return false;
+        if (k > first) displacement += 0.5 * (s.vx_mean[k] + s.vx_mean[k - 1]) * (t[k] - t[k - 1]);
+    }
+    return std::abs(displacement) < kRestDisplacement;
 }
 
-bool steady_over_last(std::span<const double> t, std::span<const double> ke, double window) {
-    if (t.empty()) return false;
-    if (t.back() >= window && kinetic_energy_steady(last(t, ke, window)).steady) return true;
-    return at_rest_over_last(t, ke);
+bool steady_over_last(const EnergySeries& s, double window) {
+    if (s.t.empty()) return false;
+    if (s.t.back() >= window &&
+        kinetic_energy_steady(s.kinetic_energy.subspan(first_row_of_last(s.t, window))).steady)
+        return true;
+    return at_rest_over_last(s);
 }
 
-double first_steady_time(std::span<const double> t, std::span<const double> ke, double window) {
-    const std::size_t n = std::min(t.size(), ke.size());
+double first_steady_time(const EnergySeries& s, double window) {
+    const std::size_t n = std::min({s.t.size(), s.kinetic_energy.size(), s.vx_mean.size()});
     for (std::size_t k = 0; k < n; k += kSteadyTestEvery)
-        if (steady_over_last(t.first(k + 1), ke.first(k + 1), window)) return t[k];
+        if (steady_over_last(s.first(k + 1), window)) return s.t[k];
     return NAN;
 }
 

@@ -20,30 +20,46 @@ struct SteadyState {
 
 inline constexpr double kSteadyRelativeTolerance = 0.02;
 inline constexpr double kSteadySigmas = 3.0;
-// The total kinetic energy (mgD) below which the grains are at rest: it bounds every grain's
-// speed by sqrt(2 kAtRest / m), 4.5e-5 sqrt(gD) for a grain of diameter D, so that none moves
-// more than 0.02 D over the paper's 500 sqrt(D/g) averaging window.
+// The total kinetic energy (mgD) below which a window's halves are taken for grains at rest
+// (summary.json's `steady`): it bounds every grain's speed by sqrt(2 kAtRest / m).
 inline constexpr double kAtRest = 1e-9;
-// How long the energy must stay below kAtRest, sample after sample, for run.stop_when_steady
-// to take a bed for one at rest without waiting for a field window of it (a bed at rest
-// stays at rest: its energy is steady, zero): 10^4 contact times, hundreds of the slowest
-// elastic periods of the paper's channel, and a tenth of its averaging window.
+
+// A bed at rest, for run.stop_when_steady (which then need not wait for a field window of
+// it: a bed at rest stays at rest). Its grains still vibrate: with no tangential damping
+// (the default) the bed's elastic modes on the contacts' tangential springs barely decay,
+// and a bed that came to rest at 10 deg kept 1e-10 to 4e-8 mgD a grain (docs/performance.md). So
+// the test is not on round-off but on what a rearrangement needs. Over the last
+// kRestWindow of time, every sample's kinetic energy per grain stays below
+// kRestEnergyPerGrain (speeds ~1e-3 sqrt(gD): climbing over a neighbour takes ~0.1 mgD),
+// and the centre of mass moves less than kRestDisplacement along the flow (the integral of
+// vx_mean: no creep, less than 1e-2 D over the paper's 500 window). kRestWindow: 10^4
+// contact times, hundreds of the slowest elastic periods of the paper's channel, a tenth of
+// its averaging window.
+inline constexpr double kRestEnergyPerGrain = 1e-6; // mgD
+inline constexpr double kRestDisplacement = 1e-3;   // D
 inline constexpr double kRestWindow = 50.0;
+
+// A run's time series as the tests read it (t increasing).
+struct EnergySeries {
+    std::span<const double> t, kinetic_energy, vx_mean;
+    std::size_t grains = 1;
+    // Its first `rows` rows.
+    EnergySeries first(std::size_t rows) const;
+};
 
 // Needs at least 32 samples; fewer are never steady.
 SteadyState kinetic_energy_steady(std::span<const double> kinetic_energy);
 
-// Whether every sample of the last kRestWindow of time is below kAtRest; never before t
-// reaches kRestWindow.
-bool at_rest_over_last(std::span<const double> t, std::span<const double> kinetic_energy);
+// Whether the bed was at rest over the last kRestWindow of the series (above); never before
+// t reaches kRestWindow.
+bool at_rest_over_last(const EnergySeries& s);
 
-// The test of run.stop_when_steady, on a time series (t increasing): whether the kinetic
-// energy of the last `window` of time is steady (never before t reaches `window`), or the
-// grains at rest over the last kRestWindow. A run that passes it averages one more window
-// and stops, so that its averaging window starts once the energy has saturated (tested on
-// a synthetic saturation, tests/test_analysis.cpp) or the bed has come to rest.
-bool steady_over_last(std::span<const double> t, std::span<const double> kinetic_energy,
-                      double window);
+// The test of run.stop_when_steady: whether the kinetic energy of the last `window` of time
+// is steady (never before t reaches `window`), or the bed at rest over the last
+// kRestWindow. A run that passes it averages one more window and stops, so that its
+// averaging window starts once the energy has saturated (tested on a synthetic saturation,
+// tests/test_analysis.cpp) or the bed has come to rest.
+bool steady_over_last(const EnergySeries& s, double window);
 
 // How often a run makes that test: every kSteadyTestEvery samples (rows of the series).
 inline constexpr std::size_t kSteadyTestEvery = 10;
@@ -53,7 +69,6 @@ inline constexpr std::size_t kSteadyTestEvery = 10;
 // steady_over_last; NaN when none does. Such a run then averages one more window and
 // stops, so this time plus the window is where it would have ended (docs/performance.md's
 // time to solution, measured on runs made without the stop).
-double first_steady_time(std::span<const double> t, std::span<const double> kinetic_energy,
-                         double window);
+double first_steady_time(const EnergySeries& s, double window);
 
 } // namespace chuteflow::analysis

@@ -1,5 +1,6 @@
 #include "analysis/summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <stdexcept>
@@ -44,7 +45,12 @@ Summary summarize(const SummaryInputs& in) {
     s.com_y = mean_with_error(win("com_y"));
     s.kinetic_energy = mean_with_error(win("kinetic_energy"));
     s.steady = kinetic_energy_steady(win("kinetic_energy"));
-    s.steady_seen_at = first_steady_time(t, column(ts, "kinetic_energy"), in.field_window);
+    const EnergySeries series{t, column(ts, "kinetic_energy"), column(ts, "vx_mean"), in.grains};
+    s.steady_seen_at = first_steady_time(series, in.field_window);
+    if (!std::isnan(s.steady_seen_at)) {
+        const auto row = std::lower_bound(t.begin(), t.end(), s.steady_seen_at) - t.begin();
+        s.steady_at_rest = at_rest_over_last(series.first(static_cast<std::size_t>(row) + 1));
+    }
     // Effective frictions: tangential over normal force, of the window-averaged forces.
     s.mu_b = function_of_means({win("base_fx"), win("base_fy"), win("base_fz")}, [](const auto& m) {
         return std::hypot(m[0], m[1]) / std::abs(m[2]);

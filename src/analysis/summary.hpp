@@ -47,6 +47,8 @@ struct Summary {
     // When run.stop_when_steady would have found the energy steady (NaN: never over this
     // series); with it the run would have stopped one field_window later.
     double steady_seen_at = 0;
+    // The test passed there because the bed was at rest (analysis::at_rest_over_last).
+    bool steady_at_rest = false;
     ProfileStructure profile;
     bool has_profile = false;
     std::optional<Regime> regime;

@@ -85,9 +85,11 @@ public:
             columns_[kTimeseriesColumns[c]].push_back(values[c]);
     }
     const analysis::Columns& columns() const { return columns_; }
-    // Kinetic energy over the last `window` of simulated time.
-    bool steady_over(double window) const {
-        return analysis::steady_over_last(columns_.at("t"), columns_.at("kinetic_energy"), window);
+    // Kinetic energy over the last `window` of simulated time, or a bed of `grains` at rest.
+    bool steady_over(double window, std::size_t grains) const {
+        return analysis::steady_over_last(
+            {columns_.at("t"), columns_.at("kinetic_energy"), columns_.at("vx_mean"), grains},
+            window);
     }
 
 private:
@@ -251,7 +253,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
         }
         if (c.run.stop_when_steady && !steady_seen &&
             step % (analysis::kSteadyTestEvery * run.sample_every) == 0 &&
-            sink.steady_over(c.output.field_window)) {
+            sink.steady_over(c.output.field_window, engine.particles().size())) {
             // Steady: average the fields over one more window, then stop.
             steady_seen = true;
             fields.reset();

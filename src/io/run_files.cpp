@@ -86,6 +86,7 @@ std::string summary_json(const analysis::Summary& s, const std::optional<Provena
     j.boolean("steady", s.steady.steady);
     j.number("steady_relative_change", s.steady.relative_change);
     j.number("steady_seen_at", s.steady_seen_at); // NaN is written as null
+    j.boolean("steady_at_rest", s.steady_at_rest);
     if (s.regime) {
         const analysis::RegimeFeatures& f = s.regime->features;
         j.string("regime", std::string(1, s.regime->label));

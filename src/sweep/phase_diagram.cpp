@@ -78,14 +78,14 @@ SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir,
 namespace {
 // Why a finished point stopped: "steady" when run.stop_when_steady ended it before its
 // run.duration (the energy steady over one window, then one more window averaged), "rest"
-// when so ended with its grains at rest over that window (analysis::kAtRest), "duration"
+// when so ended with the bed at rest (analysis::at_rest_over_last), "duration"
 // when it ran to its end (the cap).
 std::string stop_reason(const SweepPoint& p, const analysis::Summary& s,
                         const std::string& status) {
     if (status != "finished") return "";
     const double duration = p.config.run.duration;
     if (s.window_end >= duration * (1.0 - 1e-9)) return "duration";
-    return s.kinetic_energy.value < analysis::kAtRest ? "rest" : "steady";
+    return s.steady_at_rest ? "rest" : "steady";
 }
 } // namespace
 
