@@ -5,8 +5,9 @@
 // means of the halves differ by less than three combined standard errors (block averaging)
 // or by less than 2 % of their mean, or when both means are below kAtRest (grains at rest).
 // A flow still accelerating fails all three; a steady flow with large slow fluctuations
-// (regime A's swinging core) passes the first; a bed that has come to rest, its energy
-// still decaying by orders of magnitude, passes the third.
+// (regime A's swinging core) passes the first; a bed at rest whose vibration has decayed
+// to round-off passes the third (one still vibrating, as beds at rest do, is what
+// at_rest_over_last below recognises for run.stop_when_steady).
 #include <cstddef>
 #include <span>
 
@@ -27,7 +28,7 @@ inline constexpr double kAtRest = 1e-9;
 // A bed at rest, for run.stop_when_steady (which then need not wait for a field window of
 // it: a bed at rest stays at rest). Its grains still vibrate: with no tangential damping
 // (the default) the bed's elastic modes on the contacts' tangential springs barely decay,
-// and a bed that came to rest at 10 deg kept 1e-10 to 4e-8 mgD a grain (docs/performance.md). So
+// and a bed that came to rest at 10 deg kept 4e-11 to 2e-8 mgD a grain (docs/performance.md). So
 // the test is not on round-off but on what a rearrangement needs. Over the last
 // kRestWindow of time, every sample's kinetic energy per grain stays below
 // kRestEnergyPerGrain (speeds ~1e-3 sqrt(gD): climbing over a neighbour takes ~0.1 mgD),

@@ -177,9 +177,12 @@ int main(int argc, char** argv) {
         }
         if (*analyze) {
             const auto s = chuteflow::app::analyze_run_directory(analyze_dir);
-            std::cerr << fmt::format("chuteflow: {}/summary.json rewritten (V_L = {:.4g}, mu_b = "
+            // V_L as summary.json gives it: none unless the fit saw the saturation.
+            const std::string v_limit = s.saturation_seen ? fmt::format("{:.4g}", s.fit.v_limit)
+                                                          : "none (no saturation seen)";
+            std::cerr << fmt::format("chuteflow: {}/summary.json rewritten (V_L = {}, mu_b = "
                                      "{:.4g}, steady = {})\n",
-                                     analyze_dir, s.fit.v_limit, s.mu_b.value, s.steady.steady);
+                                     analyze_dir, v_limit, s.mu_b.value, s.steady.steady);
             return 0;
         }
     } catch (const chuteflow::app::RunStopped& e) {
