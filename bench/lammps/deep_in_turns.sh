@@ -21,9 +21,18 @@ if [ ! -f init.csv ]; then
     "$cf" export-state collapse init.csv
 fi
 [ -f data.deep ] || python3 "$here/make_data.py" init.csv data.deep
-wall() { local s e; s=$(date +%s.%N); "$@" > /dev/null 2>&1; e=$(date +%s.%N); echo "$e - $s" | bc; }
+# A command's wall time (s); a command that fails stops the comparison (its log kept).
+wall() {
+    local s e
+    s=$(date +%s.%N)
+    "$@" > wall.log 2>&1 || { echo "failed: $* (see $work/wall.log)" >&2; exit 1; }
+    e=$(date +%s.%N)
+    echo "$e - $s" | bc
+}
 for ((r = 1; r <= rounds; ++r)); do
-    echo "lammps $r $(OMP_NUM_THREADS=1 wall "$lmp" -in in.deep -log "lammps_$r.log")"
+    t=$(OMP_NUM_THREADS=1 wall "$lmp" -in in.deep -log "lammps_$r.log")
+    echo "lammps $r $t"
     rm -rf "chuteflow_$r"
-    echo "chuteflow $r $(wall "$cf" run deep.toml --out "chuteflow_$r")"
+    t=$(wall "$cf" run deep.toml --out "chuteflow_$r")
+    echo "chuteflow $r $t"
 done
