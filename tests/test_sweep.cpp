@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace fs = std::filesystem;
 using namespace chuteflow;
@@ -27,6 +28,14 @@ using chuteflow::testing::slurp;
 
 Result sh(const std::string& cmd) {
     return chuteflow::testing::shell(cmd);
+}
+
+// A row of phase_diagram.csv, cell by cell.
+std::vector<std::string> cells_of(const std::string& row) {
+    std::vector<std::string> cells;
+    std::stringstream cs(row);
+    for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+    return cells;
 }
 
 // A fresh folder with a small base run (6 x 8 channel, 3 sqrt(D/g)) and a 2 x 2 sweep.
@@ -117,11 +126,8 @@ TEST(Sweep, StopColumnSaysWhyAFinishedPointEnded) {
         s.steady_at_rest = at_rest;
         const sweep::SweepTables t{.rows = {{&point, status, s}}};
         const std::string csv = sweep::phase_diagram_csv(t);
-        const std::string line = csv.substr(csv.find('\n') + 1);
         // stop is the third field from the end (stop, status, dir).
-        std::vector<std::string> cells;
-        std::stringstream cs(line);
-        for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+        const std::vector<std::string> cells = cells_of(csv.substr(csv.find('\n') + 1));
         return cells.at(cells.size() - 3);
     };
     EXPECT_EQ(row(1460, false, "finished"), "steady");
@@ -151,9 +157,7 @@ TEST(Sweep, RunsTheGridThenRerunsWithoutRecomputing) {
     std::string row;
     std::getline(rows, row);
     while (std::getline(rows, row)) {
-        std::vector<std::string> cells;
-        std::stringstream cs(row);
-        for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+        const std::vector<std::string> cells = cells_of(row);
         ASSERT_GE(cells.size(), 12u);
         EXPECT_EQ(cells[10].size(), 1u) << row;
         EXPECT_NE(std::string("URSCAB").find(cells[10]), std::string::npos) << row;
