@@ -42,3 +42,6 @@ add_dependencies(chuteflow_tests chuteflow)
 # one test would starve the others.
 gtest_discover_tests(chuteflow_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+# The time-to-solution script (python/time_to_solution.py) on hand-made run directories.
+add_test(NAME TimeToSolution.Script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_time_to_solution.py)

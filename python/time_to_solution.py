@@ -1,0 +1,181 @@
+#!/usr/bin/env python3
+"""Where runs stop, what each cost, and what a whole sweep would cost (issue 17).
+
+    python3 python/time_to_solution.py RUN_DIR... [--grid SWEEP.toml] [--cores 2] [--cap 2000]
+
+Each RUN_DIR is a run's or a sweep point's directory (summary.json, config.toml,
+performance.json). Its stop is read off its own summary, so that runs made without
+run.stop_when_steady count too: the stop test (src/analysis/steady_state.hpp) is a function of
+the time series up to each time, so a run that went on past the time its test passed
+(`steady_seen_at`) followed the same trajectory as one that stopped there. A run stops
+`field_window` after that time (its own window), or at the cap; a run that ended before its
+test passed gives a lower bound (">").
+
+The cost of a point is its grain-steps at the stop (N t_stop / dt) over the one-point rate
+its performance.json gives (the last segment's rate when the run was resumed; a rate measured
+while the other core ran another point, as a sweep runs them).
+
+With --grid, each point of the sweep's grid is given the stop time of the nearest measured run
+in (angle / the grid's angle span, holdup / its holdup span) and the one-thread rate (its rate over its
+threads) of the measured run with the nearest N (log N), N growing as the runs' N / H; the wall time is the summed
+core-seconds over --cores points at a time. That is an extrapolation from the runs given, and
+a lower bound wherever a run's stop is one.
+"""
+import argparse
+import json
+import math
+import sys
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+
+@dataclass
+class Measured:
+    name: str
+    angle: float
+    holdup: float
+    n: int
+    window: float
+    t_end: float
+    t_stop: float
+    stop: str  # rest, steady, cap, or "not seen" (t_stop is then a lower bound)
+    dt: float
+    rate: float  # grain-steps/s of one point
+    threads: int
+
+    @property
+    def lower_bound(self):
+        return self.stop == "not seen"
+
+    @property
+    def grain_steps(self):
+        return self.n * self.t_stop / self.dt
+
+    @property
+    def rate_per_thread(self):
+        return self.rate / self.threads
+
+    @property
+    def core_hours(self):
+        return self.grain_steps / self.rate_per_thread / 3600.0
+
+
+def fail(message):
+    print(f"time_to_solution.py: error: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def read_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        fail(f"{path}: {e}")
+
+
+def measure(run_dir, cap):
+    d = Path(run_dir)
+    summary = read_json(d / "summary.json")
+    perf = read_json(d / "performance.json")
+    try:
+        with open(d / "config.toml", "rb") as f:
+            config = tomllib.load(f)
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        fail(f"{d / 'config.toml'}: {e}")
+    window = float(config.get("output", {}).get("field_window", 0.0))
+    t_end = float(summary["window_end"])
+    seen = summary.get("steady_seen_at")
+    if seen is not None and seen + window <= cap:
+        t_stop, stop = seen + window, "rest" if summary.get("steady_at_rest") else "steady"
+    elif t_end >= cap or (seen is not None and seen + window > cap):
+        t_stop, stop = cap, "cap"
+    else:
+        t_stop, stop = t_end, "not seen"
+    return Measured(d.name, float(summary["angle_deg"]), float(summary["mass_holdup"]),
+                    int(summary["N"]), window, t_end, t_stop, stop, float(perf["dt"]),
+                    float(perf["grain_steps_per_s"]), int(perf["threads"]))
+
+
+def measured_table(runs):
+    lines = ["| run | θ (°) | H̃ | N | window | run to | stop | t_stop | grain-steps | "
+             "M grain-steps/s (threads) | core-hours |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in runs:
+        bound = ">" if r.lower_bound else ""
+        lines.append(f"| {r.name} | {r.angle:g} | {r.holdup:.3g} | {r.n} | {r.window:g} | "
+                     f"{r.t_end:g} | {r.stop} | {bound}{r.t_stop:g} | {bound}{r.grain_steps:.3g} | "
+                     f"{r.rate / 1e6:.1f} ({r.threads}) | {bound}{r.core_hours:.2f} |")
+    return "\n".join(lines)
+
+
+def grid_axis(value, name):
+    if isinstance(value, list):
+        return [float(v) for v in value]
+    if isinstance(value, dict):
+        start, stop, step = (float(value[k]) for k in ("start", "stop", "step"))
+        count = int(math.floor((stop - start) / step + 1e-9)) + 1
+        return [start + k * step for k in range(count)]
+    fail(f"the grid's {name} is neither a list nor {{start, stop, step}}")
+
+
+def sweep_cost(runs, angles, holdups):
+    """Core-seconds of the grid (angles x holdups) from the measured runs, and whether that is
+    a lower bound."""
+    angle_span = max(max(angles) - min(angles), 1.0)
+    holdup_span = max(max(holdups) - min(holdups), 1.0)
+    grains_per_holdup = sum(r.n / r.holdup for r in runs) / len(runs)
+    core_seconds, bound = 0.0, False
+    for a in angles:
+        for h in holdups:
+            stop_from = min(runs, key=lambda r: math.hypot((r.angle - a) / angle_span,
+                                                           (r.holdup - h) / holdup_span))
+            n = grains_per_holdup * h
+            rate_from = min(runs, key=lambda r: abs(math.log(r.n / n)))
+            core_seconds += n * stop_from.t_stop / stop_from.dt / rate_from.rate_per_thread
+            bound |= stop_from.lower_bound
+    return core_seconds, bound
+
+
+def extrapolate(runs, grid_path, cores):
+    try:
+        with open(grid_path, "rb") as f:
+            grid = tomllib.load(f)
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        fail(f"{grid_path}: {e}")
+    angles = grid_axis(grid.get("angles_deg"), "angles_deg")
+    holdups = grid_axis(grid.get("mass_holdups"), "mass_holdups")
+    core_seconds, bound = sweep_cost(runs, angles, holdups)
+    at_least = "at least " if bound else ""
+    return (f"{len(angles) * len(holdups)} points ({grid_path}): {at_least}"
+            f"{core_seconds / 3600.0:.0f} core-hours, {at_least}"
+            f"{core_seconds / cores / 86400.0:.1f} days on {cores} cores "
+            f"(extrapolated from {len(runs)} runs)")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs", nargs="+", help="run or sweep-point directories")
+    ap.add_argument("--grid", help="a sweep file whose grid to extrapolate to")
+    ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument("--cap", type=float, default=2000.0, help="the stop's cap (run.duration)")
+    args = ap.parse_args()
+    if args.cores < 1:
+        fail("--cores must be at least 1")
+    runs = []
+    for d in args.runs:
+        if not (Path(d) / "summary.json").exists() and (Path(d) / "config.toml").exists():
+            print(f"time_to_solution.py: {d} has not finished (no summary.json yet): "
+                  "left out", file=sys.stderr)
+            continue
+        runs.append(measure(d, args.cap))
+    if not runs:
+        fail("no finished run among those given")
+    print(measured_table(runs))
+    if args.grid:
+        print()
+        print(extrapolate(runs, args.grid, args.cores))
+
+
+if __name__ == "__main__":
+    main()

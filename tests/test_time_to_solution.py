@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""python/time_to_solution.py on hand-made run directories whose stops and costs are worked
+out by hand below (ctest runs this file)."""
+import json
+import math
+import subprocess
+import sys
+import tempfile
+import unittest
+from pathlib import Path
+
+SOURCE = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(SOURCE / "python"))
+import time_to_solution as tts  # noqa: E402
+
+
+def make_run(root, name, angle, holdup, n, window, window_end, seen, at_rest, rate, threads):
+    d = Path(root) / name
+    d.mkdir()
+    (d / "summary.json").write_text(json.dumps({
+        "N": n, "angle_deg": angle, "mass_holdup": holdup, "window_end": window_end,
+        "steady_seen_at": seen, "steady_at_rest": at_rest}))
+    (d / "performance.json").write_text(json.dumps({
+        "threads": threads, "grain_steps_per_s": rate, "dt": 1e-4}))
+    (d / "config.toml").write_text(f"[output]\nfield_window = {window}\n")
+    return d
+
+
+class TimeToSolution(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        root = self.tmp.name
+        # At rest from 82: stops at 82 + 500.
+        self.rest = make_run(root, "rest", 10, 2, 5000, 500, 582, 82, True, 2e7, 1)
+        # Never steady within the cap: runs to 2000; two threads at 1.6e7 are 8e6 a thread.
+        self.cap = make_run(root, "cap", 40, 20, 50000, 500, 2000, None, False, 1.6e7, 2)
+        # Steady from 960 though run to 1000 only: would stop at 1460.
+        self.steady = make_run(root, "steady", 33, 5, 12500, 500, 1000, 960, False, 2e7, 1)
+        # Steady at 1700: the window would end past the cap, so the cap stops it.
+        self.late = make_run(root, "late", 40, 5, 12500, 500, 2000, 1700, False, 2e7, 1)
+        # Ended at 600 before its test passed: a lower bound.
+        self.short = make_run(root, "short", 18, 5, 12500, 300, 600, None, False, 2e7, 1)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_each_run_stops_where_its_own_test_says(self):
+        expected = {self.rest: (582, "rest"), self.cap: (2000, "cap"),
+                    self.steady: (1460, "steady"), self.late: (2000, "cap"),
+                    self.short: (600, "not seen")}
+        for d, (t_stop, stop) in expected.items():
+            r = tts.measure(d, 2000.0)
+            self.assertEqual((r.t_stop, r.stop), (t_stop, stop), d.name)
+        self.assertTrue(tts.measure(self.short, 2000.0).lower_bound)
+        self.assertFalse(tts.measure(self.late, 2000.0).lower_bound)
+
+    def test_the_cost_of_a_point_is_its_grain_steps_over_its_one_thread_rate(self):
+        rest = tts.measure(self.rest, 2000.0)
+        self.assertAlmostEqual(rest.grain_steps, 5000 * 582 / 1e-4, delta=1.0)
+        self.assertAlmostEqual(rest.core_hours, 5000 * 582 / 1e-4 / 2e7 / 3600, places=9)
+        cap = tts.measure(self.cap, 2000.0)
+        self.assertAlmostEqual(cap.core_hours, 50000 * 2000 / 1e-4 / 8e6 / 3600, places=9)
+
+    def test_a_grid_of_the_measured_points_costs_their_sum(self):
+        runs = [tts.measure(d, 2000.0) for d in (self.rest, self.cap)]
+        # N / H is 2500 for both, so N is 5000 at H 2 and 50000 at H 20, each with its run's
+        # rate. Distances over the grid's spans (34 deg, 18): (10, 20) is 1 from the rest run,
+        # 30/34 from the cap run; (44, 2) is 1 from the rest run, hypot(4/34, 1) from the cap.
+        seconds, bound = tts.sweep_cost(runs, [10.0, 44.0], [2.0, 20.0])
+        rest_s = 5000 * 582 / 1e-4 / 2e7
+        cap_s = 50000 * 2000 / 1e-4 / 8e6
+        self.assertTrue(math.isclose(seconds, 2 * rest_s + 2 * cap_s, rel_tol=1e-12))
+        self.assertFalse(bound)
+        _, bound = tts.sweep_cost(runs + [tts.measure(self.short, 2000.0)], [18.0], [5.0])
+        self.assertTrue(bound)
+
+    def test_the_command_prints_the_table_and_fails_on_a_missing_run(self):
+        script = str(SOURCE / "python" / "time_to_solution.py")
+        ok = subprocess.run([sys.executable, script, str(self.rest), str(self.cap)],
+                            capture_output=True, text=True)
+        self.assertEqual(ok.returncode, 0, ok.stderr)
+        self.assertIn("| rest | 10 | 2 | 5000 | 500 | 582 | rest | 582 |", ok.stdout)
+        bad = subprocess.run([sys.executable, script, str(Path(self.tmp.name) / "none")],
+                             capture_output=True, text=True)
+        self.assertNotEqual(bad.returncode, 0)
+        self.assertEqual(len(bad.stderr.strip().splitlines()), 1, bad.stderr)
+        self.assertIn("summary.json", bad.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
