@@ -102,15 +102,15 @@ PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>&
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
         if (code == 0) {
             ++result.finished;
-            progress.done(k, point.name, "done", running.size());
+            progress.done(k, point.name, "done", running.size(), true);
         } else if (code > 128 && stopping) {
             ++result.interrupted;
-            progress.done(k, point.name, "interrupted (checkpoint written)", running.size());
+            progress.done(k, point.name, "interrupted (checkpoint written)", running.size(), false);
         } else {
             ++result.failed;
             const std::string why = last_error(plan.point_dir(o.out_dir, point));
             result.failures.push_back(point.name + ": " + why);
-            progress.done(k, point.name, "FAILED: " + why, running.size());
+            progress.done(k, point.name, "FAILED: " + why, running.size(), false);
         }
     }
     progress.finish();

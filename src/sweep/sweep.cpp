@@ -98,7 +98,13 @@ SweepResult run_mpi(const io::SweepSpec& spec, const SweepOptions& o) {
         if (r.outcome == PointOutcome::failed && o.log)
             *o.log << fmt::format("chuteflow sweep: rank {}: {} FAILED: {}\n", mpi.rank(), p.name,
                                   r.message);
-        progress.done(k, p.name, fmt::format("done on rank {}", mpi.rank()), 0);
+        // A point finished earlier took no time now: it does not count towards the rate.
+        const char* what = r.outcome == PointOutcome::failed             ? "FAILED"
+                           : r.outcome == PointOutcome::interrupted      ? "interrupted"
+                           : r.outcome == PointOutcome::already_finished ? "already finished"
+                                                                         : "done";
+        progress.done(k, p.name, fmt::format("{} on rank {}", what, mpi.rank()), 0,
+                      r.outcome == PointOutcome::finished);
     }
     SweepResult out;
     out.failed = static_cast<std::size_t>(mpi.sum(failed));

@@ -26,7 +26,7 @@ std::string SweepProgress::status(std::size_t running) const {
     std::string eta = "ETA after the first point";
     if (done_work_ > 0) {
         const double rate = done_work_ / since(start_);
-        eta = "ETA " + app::duration_text((total_work_ - done_work_) / rate);
+        eta = "ETA " + app::duration_text((total_work_ - done_work_ - dropped_work_) / rate);
     }
     return fmt::format("{}/{} points, {} running, {}", ended_, total_, running, eta);
 }
@@ -46,9 +46,9 @@ void SweepProgress::tick(std::size_t running) {
 }
 
 void SweepProgress::done(std::size_t k, const std::string& name, const std::string& what,
-                         std::size_t running) {
+                         std::size_t running, bool finished) {
     ++ended_;
-    done_work_ += work_[k];
+    (finished ? done_work_ : dropped_work_) += work_[k];
     if (!out_) return;
     *out_ << fmt::format("{}chuteflow sweep: {} {} ({})\n", terminal_ ? "\r\x1b[K" : "", name, what,
                          status(running))

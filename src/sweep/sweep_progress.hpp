@@ -14,8 +14,10 @@ class SweepProgress {
 public:
     SweepProgress(std::ostream* out, bool terminal, std::size_t total, std::vector<double> work);
     void tick(std::size_t running);
-    // Point k (of the work vector) ended; `what` says how.
-    void done(std::size_t k, const std::string& name, const std::string& what, std::size_t running);
+    // Point k (of the work vector) ended; `what` says how. Only a point that `finished` counts
+    // towards the rate behind the ETA; one interrupted or failed leaves the work still to do.
+    void done(std::size_t k, const std::string& name, const std::string& what, std::size_t running,
+              bool finished);
     void finish();
 
 private:
@@ -24,7 +26,7 @@ private:
     bool terminal_;
     std::size_t total_, ended_ = 0;
     std::vector<double> work_;
-    double total_work_ = 0, done_work_ = 0;
+    double total_work_ = 0, done_work_ = 0, dropped_work_ = 0;
     std::chrono::steady_clock::time_point start_, last_report_;
 };
 
