@@ -15,7 +15,8 @@ public:
     SweepProgress(std::ostream* out, bool terminal, std::size_t total, std::vector<double> work);
     void tick(std::size_t running);
     // Point k (of the work vector) ended; `what` says how. Only a point that `finished` counts
-    // towards the rate behind the ETA; one interrupted or failed leaves the work still to do.
+    // towards the rate behind the ETA; one that did not (interrupted, failed, or finished by an
+    // earlier invocation) is taken out of the work left without counting.
     void done(std::size_t k, const std::string& name, const std::string& what, std::size_t running,
               bool finished);
     void finish();
