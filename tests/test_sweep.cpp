@@ -137,6 +137,28 @@ TEST(Sweep, StopColumnSaysWhyAFinishedPointEnded) {
     EXPECT_EQ(row(600, false, "unfinished"), "");
 }
 
+// phase_diagram.csv gives V_L and tau (and their errors) as summary.json does: empty unless
+// the fit saw the saturation (a bed that came to rest fits a diverging V_L).
+TEST(Sweep, FitCellsAreEmptyUnlessTheSaturationWasSeen) {
+    sweep::SweepPoint point;
+    point.config.run.duration = 2000;
+    const auto cells = [&](bool seen) {
+        analysis::Summary s;
+        s.fit.v_limit = seen ? 3.5 : 7.9e7;
+        s.fit.tau = seen ? 120.0 : -9.1e10;
+        s.fit.v_limit_err = 0.25;
+        s.fit.tau_err = 4.0;
+        s.saturation_seen = seen;
+        const sweep::SweepTables t{.rows = {{&point, "finished", s}}};
+        const std::string csv = sweep::phase_diagram_csv(t);
+        const std::vector<std::string> c = cells_of(csv.substr(csv.find('\n') + 1));
+        // V_L, tau are the 4th and 5th columns; V_L_err, tau_err the 13th and 14th.
+        return std::vector<std::string>{c.at(3), c.at(4), c.at(12), c.at(13)};
+    };
+    EXPECT_EQ(cells(true), (std::vector<std::string>{"3.5", "120", "0.25", "4"}));
+    EXPECT_EQ(cells(false), (std::vector<std::string>{"", "", "", ""}));
+}
+
 TEST(Sweep, RunsTheGridThenRerunsWithoutRecomputing) {
     const fs::path dir = make_sweep("grid");
     const Result first = sh(sweep_cmd(dir, "out", "--jobs 2"));

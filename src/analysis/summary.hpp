@@ -9,6 +9,7 @@
 #include "analysis/steady_state.hpp"
 
 #include <cstddef>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -42,6 +43,11 @@ struct Summary {
     // run started in steady state, or one far too short) V_L and tau are extrapolations of
     // a near-linear drift and summary.json gives them as null.
     bool saturation_seen = false;
+    // A value of the fit (V_L, tau, their errors) as the run's files report it: NaN (null in
+    // summary.json, an empty cell in phase_diagram.csv) unless the fit saw the saturation.
+    double if_saturation_seen(double fit_value) const {
+        return saturation_seen ? fit_value : std::numeric_limits<double>::quiet_NaN();
+    }
     Estimate mu_b, mu_w, com_z, median_z, com_y, wall_weight_ratio, kinetic_energy, vx_mean;
     SteadyState steady;
     // When run.stop_when_steady would have found the energy steady (NaN: never over this

@@ -65,13 +65,12 @@ std::string summary_json(const analysis::Summary& s, const std::optional<Provena
     j.integer("N", s.grains);
     j.number("mass_holdup", s.mass_holdup);
     j.number("angle_deg", s.angle_deg);
-    const double unseen = NAN; // written as null
-    j.number("V_L", s.saturation_seen ? s.fit.v_limit : unseen);
-    j.number("V_L_err", s.saturation_seen ? s.fit.v_limit_err : unseen);
+    j.number("V_L", s.if_saturation_seen(s.fit.v_limit)); // NaN is written as null
+    j.number("V_L_err", s.if_saturation_seen(s.fit.v_limit_err));
     j.number("V_0", s.fit.v_initial);
     j.number("V_0_err", s.fit.v_initial_err);
-    j.number("tau", s.saturation_seen ? s.fit.tau : unseen);
-    j.number("tau_err", s.saturation_seen ? s.fit.tau_err : unseen);
+    j.number("tau", s.if_saturation_seen(s.fit.tau));
+    j.number("tau_err", s.if_saturation_seen(s.fit.tau_err));
     j.boolean("fit_converged", s.fit.converged);
     j.boolean("saturation_seen", s.saturation_seen);
     j.number("fit_residual_rms", s.fit.residual_rms);

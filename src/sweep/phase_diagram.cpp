@@ -100,10 +100,11 @@ std::string phase_diagram_csv(const SweepTables& t) {
             const analysis::Summary& s = *r.summary;
             out += fmt::format(
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", s.grains,
-                num(s.fit.v_limit), num(s.fit.tau), num(s.mu_b.value), num(s.mu_w.value),
-                num(s.com_z.value), num(s.median_z.value), num(s.wall_weight_ratio.value),
-                s.regime ? std::string(1, s.regime->label) : "", s.steady.steady ? 1 : 0,
-                num(s.fit.v_limit_err), num(s.fit.tau_err), num(s.mu_b.error), num(s.mu_w.error),
+                num(s.if_saturation_seen(s.fit.v_limit)), num(s.if_saturation_seen(s.fit.tau)),
+                num(s.mu_b.value), num(s.mu_w.value), num(s.com_z.value), num(s.median_z.value),
+                num(s.wall_weight_ratio.value), s.regime ? std::string(1, s.regime->label) : "",
+                s.steady.steady ? 1 : 0, num(s.if_saturation_seen(s.fit.v_limit_err)),
+                num(s.if_saturation_seen(s.fit.tau_err)), num(s.mu_b.error), num(s.mu_w.error),
                 num(s.com_z.error), num(s.median_z.error), num(s.wall_weight_ratio.error),
                 s.regime && s.regime->ambiguous ? 1 : 0, num(s.window_end));
             out += stop_reason(*r.point, s, r.status) + ",";
