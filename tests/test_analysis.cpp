@@ -170,6 +170,34 @@ TEST(SteadyState, ABedComingToRestPassesOnceAtRestForTheRestWindow) {
     EXPECT_EQ(analysis::first_steady_time(series(creep_ke, creep_vx), 500.0), 500.0);
 }
 
+// summary.json's `steady` for a window at rest: a bed's vibration decaying as exp(-t/200)
+// from 1e-8 mgD a grain fails the halves' test (the second half's mean is e^-1.25 of the
+// first's) but the bed is at rest through the window [500, 1000]. Not at rest through it,
+// though at rest over its last kRestWindow: a creep at 3e-5 sqrt(gD) until t = 900 (1.2e-2 D
+// over the window, above 1e-3 D per 50), and one sample at 10x kRestEnergyPerGrain at 600.
+TEST(SteadyState, AWindowAtRestIsSteadyThoughItsVibrationDecays) {
+    constexpr std::size_t grains = 1000;
+    std::vector<double> t, ke, still, creep, spike;
+    for (int k = 0; k <= 2000; ++k) {
+        t.push_back(0.5 * k);
+        ke.push_back(1e-8 * grains * std::exp(-t.back() / 200.0));
+        still.push_back(0.0);
+        creep.push_back(t.back() < 900.0 ? 3e-5 : 0.0);
+        spike.push_back(t.back() == 600.0 ? 1e-5 * grains : ke.back());
+    }
+    const std::size_t window = 1000; // t = 500
+    ASSERT_EQ(t[window], 500.0);
+    EXPECT_FALSE(
+        analysis::kinetic_energy_steady(std::span<const double>(ke).subspan(window)).steady);
+    EXPECT_TRUE(analysis::at_rest_through({t, ke, still, grains}, window));
+    EXPECT_TRUE(analysis::at_rest_over_last({t, ke, creep, grains}));
+    EXPECT_FALSE(analysis::at_rest_through({t, ke, creep, grains}, window));
+    EXPECT_TRUE(analysis::at_rest_over_last({t, spike, still, grains}));
+    EXPECT_FALSE(analysis::at_rest_through({t, spike, still, grains}, window));
+    // A window shorter than kRestWindow is at rest when the last kRestWindow is.
+    EXPECT_TRUE(analysis::at_rest_through({t, ke, creep, grains}, 1960));
+}
+
 TEST(Atmosphere, ScaleHeightOfAnExponentialAboveALiftedCore) {
     std::vector<double> z, nu;
     for (int k = 0; k < 80; ++k) {

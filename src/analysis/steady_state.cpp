@@ -35,17 +35,31 @@ std::size_t first_row_of_last(std::span<const double> t, double window) {
 }
 } // namespace
 
-bool at_rest_over_last(const EnergySeries& s) {
+namespace {
+// Every sample from row `first` on below the rest bound, and the centre of mass moving less
+// than kRestDisplacement per kRestWindow of the stretch (kRestDisplacement over a stretch no
+// longer than kRestWindow).
+bool at_rest_from(const EnergySeries& s, std::size_t first) {
     const auto& t = s.t;
-    if (t.empty() || t.back() < kRestWindow) return false;
-    const std::size_t first = first_row_of_last(t, kRestWindow);
     const double most = kRestEnergyPerGrain * static_cast<double>(s.grains);
-    double displacement = 0; // trapezoids of vx_mean between the window's samples
+    double displacement = 0; // trapezoids of vx_mean between the stretch's samples
     for (std::size_t k = first; k < t.size(); ++k) {
         if (!(s.kinetic_energy[k] < most)) return false;
         if (k > first) displacement += 0.5 * (s.vx_mean[k] + s.vx_mean[k - 1]) * (t[k] - t[k - 1]);
     }
-    return std::abs(displacement) < kRestDisplacement;
+    const double span = t.back() - t[first];
+    return std::abs(displacement) < kRestDisplacement * std::max(1.0, span / kRestWindow);
+}
+} // namespace
+
+bool at_rest_over_last(const EnergySeries& s) {
+    const auto& t = s.t;
+    if (t.empty() || t.back() < kRestWindow) return false;
+    return at_rest_from(s, first_row_of_last(t, kRestWindow));
+}
+
+bool at_rest_through(const EnergySeries& s, std::size_t first_row) {
+    return first_row < s.t.size() && at_rest_over_last(s) && at_rest_from(s, first_row);
 }
 
 bool steady_over_last(const EnergySeries& s, double window) {

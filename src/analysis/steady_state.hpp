@@ -55,6 +55,12 @@ SteadyState kinetic_energy_steady(std::span<const double> kinetic_energy);
 // t reaches kRestWindow.
 bool at_rest_over_last(const EnergySeries& s);
 
+// Whether the bed was at rest from row `first_row` to the end: at rest over the last
+// kRestWindow, every sample below the rest bound and the centre of mass moving less than
+// kRestDisplacement per kRestWindow (1e-2 D over the paper's 500 window). summary.json's
+// `steady` holds for a window at rest, whose vibration's halves need not agree (they decay).
+bool at_rest_through(const EnergySeries& s, std::size_t first_row);
+
 // The test of run.stop_when_steady: whether the kinetic energy of the last `window` of time
 // is steady (never before t reaches `window`), or the bed at rest over the last
 // kRestWindow. A run that passes it averages one more window and stops, so that its

@@ -46,6 +46,7 @@ Summary summarize(const SummaryInputs& in) {
     s.kinetic_energy = mean_with_error(win("kinetic_energy"));
     s.steady = kinetic_energy_steady(win("kinetic_energy"));
     const EnergySeries series{t, column(ts, "kinetic_energy"), column(ts, "vx_mean"), in.grains};
+    if (at_rest_through(series, first)) s.steady.steady = true;
     s.steady_seen_at = first_steady_time(series, in.field_window);
     if (!std::isnan(s.steady_seen_at)) {
         const auto row = std::lower_bound(t.begin(), t.end(), s.steady_seen_at) - t.begin();
