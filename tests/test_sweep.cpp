@@ -124,7 +124,8 @@ TEST(Sweep, StopColumnSaysWhyAFinishedPointEnded) {
         analysis::Summary s;
         s.window_end = window_end;
         s.steady_at_rest = at_rest;
-        const sweep::SweepTables t{.rows = {{&point, status, s}}};
+        sweep::SweepTables t;
+        t.rows.push_back({&point, status, s});
         const std::string csv = sweep::phase_diagram_csv(t);
         // stop is the third field from the end (stop, status, dir).
         const std::vector<std::string> cells = cells_of(csv.substr(csv.find('\n') + 1));
@@ -149,7 +150,8 @@ TEST(Sweep, FitCellsAreEmptyUnlessTheSaturationWasSeen) {
         s.fit.v_limit_err = 0.25;
         s.fit.tau_err = 4.0;
         s.saturation_seen = seen;
-        const sweep::SweepTables t{.rows = {{&point, "finished", s}}};
+        sweep::SweepTables t;
+        t.rows.push_back({&point, "finished", s});
         const std::string csv = sweep::phase_diagram_csv(t);
         const std::vector<std::string> c = cells_of(csv.substr(csv.find('\n') + 1));
         // V_L, tau are the 4th and 5th columns; V_L_err, tau_err the 13th and 14th.
