@@ -11,9 +11,11 @@ the time series up to each time, so a run that went on past the time its test pa
 `field_window` after that time (its own window), or at the cap; a run that ended before its
 test passed gives a lower bound (">").
 
-The cost of a point is its grain-steps at the stop (N t_stop / dt) over the one-point rate
-its performance.json gives (the last segment's rate when the run was resumed; a rate measured
-while the other core ran another point, as a sweep runs them).
+The cost of a point is its grain-steps at the stop (N t_stop / dt) over its rate per core
+(a rate measured while the other core ran another point, as a sweep runs them): the
+grain-steps of all its measured segments over their core-seconds (performance.json's
+`grain_steps_per_core_s`: a run resumed n times has n + 1 segments, each timed), or, from a
+build before segments, its last segment's rate over its threads.
 
 With --grid, each point of the sweep's grid is given the stop time of the nearest measured run
 in (angle / the grid's angle span, holdup / its holdup span) and the one-thread rate (its rate over its
@@ -41,8 +43,8 @@ class Measured:
     t_stop: float
     stop: str  # rest, steady, cap, or "not seen" (t_stop is then a lower bound)
     dt: float
-    rate: float  # grain-steps/s of one point
-    threads: int
+    rate_per_thread: float  # grain-steps/s a core
+    rate_from: str  # "3 segments", or "last segment, 2 threads"
 
     @property
     def lower_bound(self):
@@ -51,10 +53,6 @@ class Measured:
     @property
     def grain_steps(self):
         return self.n * self.t_stop / self.dt
-
-    @property
-    def rate_per_thread(self):
-        return self.rate / self.threads
 
     @property
     def core_hours(self):
@@ -92,20 +90,29 @@ def measure(run_dir, cap):
         t_stop, stop = cap, "cap"
     else:
         t_stop, stop = t_end, "not seen"
+    per_core = perf.get("grain_steps_per_core_s")
+    if per_core is not None:
+        segments = len(perf.get("segments", []))
+        rate, rate_from = float(per_core), f"{segments} segment{'s' if segments != 1 else ''}"
+    else:
+        threads = int(perf["threads"])
+        rate = float(perf["grain_steps_per_s"]) / threads
+        rate_from = f"last segment, {threads} thread{'s' if threads != 1 else ''}"
     return Measured(d.name, float(summary["angle_deg"]), float(summary["mass_holdup"]),
-                    int(summary["N"]), window, t_end, t_stop, stop, float(perf["dt"]),
-                    float(perf["grain_steps_per_s"]), int(perf["threads"]))
+                    int(summary["N"]), window, t_end, t_stop, stop, float(perf["dt"]), rate,
+                    rate_from)
 
 
 def measured_table(runs):
     lines = ["| run | θ (°) | H̃ | N | window | run to | stop | t_stop | grain-steps | "
-             "M grain-steps/s (threads) | core-hours |",
+             "M grain-steps/s a core (from) | core-hours |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in runs:
         bound = ">" if r.lower_bound else ""
         lines.append(f"| {r.name} | {r.angle:g} | {r.holdup:.3g} | {r.n} | {r.window:g} | "
                      f"{r.t_end:g} | {r.stop} | {bound}{r.t_stop:g} | {bound}{r.grain_steps:.3g} | "
-                     f"{r.rate / 1e6:.1f} ({r.threads}) | {bound}{r.core_hours:.2f} |")
+                     f"{r.rate_per_thread / 1e6:.1f} ({r.rate_from}) | "
+                     f"{bound}{r.core_hours:.2f} |")
     return "\n".join(lines)
 
 

@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <sstream>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -309,6 +311,36 @@ TEST(Checkpoint, AStopMidIntervalResumesExactly) {
     ASSERT_EQ(resumed.status, 0) << resumed.output;
     for (const char* f : {"timeseries.csv", "fields.csv", "profile.csv", "summary.json"})
         EXPECT_EQ(slurp(dir / f), slurp(ref / f)) << f;
+
+    // Its cost is its two segments': the first up to the checkpoint, the second from there to
+    // the end, each with its own wall time (2 threads each: the field sums' rounding depends on
+    // the thread count, so the files above would differ with another).
+    const std::string perf = slurp(dir / "performance.json");
+    const std::regex row(R"(\{"from_t": ([^,]+), "to_t": ([^,]+), "steps": (\d+), )"
+                         R"("threads": (\d+), "elapsed_s": ([^}]+)\})");
+    std::vector<std::smatch> rows;
+    for (auto it = std::sregex_iterator(perf.begin(), perf.end(), row);
+         it != std::sregex_iterator(); ++it)
+        rows.push_back(*it);
+    ASSERT_EQ(rows.size(), 2u) << perf;
+    const double dt = 1e-7;
+    EXPECT_EQ(std::stoull(rows[0][3]), c->engine.step) << perf;
+    EXPECT_EQ(std::stoull(rows[0][3]) + std::stoull(rows[1][3]), 100000u) << perf;
+    EXPECT_NEAR(std::stod(rows[0][2]), static_cast<double>(c->engine.step) * dt, 1e-15) << perf;
+    EXPECT_EQ(std::stod(rows[1][1]), std::stod(rows[0][2])) << perf;
+    EXPECT_EQ(rows[0][4], "2");
+    EXPECT_EQ(rows[1][4], "2");
+    const double first = std::stod(rows[0][5]), second = std::stod(rows[1][5]);
+    EXPECT_GT(first, 0.4) << perf; // the signal came 0.5 s into the run
+    EXPECT_GT(second, 0.0) << perf;
+    const auto number = [&](const std::string& key) {
+        return std::stod(perf.substr(perf.find("\"" + key + "\": ") + key.size() + 4));
+    };
+    EXPECT_NEAR(number("core_s"), 2 * (first + second), 1e-9) << perf;
+    EXPECT_EQ(number("unmeasured_steps"), 0.0) << perf;
+    // The last segment's wall time includes the final checkpoint and summary: not less than
+    // what the run reports as its own.
+    EXPECT_GE(second, number("elapsed_s")) << perf;
 }
 
 namespace {
@@ -334,6 +366,24 @@ TEST(CheckpointFormat, TheIntervalSumsRoundTrip) {
     EXPECT_EQ(c.timeseries_partial.sum.base.z, 3.5);
     EXPECT_EQ(c.timeseries_partial.sum.right.y, 7.25);
     EXPECT_EQ(c.timeseries_partial.sum.left.x, 0.0);
+}
+
+// The run's segments travel through the checkpoint; a version 5 checkpoint (before them) reads
+// with one unmeasured segment from step 0 to its own, or none at step 0.
+TEST(CheckpointFormat, TheRunSegmentsRoundTrip) {
+    using chuteflow::app::RunSegment;
+    chuteflow::app::RunCheckpoint c = small_checkpoint();
+    c.segments = {{.from_step = 0, .to_step = 1000},
+                  {.from_step = 1000, .to_step = 1234, .threads = 2, .elapsed_s = 3.25}};
+    const auto back = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c));
+    EXPECT_EQ(back.segments, c.segments);
+    EXPECT_FALSE(back.segments[0].measured());
+    EXPECT_TRUE(back.segments[1].measured());
+    const auto v5 = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c, 5));
+    EXPECT_EQ(v5.segments, (std::vector<RunSegment>{{.from_step = 0, .to_step = 1234}}));
+    c.engine.step = 0;
+    EXPECT_TRUE(chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c, 5))
+                    .segments.empty());
 }
 
 // Checkpoints of older builds still read: version 2 (taken at samples, without the interval

@@ -14,14 +14,19 @@ sys.path.insert(0, str(SOURCE / "python"))
 import time_to_solution as tts  # noqa: E402
 
 
-def make_run(root, name, angle, holdup, n, window, window_end, seen, at_rest, rate, threads):
+def make_run(root, name, angle, holdup, n, window, window_end, seen, at_rest, rate, threads,
+             segments=None):
+    """`segments`: (grain-steps, core-seconds) of each; none: a build before segments."""
     d = Path(root) / name
     d.mkdir()
     (d / "summary.json").write_text(json.dumps({
         "N": n, "angle_deg": angle, "mass_holdup": holdup, "window_end": window_end,
         "steady_seen_at": seen, "steady_at_rest": at_rest}))
-    (d / "performance.json").write_text(json.dumps({
-        "threads": threads, "grain_steps_per_s": rate, "dt": 1e-4}))
+    perf = {"threads": threads, "grain_steps_per_s": rate, "dt": 1e-4}
+    if segments is not None:
+        perf["segments"] = [{"steps": g / n, "elapsed_s": c} for g, c in segments]
+        perf["grain_steps_per_core_s"] = sum(g for g, _ in segments) / sum(c for _, c in segments)
+    (d / "performance.json").write_text(json.dumps(perf))
     (d / "config.toml").write_text(f"[output]\nfield_window = {window}\n")
     return d
 
@@ -60,6 +65,16 @@ class TimeToSolution(unittest.TestCase):
         self.assertAlmostEqual(rest.core_hours, 5000 * 582 / 1e-4 / 2e7 / 3600, places=9)
         cap = tts.measure(self.cap, 2000.0)
         self.assertAlmostEqual(cap.core_hours, 50000 * 2000 / 1e-4 / 8e6 / 3600, places=9)
+
+    def test_a_resumed_run_costs_what_all_its_segments_took(self):
+        # Three segments: 1e11 grain-steps in 1e4 core-s, 2e11 in 3e4, 1e11 in 1e4 (its last
+        # segment's rate, 1e7, is not the run's: 4e11 / 5e4 = 8e6 a core).
+        d = make_run(self.tmp.name, "resumed", 10, 20, 50000, 500, 800, 300, True, 1e7, 1,
+                     [(1e11, 1e4), (2e11, 3e4), (1e11, 1e4)])
+        r = tts.measure(d, 2000.0)
+        self.assertEqual(r.rate_per_thread, 8e6)
+        self.assertEqual(r.rate_from, "3 segments")
+        self.assertAlmostEqual(r.core_hours, 50000 * 800 / 1e-4 / 8e6 / 3600, places=9)
 
     def test_a_grid_of_the_measured_points_costs_their_sum(self):
         runs = [tts.measure(d, 2000.0) for d in (self.rest, self.cap)]

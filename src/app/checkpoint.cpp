@@ -104,6 +104,15 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
         for (const auto* v : {&ts.sum.base, &ts.sum.left, &ts.sum.right}) put(w, *v);
         w.value(ts.steps);
     }
+    if (version >= 6) {
+        w.value<std::uint64_t>(c.segments.size());
+        for (const RunSegment& s : c.segments) {
+            w.value(s.from_step);
+            w.value(s.to_step);
+            w.value(s.threads);
+            w.value(s.elapsed_s);
+        }
+    }
     std::string bytes = w.bytes();
     const std::uint64_t sum = io::fnv1a(bytes.data(), bytes.size());
     bytes.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
@@ -165,6 +174,19 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
             measure::TimeseriesObserver::Partial& ts = c.timeseries_partial;
             for (auto* v : {&ts.sum.base, &ts.sum.left, &ts.sum.right}) *v = get_vec3(r);
             ts.steps = r.value<std::uint64_t>();
+        }
+        if (version >= 6) {
+            const auto n = r.value<std::uint64_t>();
+            for (std::uint64_t k = 0; k < n; ++k) {
+                RunSegment s;
+                s.from_step = r.value<std::uint64_t>();
+                s.to_step = r.value<std::uint64_t>();
+                s.threads = r.value<std::uint32_t>();
+                s.elapsed_s = r.value<double>();
+                c.segments.push_back(s);
+            }
+        } else if (e.step > 0) {
+            c.segments.push_back({.from_step = 0, .to_step = e.step});
         }
     } catch (const std::runtime_error& e) {
         throw CheckpointError(e.what());

@@ -1,13 +1,15 @@
 #pragma once
 // Checkpoints of a run: everything needed to continue it exactly where it stopped.
 //
-// Format (version 5): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
+// Format (version 6): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
 // accumulated fields, the run loop's state, the length of timeseries.csv at the
-// checkpoint, the time series' sums of the interval in progress), and a 64-bit FNV-1a checksum of
-// all that precedes it. Values are in the machine's native layout. Writing is atomic and keeps the
-// previous checkpoint: the new one is written and synced under a temporary name, then the current
-// one becomes checkpoint.prev.bin and the new one checkpoint.bin.
+// checkpoint, the time series' sums of the interval in progress, the run's segments so far),
+// and a 64-bit FNV-1a checksum of all that precedes it. Values are in the machine's native layout.
+// Writing is atomic and keeps the previous checkpoint: the new one is written and synced under a
+// temporary name, then the current one becomes checkpoint.prev.bin and the new one checkpoint.bin.
 //
+// Versions up to 5 do not give the segments: they read with one unmeasured segment from step 0
+// to the checkpoint's step.
 // Versions up to 4 do not give the list's skin: they read with it 0 (unknown), and the
 // engine rebuilds the list before its first step.
 // Versions up to 3 had no bumpy base: they read with its wall slots empty. Version 2
@@ -24,13 +26,25 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace chuteflow::app {
 
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
-inline constexpr std::uint32_t kCheckpointVersion = 5;
+inline constexpr std::uint32_t kCheckpointVersion = 6;
+
+// A stretch of a run made by one process: steps [from_step, to_step) on `threads` threads in
+// `elapsed_s` of wall time. A run resumed n times has n + 1 of them, so that its cost is what
+// its segments took (the work redone after a kill since the last checkpoint is counted once).
+struct RunSegment {
+    std::uint64_t from_step = 0, to_step = 0;
+    std::uint32_t threads = 0;
+    double elapsed_s = -1; // < 0: not measured (taken by a build before checkpoint version 6)
+    bool measured() const { return elapsed_s >= 0; }
+    bool operator==(const RunSegment&) const = default;
+};
 
 struct RunCheckpoint {
     core::EngineState engine;
@@ -42,6 +56,7 @@ struct RunCheckpoint {
     std::uint64_t timeseries_bytes = 0; // timeseries.csv's length at the checkpoint
     // Between two samples (a stop request mid-interval): the interval's boundary-force sums.
     measure::TimeseriesObserver::Partial timeseries_partial;
+    std::vector<RunSegment> segments; // from step 0 to the checkpoint's step
 };
 
 class CheckpointError : public std::runtime_error {
@@ -49,7 +64,7 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-// `version`: an older layout (2 or 3), for the tests of reading what older builds wrote.
+// `version`: an older layout (2 to 5), for the tests of reading what older builds wrote.
 std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version = kCheckpointVersion);
 // Throws CheckpointError naming what is wrong (magic, version, checksum, truncation).
 RunCheckpoint decode_checkpoint(const std::string& bytes);

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <span>
@@ -97,8 +98,40 @@ private:
     io::CsvWriter csv_;
 };
 
-std::string performance_json(const PreparedRun& run, const core::Engine& engine,
-                             const RunResult& r) {
+// The run's cost over all its segments: what each took, and the measured ones' core-seconds
+// and rate (a run resumed from a checkpoint of an older build has an unmeasured first one).
+void add_segments(io::JsonObject& j, const std::vector<RunSegment>& segments, double dt,
+                  std::size_t grains) {
+    std::vector<io::JsonObject> rows;
+    double core_s = 0;
+    std::uint64_t measured_steps = 0, unmeasured_steps = 0;
+    for (const RunSegment& s : segments) {
+        io::JsonObject row;
+        row.number("from_t", static_cast<double>(s.from_step) * dt);
+        row.number("to_t", static_cast<double>(s.to_step) * dt);
+        row.integer("steps", s.to_step - s.from_step);
+        if (s.measured()) {
+            row.integer("threads", s.threads);
+            row.number("elapsed_s", s.elapsed_s);
+            core_s += s.elapsed_s * s.threads;
+            measured_steps += s.to_step - s.from_step;
+        } else {
+            row.null("threads");
+            row.null("elapsed_s");
+            unmeasured_steps += s.to_step - s.from_step;
+        }
+        rows.push_back(row);
+    }
+    j.array("segments", rows);
+    j.number("core_s", core_s);
+    j.number("grain_steps_per_core_s",
+             core_s > 0 ? static_cast<double>(measured_steps) * static_cast<double>(grains) / core_s
+                        : std::nan(""));
+    j.integer("unmeasured_steps", unmeasured_steps);
+}
+
+std::string performance_json(const PreparedRun& run, const core::Engine& engine, const RunResult& r,
+                             const std::vector<RunSegment>& segments) {
     io::JsonObject j;
     j.integer("threads", static_cast<std::size_t>(run.params.threads));
     j.integer("steps", engine.step());
@@ -108,6 +141,7 @@ std::string performance_json(const PreparedRun& run, const core::Engine& engine,
     j.number("list_skin", engine.list_skin()); // the last list's (run.skin 0: automatic)
     j.number("dt", run.params.dt);
     j.number("contact_time", run.contact_time);
+    add_segments(j, segments, run.params.dt, engine.particles().size());
     io::provenance_json(j, build_provenance());
     return j.text();
 }
@@ -185,22 +219,6 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
             fields.restore(std::move(resume->fields));
         } // else the duration changed: the averaging window moved, its sums start over
     }
-    auto checkpoint = [&] {
-        write_fields(dir, fields.maps(), fields.profile());
-        measure::FieldAccumulator now(run.params.channel, c.output.field_bin, run.params.threads);
-        now.add_sample(engine.view().particles);
-        io::write_file_atomically((d / kFinalMapFile).string(), io::fields_csv(now.maps()));
-        RunCheckpoint ck{.engine = engine.state(),
-                         .fields = fields.state(),
-                         .field_start = field_observer.start(),
-                         .field_stop = field_observer.stop(),
-                         .steady_seen = steady_seen,
-                         .end_step = end_step,
-                         .timeseries_bytes = sink.bytes(),
-                         .timeseries_partial = timeseries.partial()};
-        write_checkpoint(dir, ck);
-    };
-
     RunResult result;
     if (options.log && !notice.empty()) *options.log << notice;
     if (options.log && resume)
@@ -213,12 +231,40 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     std::vector<core::Observer*> observers{&timeseries, &field_observer};
     if (options.log) observers.push_back(&progress);
 
+    // The segments before this one (the checkpoint's), then this one up to now.
+    const std::uint64_t start_step = engine.step();
+    const std::vector<RunSegment> earlier = resume ? resume->segments : std::vector<RunSegment>{};
+    const auto segments_so_far = [&] {
+        std::vector<RunSegment> all = earlier;
+        if (engine.step() > start_step)
+            all.push_back({.from_step = start_step,
+                           .to_step = engine.step(),
+                           .threads = static_cast<std::uint32_t>(run.params.threads),
+                           .elapsed_s = progress.elapsed_s()});
+        return all;
+    };
+    auto checkpoint = [&] {
+        write_fields(dir, fields.maps(), fields.profile());
+        measure::FieldAccumulator now(run.params.channel, c.output.field_bin, run.params.threads);
+        now.add_sample(engine.view().particles);
+        io::write_file_atomically((d / kFinalMapFile).string(), io::fields_csv(now.maps()));
+        RunCheckpoint ck{.engine = engine.state(),
+                         .fields = fields.state(),
+                         .field_start = field_observer.start(),
+                         .field_stop = field_observer.stop(),
+                         .steady_seen = steady_seen,
+                         .end_step = end_step,
+                         .timeseries_bytes = sink.bytes(),
+                         .timeseries_partial = timeseries.partial(),
+                         .segments = segments_so_far()};
+        write_checkpoint(dir, ck);
+    };
+
     // Advance sample by sample; between samples come checkpoints, field flushes and the
     // steady-state test of run.stop_when_steady. A stop request is also looked at inside an
     // interval, every StopPoll::kTarget of wall time (an interval can last minutes: a
     // million grains, or a tiny dt), and answered by a checkpoint that holds the interval's
     // time-series sums.
-    const std::uint64_t start_step = engine.step();
     const auto steps_of = [dt](double t) {
         return static_cast<std::uint64_t>(std::llround(t / dt));
     };
@@ -291,7 +337,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     }
     write_summary(dir, summarize_run(run, sink.columns(), profile, maps ? &*maps : nullptr));
     io::write_file_atomically((d / kPerformanceFile).string(),
-                              performance_json(run, engine, result));
+                              performance_json(run, engine, result, segments_so_far()));
     return result;
 }
 

@@ -48,6 +48,20 @@ void JsonObject::object(const std::string& key, const JsonObject& child) {
     items_.emplace_back(key, nested);
 }
 
+void JsonObject::array(const std::string& key, const std::vector<JsonObject>& items) {
+    std::string out = "[";
+    for (std::size_t k = 0; k < items.size(); ++k)
+        out += fmt::format("\n    {}{}", items[k].one_line(), k + 1 < items.size() ? "," : "");
+    items_.emplace_back(key, out + (items.empty() ? "]" : "\n  ]"));
+}
+
+std::string JsonObject::one_line() const {
+    std::string out = "{";
+    for (std::size_t k = 0; k < items_.size(); ++k)
+        out += fmt::format("{}\"{}\": {}", k ? ", " : "", items_[k].first, items_[k].second);
+    return out + "}";
+}
+
 std::string JsonObject::text() const {
     std::string out = "{\n";
     for (std::size_t k = 0; k < items_.size(); ++k)

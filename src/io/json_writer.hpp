@@ -21,7 +21,10 @@ public:
     // key and key_err.
     void estimate(const std::string& key, const analysis::Estimate& e);
     void object(const std::string& key, const JsonObject& child);
-    std::string text() const; // ends with a newline
+    // An array of objects, one a line.
+    void array(const std::string& key, const std::vector<JsonObject>& items);
+    std::string one_line() const; // the object on a single line, without a newline
+    std::string text() const;     // ends with a newline
 
 private:
     std::vector<std::pair<std::string, std::string>> items_; // key, rendered value
