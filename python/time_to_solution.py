@@ -126,22 +126,26 @@ def grid_axis(value, name):
     fail(f"the grid's {name} is neither a list nor {{start, stop, step}}")
 
 
-def sweep_cost(runs, angles, holdups):
-    """Core-seconds of the grid (angles x holdups) from the measured runs, and whether that is
-    a lower bound."""
+def grid_points(runs, angles, holdups):
+    """Each point of the grid (angles x holdups): the run whose stop it takes and its
+    core-seconds."""
     angle_span = max(max(angles) - min(angles), 1.0)
     holdup_span = max(max(holdups) - min(holdups), 1.0)
     grains_per_holdup = sum(r.n / r.holdup for r in runs) / len(runs)
-    core_seconds, bound = 0.0, False
     for a in angles:
         for h in holdups:
             stop_from = min(runs, key=lambda r: math.hypot((r.angle - a) / angle_span,
                                                            (r.holdup - h) / holdup_span))
             n = grains_per_holdup * h
             rate_from = min(runs, key=lambda r: abs(math.log(r.n / n)))
-            core_seconds += n * stop_from.t_stop / stop_from.dt / rate_from.rate_per_thread
-            bound |= stop_from.lower_bound
-    return core_seconds, bound
+            yield stop_from, n * stop_from.t_stop / stop_from.dt / rate_from.rate_per_thread
+
+
+def sweep_cost(runs, angles, holdups):
+    """Core-seconds of the grid from the measured runs, and whether that is a lower bound."""
+    points = list(grid_points(runs, angles, holdups))
+    return (sum(seconds for _, seconds in points),
+            any(stop_from.lower_bound for stop_from, _ in points))
 
 
 def extrapolate(runs, grid_path, cores):
@@ -154,10 +158,17 @@ def extrapolate(runs, grid_path, cores):
     holdups = grid_axis(grid.get("mass_holdups"), "mass_holdups")
     core_seconds, bound = sweep_cost(runs, angles, holdups)
     at_least = "at least " if bound else ""
-    return (f"{len(angles) * len(holdups)} points ({grid_path}): {at_least}"
-            f"{core_seconds / 3600.0:.0f} core-hours, {at_least}"
-            f"{core_seconds / cores / 86400.0:.1f} days on {cores} cores "
-            f"(extrapolated from {len(runs)} runs)")
+    lines = [f"{len(angles) * len(holdups)} points ({grid_path}): {at_least}"
+             f"{core_seconds / 3600.0:.0f} core-hours, {at_least}"
+             f"{core_seconds / cores / 86400.0:.1f} days on {cores} cores "
+             f"(extrapolated from {len(runs)} runs); by the run whose stop they take:"]
+    by_run = {}
+    for stop_from, seconds in grid_points(runs, angles, holdups):
+        count, total = by_run.get(stop_from.name, (0, 0.0))
+        by_run[stop_from.name] = (count + 1, total + seconds)
+    for name, (count, total) in sorted(by_run.items(), key=lambda item: -item[1][1]):
+        lines.append(f"  {name}: {count} points, {total / cores / 86400.0:.1f} days")
+    return "\n".join(lines)
 
 
 def main():

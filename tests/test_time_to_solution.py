@@ -95,6 +95,16 @@ class TimeToSolution(unittest.TestCase):
                             capture_output=True, text=True)
         self.assertEqual(ok.returncode, 0, ok.stderr)
         self.assertIn("| rest | 10 | 2 | 5000 | 500 | 582 | rest | 582 |", ok.stdout)
+        # The grid of the grid test, from a sweep file: two points take each run's stop, the
+        # cap run's first: 2 x 1.25e5 s against the rest run's 2 x 1455 s, on 2 cores 1.45 and
+        # 0.017 days.
+        grid = Path(self.tmp.name) / "grid.toml"
+        grid.write_text("angles_deg = [10, 44]\nmass_holdups = [2, 20]\n")
+        swept = subprocess.run([sys.executable, script, str(self.rest), str(self.cap),
+                                "--grid", str(grid)], capture_output=True, text=True)
+        self.assertEqual(swept.returncode, 0, swept.stderr)
+        tail = swept.stdout.strip().splitlines()[-2:]
+        self.assertEqual(tail, ["  cap: 2 points, 1.4 days", "  rest: 2 points, 0.0 days"])
         bad = subprocess.run([sys.executable, script, str(Path(self.tmp.name) / "none")],
                              capture_output=True, text=True)
         self.assertNotEqual(bad.returncode, 0)
