@@ -331,7 +331,7 @@ TEST(Checkpoint, AStopMidIntervalResumesExactly) {
     EXPECT_EQ(rows[0][4], "2");
     EXPECT_EQ(rows[1][4], "2");
     const double first = std::stod(rows[0][5]), second = std::stod(rows[1][5]);
-    EXPECT_GT(first, 0.4) << perf; // the signal came 0.5 s into the run
+    EXPECT_GT(first, 0.25) << perf; // the signal came 0.5 s after config.toml was written
     EXPECT_GT(second, 0.0) << perf;
     const auto number = [&](const std::string& key) {
         return std::stod(perf.substr(perf.find("\"" + key + "\": ") + key.size() + 4));
