@@ -24,6 +24,9 @@ SweepProgress::SweepProgress(std::ostream* out, bool terminal, std::size_t total
 
 std::string SweepProgress::status(std::size_t running) const {
     std::string eta = "ETA after the first point";
+    // Work is counted to each point's cap (run.duration): a point that stopped when steady
+    // is credited its whole cap, so the rate is the cap's work per wall second, and the ETA
+    // assumes that the points left stop, on average, as early as the finished ones did.
     if (done_work_ > 0) {
         const double rate = done_work_ / since(start_);
         eta = "ETA " + app::duration_text((total_work_ - done_work_ - dropped_work_) / rate);
