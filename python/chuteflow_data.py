@@ -7,13 +7,18 @@
     run.fields.y, run.fields.z                                           # bin centres (D)
     sweep = cd.load_sweep("runs/reduced_sweep")
     sweep.table["V_L"], sweep.scaling["velocity_alpha_quarter"]["A"]
+    for snap in cd.load_snapshots("runs/default"):                      # output.snapshot_interval
+        snap.time, snap.position, snap.data["angular_velocity"], snap.grains  # glued base grains last
 
 Units are the design's (DESIGN.md): lengths in D, times in sqrt(D/g), velocities in
 sqrt(gD), energies in mgD, forces in mg; UNITS names each column's.
 """
+import base64
 import csv
 import json
 import math
+import struct
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -107,3 +112,38 @@ def load_sweep(path):
     d = Path(path)
     return Sweep(d, read_columns(d / "phase_diagram.csv"),
                  json.loads(need(d / "scaling.json").read_text()))
+
+
+VTK_TYPES = {"Float64": ("d", 8), "Int64": ("q", 8), "Int32": ("i", 4)}
+
+
+def read_vtk_array(element):
+    """One DataArray of a snapshot (base64 binary, a UInt64 byte count first) as numpy."""
+    code, _ = VTK_TYPES[element.get("type")]
+    raw = base64.b64decode(element.text.strip())
+    (nbytes,) = struct.unpack("<Q", raw[:8])
+    if nbytes != len(raw) - 8:
+        raise MissingData(f"a {element.get('Name')} array's header size does not match its data")
+    values = np.frombuffer(raw[8:], dtype="<" + code)
+    comps = int(element.get("NumberOfComponents", "1"))
+    return values.reshape(-1, comps) if comps > 1 else values
+
+
+@dataclass
+class Snapshot:
+    time: float
+    position: np.ndarray  # (n, 3), wrapped into the periodic cell
+    data: dict            # radius, velocity, angular_velocity, id, coordination, glued
+    grains: int           # the mobile grains come first; glued base grains (bumpy base) after
+
+
+def load_snapshots(path):
+    """A run's snapshots/ (snapshots.pvd and the .vtp files it lists), in time order."""
+    snap_dir = Path(path) / "snapshots"
+    out = []
+    for ds in ET.parse(need(snap_dir / "snapshots.pvd")).getroot().iter("DataSet"):
+        piece = ET.parse(need(snap_dir / ds.get("file"))).getroot().find("PolyData/Piece")
+        data = {a.get("Name"): read_vtk_array(a) for a in piece.find("PointData")}
+        out.append(Snapshot(float(ds.get("timestep")), read_vtk_array(piece.find("Points/DataArray")),
+                            data, int((data["glued"] == 0).sum())))
+    return out

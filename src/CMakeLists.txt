@@ -143,5 +143,6 @@ install(FILES ${PROJECT_SOURCE_DIR}/python/chuteflow_report.py
               ${PROJECT_SOURCE_DIR}/python/validation_report.py
               ${PROJECT_SOURCE_DIR}/python/validation_table.py
               ${PROJECT_SOURCE_DIR}/python/time_to_solution.py
+              ${PROJECT_SOURCE_DIR}/python/base_layer.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/chuteflow/python)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chuteflow/examples)

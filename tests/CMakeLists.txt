@@ -45,3 +45,6 @@ gtest_discover_tests(chuteflow_tests DISCOVERY_TIMEOUT 60
 # The time-to-solution script (python/time_to_solution.py) on hand-made run directories.
 add_test(NAME TimeToSolution.Script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_time_to_solution.py)
+# How grains on a flat base move (python/base_layer.py), on a rolling and a falling grain.
+add_test(NAME BaseLayer.Script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_base_layer.py $<TARGET_FILE:chuteflow>)

@@ -6,26 +6,15 @@ the mean radius, the coordination numbers' mean and whether they equal an O(N^2)
 overlapping pairs (minimum image along x, channel length given), over the grains; and the
 count of glued base grains (points marked glued = 1, which follow the grains), whether they
 all rest on z = 0 and stand still."""
-import base64
 import json
-import struct
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 
-TYPES = {"Float64": ("d", 8), "Int64": ("q", 8), "Int32": ("i", 4)}
-
-
-def read_array(element):
-    code, size = TYPES[element.get("type")]
-    raw = base64.b64decode(element.text.strip())
-    (nbytes,) = struct.unpack("<Q", raw[:8])
-    assert nbytes == len(raw) - 8, "header size does not match the data"
-    values = np.frombuffer(raw[8:], dtype="<" + code)
-    comps = int(element.get("NumberOfComponents", "1"))
-    return values.reshape(-1, comps) if comps > 1 else values
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "python"))
+from chuteflow_data import read_vtk_array as read_array  # noqa: E402
 
 
 def main(run_dir, length):
