@@ -18,10 +18,11 @@ grain-steps of all its measured segments over their core-seconds (performance.js
 build before segments, its last segment's rate over its threads.
 
 With --grid, each point of the sweep's grid is given the stop time of the nearest measured run
-in (angle / the grid's angle span, holdup / its holdup span) and the one-thread rate (its rate over its
-threads) of the measured run with the nearest N (log N), N growing as the runs' N / H; the wall time is the summed
-core-seconds over --cores points at a time. That is an extrapolation from the runs given, and
-a lower bound wherever a run's stop is one.
+in (angle / the grid's angle span, holdup / its holdup span) and the rate per core of the
+measured run with the nearest N (log N), N growing as the runs' N / H; the wall time is the
+summed core-seconds over --cores points at a time, and the points and days each run's stop
+accounts for follow. That is an extrapolation from the runs given, and a lower bound wherever
+a run's stop is one.
 """
 import argparse
 import json
