@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "python"))
+from base_layer import touching_counts  # noqa: E402
 from chuteflow_data import read_vtk_array as read_array  # noqa: E402
 
 
@@ -39,10 +40,7 @@ def main(run_dir, length):
         n = n - int(glued.sum())
         pos = pos[:n]
         arrays = {k: v[:n] for k, v in arrays.items()}
-        d = pos[:, None, :] - pos[None, :, :]
-        d[:, :, 0] -= length * np.round(d[:, :, 0] / length)
-        reach = arrays["radius"][:, None] + arrays["radius"][None, :]
-        touching = (np.einsum("ijk,ijk->ij", d, d) < reach**2) & ~np.eye(n, dtype=bool)
+        along_x, across = touching_counts(pos, arrays["radius"], length)
         out.append({
             "time": float(ds.get("timestep")),
             "field_time": float(root.find("PolyData/FieldData/DataArray").text),
@@ -53,7 +51,7 @@ def main(run_dir, length):
             "spin_shape": list(arrays["angular_velocity"].shape),
             "mean_coordination": float(arrays["coordination"].mean()),
             "coordination_matches": bool(np.array_equal(arrays["coordination"],
-                                                         touching.sum(axis=1))),
+                                                         along_x + across)),
             **base,
         })
     print(json.dumps(out))
