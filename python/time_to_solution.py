@@ -19,10 +19,10 @@ build before segments, its last segment's rate over its threads.
 
 With --grid, each point of the sweep's grid is given the stop time of the nearest measured run
 in (angle / the grid's angle span, holdup / its holdup span) and the rate per core of the
-measured run with the nearest N (log N), N growing as the runs' N / H; the wall time is the
-summed core-seconds over --cores points at a time, and the points and days each run's stop
-accounts for follow. That is an extrapolation from the runs given, and a lower bound wherever
-a run's stop is one.
+measured run with the nearest N (log N; of runs with the same N, the nearest in angle and
+holdup), N growing as the runs' N / H; the wall time is the summed core-seconds over --cores
+points at a time, and the points and days each run's stop accounts for follow. That is an
+extrapolation from the runs given, and a lower bound wherever a run's stop is one.
 """
 import argparse
 import json
@@ -135,10 +135,14 @@ def grid_points(runs, angles, holdups):
     grains_per_holdup = sum(r.n / r.holdup for r in runs) / len(runs)
     for a in angles:
         for h in holdups:
-            stop_from = min(runs, key=lambda r: math.hypot((r.angle - a) / angle_span,
-                                                           (r.holdup - h) / holdup_span))
+            def distance(r):
+                return math.hypot((r.angle - a) / angle_span, (r.holdup - h) / holdup_span)
+
+            stop_from = min(runs, key=distance)
             n = grains_per_holdup * h
-            rate_from = min(runs, key=lambda r: abs(math.log(r.n / n)))
+            # Among runs of the same N (a bed at rest and a flow at one holdup run at rates
+            # apart), the nearest in (angle, holdup), not the first given.
+            rate_from = min(runs, key=lambda r: (abs(math.log(r.n / n)), distance(r)))
             yield stop_from, n * stop_from.t_stop / stop_from.dt / rate_from.rate_per_thread
 
 

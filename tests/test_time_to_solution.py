@@ -89,6 +89,20 @@ class TimeToSolution(unittest.TestCase):
         _, bound = tts.sweep_cost(runs + [tts.measure(self.short, 2000.0)], [18.0], [5.0])
         self.assertTrue(bound)
 
+    def test_runs_of_the_same_size_give_their_rates_to_the_points_nearest_them(self):
+        # A bed at rest and a flow of the same N (50000 at H 20): (10, 20) takes the rest
+        # run's stop and rate, (44, 20) the flow's, whichever is given first.
+        at_rest = tts.measure(make_run(self.tmp.name, "deep_rest", 10, 20, 50000, 500, 600,
+                                       100, True, 5e6, 1), 2000.0)
+        flow = tts.measure(self.cap, 2000.0)
+        rest_s = 50000 * 600 / 1e-4 / 5e6
+        flow_s = 50000 * 2000 / 1e-4 / 8e6
+        for runs in ([at_rest, flow], [flow, at_rest]):
+            points = list(tts.grid_points(runs, [10.0, 44.0], [20.0]))
+            self.assertEqual([r.name for r, _ in points], ["deep_rest", "cap"])
+            self.assertTrue(math.isclose(points[0][1], rest_s, rel_tol=1e-12))
+            self.assertTrue(math.isclose(points[1][1], flow_s, rel_tol=1e-12))
+
     def test_the_command_prints_the_table_and_fails_on_a_missing_run(self):
         script = str(SOURCE / "python" / "time_to_solution.py")
         ok = subprocess.run([sys.executable, script, str(self.rest), str(self.cap)],
