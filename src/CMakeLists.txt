@@ -26,6 +26,7 @@ add_library(chuteflow_analysis
   analysis/scaling.cpp
   analysis/statistics.cpp
   analysis/steady_state.cpp
+  analysis/stop_rule.cpp
   analysis/summary.cpp
 )
 target_include_directories(chuteflow_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -57,6 +58,7 @@ add_library(chuteflow_io
   io/json_writer.cpp
   io/provenance.cpp
   io/run_files.cpp
+  io/stop_record.cpp
   io/sweep_file.cpp
   io/vtp_writer.cpp
 )
@@ -85,6 +87,7 @@ add_library(chuteflow_app
   app/provenance.cpp
   app/checkpoint.cpp
   app/export_state.cpp
+  app/known_stop.cpp
   app/prepared_run.cpp
   app/progress.cpp
   app/run_directory.cpp

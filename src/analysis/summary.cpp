@@ -26,17 +26,22 @@ Summary summarize(const SummaryInputs& in) {
     s.fit = fit_saturation(t, column(ts, "vx_mean"));
     s.saturation_seen = s.fit.converged && s.fit.tau > 0 && s.fit.tau <= t.back() - t.front();
 
-    // The window: rows with t >= t_end - field_window, excluding the t = 0 row (its forces
-    // are instantaneous, not interval averages).
-    s.window_end = t.back();
+    // The window: rows with t >= t_end - field_window (or within the given bounds),
+    // excluding the t = 0 row (its forces are instantaneous, not interval averages).
+    std::size_t end = t.size();
+    if (in.window_stop)
+        while (end > 1 && t[end - 1] > *in.window_stop + 1e-9) --end;
+    s.window_end = t[end - 1];
+    const double from = in.window_start ? *in.window_start : s.window_end - in.field_window;
     std::size_t first = 1;
-    while (first < t.size() && t[first] < s.window_end - in.field_window - 1e-9) ++first;
-    if (first >= t.size()) first = t.size() - 1;
+    while (first < end && t[first] < from - 1e-9) ++first;
+    if (first >= end) first = end - 1;
     s.window_start = t[first];
-    s.window_samples = t.size() - first;
+    s.window_samples = end - first;
+    s.stop = in.stop;
     auto win = [&](const std::string& name) {
         const auto& c = column(ts, name);
-        return std::span<const double>(c).subspan(first);
+        return std::span<const double>(c).subspan(first, end - first);
     };
 
     s.vx_mean = mean_with_error(win("vx_mean"));
@@ -46,7 +51,7 @@ Summary summarize(const SummaryInputs& in) {
     s.kinetic_energy = mean_with_error(win("kinetic_energy"));
     s.steady = kinetic_energy_steady(win("kinetic_energy"));
     const EnergySeries series{t, column(ts, "kinetic_energy"), column(ts, "vx_mean"), in.grains};
-    if (at_rest_through(series, first)) s.steady.steady = true;
+    if (end == t.size() && at_rest_through(series, first)) s.steady.steady = true;
     s.steady_seen_at = first_steady_time(series, in.field_window);
     if (!std::isnan(s.steady_seen_at)) {
         const auto row = std::lower_bound(t.begin(), t.end(), s.steady_seen_at) - t.begin();

@@ -7,6 +7,7 @@
 #include "analysis/regime.hpp"
 #include "analysis/saturation_fit.hpp"
 #include "analysis/steady_state.hpp"
+#include "analysis/stop_rule.hpp"
 
 #include <cstddef>
 #include <limits>
@@ -25,6 +26,11 @@ struct SummaryInputs {
     double mass_holdup = 0;
     double angle_deg = 0;
     double field_window = 0; // averages are over the last field_window of the series
+    // Or over [window_start, window_stop] (run.stop_when_known: its window starts where
+    // saturation was seen, and a half window ends before the series does).
+    std::optional<double> window_start, window_stop;
+    // run.stop_when_known's record of the run (stop.toml), copied into the summary.
+    std::optional<StopState> stop;
     const Columns* timeseries = nullptr;
     // The centre profile (z, nu), when it was written.
     std::optional<std::pair<std::vector<double>, std::vector<double>>> profile;
@@ -58,6 +64,7 @@ struct Summary {
     ProfileStructure profile;
     bool has_profile = false;
     std::optional<Regime> regime;
+    std::optional<StopState> stop;
 };
 
 // Throws std::invalid_argument if the time series lacks a needed column or holds no row.

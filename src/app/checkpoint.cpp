@@ -37,6 +37,51 @@ measure::BinSums get_sums(io::BinaryReader& r) {
         *v = r.vector<double>();
     return s;
 }
+void put(io::BinaryWriter& w, const measure::FieldAccumulator::State& f) {
+    w.value<std::uint64_t>(f.samples);
+    put(w, f.grid);
+    put(w, f.centre);
+    w.value<std::uint64_t>(f.block_samples_seen);
+    w.vector(f.grid_block.m);
+    w.vector(f.centre_block.m);
+}
+measure::FieldAccumulator::State get_field_state(io::BinaryReader& r) {
+    measure::FieldAccumulator::State f;
+    f.samples = r.value<std::uint64_t>();
+    f.grid = get_sums(r);
+    f.centre = get_sums(r);
+    f.block_samples_seen = r.value<std::uint64_t>();
+    f.grid_block.m = r.vector<double>();
+    f.centre_block.m = r.vector<double>();
+    return f;
+}
+
+void put(io::BinaryWriter& w, const analysis::StopState& s) {
+    w.value<std::uint8_t>(s.averaging ? 1 : 0);
+    w.value<std::uint8_t>(s.at_rest ? 1 : 0);
+    w.value<std::uint8_t>(static_cast<std::uint8_t>(s.reason));
+    for (double v : {s.saturated_at, s.half, s.remaining, s.tolerance, s.least_window}) w.value(v);
+    w.vector(std::vector<char>(s.unmet.begin(), s.unmet.end()));
+    w.value(s.first_half);
+    w.value(s.second_half);
+}
+analysis::StopState get_stop_state(io::BinaryReader& r) {
+    analysis::StopState s;
+    s.averaging = r.value<std::uint8_t>() != 0;
+    s.at_rest = r.value<std::uint8_t>() != 0;
+    const auto reason = r.value<std::uint8_t>();
+    if (reason > static_cast<std::uint8_t>(analysis::StopReason::cap))
+        throw std::runtime_error("unknown stop reason");
+    s.reason = static_cast<analysis::StopReason>(reason);
+    for (double* v : {&s.saturated_at, &s.half, &s.remaining, &s.tolerance, &s.least_window})
+        *v = r.value<double>();
+    const auto unmet = r.vector<char>();
+    s.unmet.assign(unmet.begin(), unmet.end());
+    s.first_half = r.value<char>();
+    s.second_half = r.value<char>();
+    return s;
+}
+
 // Version 1's sums (volume, mass, momentum, m v^2): read past, not kept.
 void skip_version1_sums(io::BinaryReader& r) {
     for (int k = 0; k < 6; ++k) r.vector<double>();
@@ -88,12 +133,7 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
     }
     std::vector<std::uint64_t> block(e.block.begin(), e.block.end());
     w.vector(block);
-    w.value<std::uint64_t>(c.fields.samples);
-    put(w, c.fields.grid);
-    put(w, c.fields.centre);
-    w.value<std::uint64_t>(c.fields.block_samples_seen);
-    w.vector(c.fields.grid_block.m);
-    w.vector(c.fields.centre_block.m);
+    put(w, c.fields);
     w.value(c.field_start);
     w.value(c.field_stop);
     w.value<std::uint8_t>(c.steady_seen ? 1 : 0);
@@ -111,6 +151,14 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
             w.value(s.to_step);
             w.value(s.threads);
             w.value(s.elapsed_s);
+        }
+    }
+    if (version >= 7) {
+        w.value<std::uint8_t>(c.known_stop ? 1 : 0);
+        if (c.known_stop) {
+            put(w, c.known_stop->state);
+            put(w, c.known_stop->first_half);
+            put(w, c.known_stop->second_half);
         }
     }
     std::string bytes = w.bytes();
@@ -187,6 +235,13 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
             }
         } else if (e.step > 0) {
             c.segments.push_back({.from_step = 0, .to_step = e.step});
+        }
+        if (version >= 7 && r.value<std::uint8_t>() != 0) {
+            KnownStop::Saved k;
+            k.state = get_stop_state(r);
+            k.first_half = get_field_state(r);
+            k.second_half = get_field_state(r);
+            c.known_stop = std::move(k);
         }
     } catch (const std::runtime_error& e) {
         throw CheckpointError(e.what());

@@ -1,13 +1,15 @@
 #pragma once
 // Checkpoints of a run: everything needed to continue it exactly where it stopped.
 //
-// Format (version 6): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
+// Format (version 7): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
 // accumulated fields, the run loop's state, the length of timeseries.csv at the
 // checkpoint, the time series' sums of the interval in progress, the run's segments so far),
 // and a 64-bit FNV-1a checksum of all that precedes it. Values are in the machine's native layout.
 // Writing is atomic and keeps the previous checkpoint: the new one is written and synced under a
 // temporary name, then the current one becomes checkpoint.prev.bin and the new one checkpoint.bin.
 //
+// Version 7 added run.stop_when_known's state (analysis::StopState and the window's halves);
+// older ones read without it.
 // Versions up to 5 do not give the segments: they read with one unmeasured segment from step 0
 // to the checkpoint's step.
 // Versions up to 4 do not give the list's skin: they read with it 0 (unknown), and the
@@ -18,6 +20,7 @@
 // checkpoint is read with its field sums marked unusable, so that a run extended past it
 // (whose averaging window moves, its sums starting over) continues, and one that would need
 // them is refused.
+#include "app/known_stop.hpp"
 #include "core/engine.hpp"
 #include "measure/field_accumulator.hpp"
 #include "measure/timeseries_observer.hpp"
@@ -33,7 +36,7 @@ namespace chuteflow::app {
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
-inline constexpr std::uint32_t kCheckpointVersion = 6;
+inline constexpr std::uint32_t kCheckpointVersion = 7;
 
 // A stretch of a run made by one process: steps [from_step, to_step) on `threads` threads in
 // `elapsed_s` of wall time. A run resumed n times has n + 1 of them, so that its cost is what
@@ -57,6 +60,7 @@ struct RunCheckpoint {
     // Between two samples (a stop request mid-interval): the interval's boundary-force sums.
     measure::TimeseriesObserver::Partial timeseries_partial;
     std::vector<RunSegment> segments; // from step 0 to the checkpoint's step
+    std::optional<KnownStop::Saved> known_stop; // run.stop_when_known's rule and halves
 };
 
 class CheckpointError : public std::runtime_error {

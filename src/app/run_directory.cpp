@@ -5,6 +5,7 @@
 #include "io/csv_reader.hpp"
 #include "io/fields_hdf5.hpp"
 #include "io/run_files.hpp"
+#include "io/stop_record.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -66,13 +67,18 @@ void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
 
 analysis::Summary summarize_run(const PreparedRun& run, const analysis::Columns& timeseries,
                                 const std::optional<analysis::Profile>& profile,
-                                const analysis::FieldMaps* maps) {
+                                const analysis::FieldMaps* maps, SummaryWindow window) {
     analysis::SummaryInputs in;
     in.grains = run.particles.size();
     in.mass_holdup = run.mass_holdup;
     in.angle_deg = run.config.flow.angle_deg;
     in.field_window = run.config.output.field_window;
     in.timeseries = &timeseries;
+    if (window.record && window.record->averaging && !window.start)
+        window.start = window.record->saturated_at;
+    in.window_start = window.start;
+    in.window_stop = window.stop;
+    in.stop = window.record;
     if (profile) {
         std::vector<double> z(profile->bins.nu.size());
         for (std::size_t k = 0; k < z.size(); ++k) z[k] = (k + 0.5) * profile->bin;
@@ -110,7 +116,9 @@ analysis::Summary summarize_run_directory(const std::string& dir) {
     std::optional<analysis::FieldMaps> maps;
     if (fs::exists(d / kFieldsFile))
         maps = io::field_maps_from_columns(io::read_csv_columns((d / kFieldsFile).string()));
-    return summarize_run(run, ts, profile, maps ? &*maps : nullptr);
+    SummaryWindow window;
+    window.record = io::load_stop_record(dir);
+    return summarize_run(run, ts, profile, maps ? &*maps : nullptr, window);
 }
 
 analysis::Summary analyze_run_directory(const std::string& dir) {

@@ -35,11 +35,18 @@ bool run_finished(const std::string& dir, const io::Config& requested);
 void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
                   const analysis::Profile& profile);
 
+// Where a summary averages: by default the last output.field_window; with run.stop_when_known
+// the window its rule chose (from the record's saturated_at), or explicit bounds (a half).
+struct SummaryWindow {
+    std::optional<double> start, stop;
+    std::optional<analysis::StopState> record; // stop.toml, copied into the summary
+};
+
 // The summary from the time series, the centre profile and the (y, z) maps (the last two
 // when they exist; the regime needs the maps).
 analysis::Summary summarize_run(const PreparedRun& run, const analysis::Columns& timeseries,
                                 const std::optional<analysis::Profile>& profile,
-                                const analysis::FieldMaps* maps);
+                                const analysis::FieldMaps* maps, SummaryWindow window = {});
 
 // Writes summary.json atomically.
 void write_summary(const std::string& dir, const analysis::Summary& summary);

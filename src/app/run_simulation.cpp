@@ -2,6 +2,7 @@
 
 #include "analysis/steady_state.hpp"
 #include "app/checkpoint.hpp"
+#include "app/known_stop.hpp"
 #include "app/progress.hpp"
 #include "app/provenance.hpp"
 #include "app/run_directory.hpp"
@@ -12,6 +13,7 @@
 #include "io/csv_writer.hpp"
 #include "io/json_writer.hpp"
 #include "io/run_files.hpp"
+#include "io/stop_record.hpp"
 #include "measure/field_accumulator.hpp"
 #include "measure/field_observer.hpp"
 #include "measure/timeseries_observer.hpp"
@@ -49,7 +51,7 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
     const std::vector<const char*> files = {
         kConfigFile,     kTimeseriesFile,         kFieldsFile,       kFieldsHdf5File,
         kProfileFile,    kFinalMapFile,           kSummaryFile,      kPerformanceFile,
-        kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile};
+        kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile, io::kStopRecordFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {
         const std::string diff =
             continuation_difference(io::load_config((dir / kConfigFile).string()), run.config);
@@ -219,6 +221,12 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
             fields.restore(std::move(resume->fields));
         } // else the duration changed: the averaging window moved, its sums start over
     }
+    // run.stop_when_known: the rule decides where the window starts and the run ends.
+    std::optional<KnownStop> known;
+    if (c.run.stop_when_known) {
+        known.emplace(run, fields, field_observer);
+        if (resume && resume->known_stop) known->restore(std::move(*resume->known_stop));
+    }
     RunResult result;
     if (options.log && !notice.empty()) *options.log << notice;
     if (options.log && resume)
@@ -229,6 +237,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     ProgressReporter progress(options.log ? *options.log : null_stream, options.log_is_terminal,
                               end_step, engine.particles().size());
     std::vector<core::Observer*> observers{&timeseries, &field_observer};
+    if (known) observers.push_back(&known->observer());
     if (options.log) observers.push_back(&progress);
 
     // The segments before this one (the checkpoint's), then this one up to now.
@@ -252,11 +261,17 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
                          .fields = fields.state(),
                          .field_start = field_observer.start(),
                          .field_stop = field_observer.stop(),
-                         .steady_seen = steady_seen,
+                         .steady_seen = steady_seen || (known && known->state().averaging),
                          .end_step = end_step,
                          .timeseries_bytes = sink.bytes(),
                          .timeseries_partial = timeseries.partial(),
-                         .segments = segments_so_far()};
+                         .segments = segments_so_far(),
+                         .known_stop = std::nullopt};
+        if (known) {
+            ck.known_stop = known->saved();
+            io::write_file_atomically((d / io::kStopRecordFile).string(),
+                                      io::stop_record_toml(known->state()));
+        }
         write_checkpoint(dir, ck);
     };
 
@@ -306,6 +321,8 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
             field_observer.set_window(engine.time(), engine.time() + c.output.field_window);
             end_step = std::min(run.total_steps, step + steps_of(c.output.field_window));
         }
+        if (known && (step % run.sample_every == 0 || step == end_step))
+            end_step = known->after_sample(step, sink.columns(), end_step);
         if (snapshots && step % run.snapshot_every == 0) snapshots->write(engine);
         if (stop_requested()) {
             checkpoint();
@@ -335,7 +352,9 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
         profile = fields.profile();
         maps = fields.maps();
     }
-    write_summary(dir, summarize_run(run, sink.columns(), profile, maps ? &*maps : nullptr));
+    SummaryWindow window;
+    if (known) window.record = known->state();
+    write_summary(dir, summarize_run(run, sink.columns(), profile, maps ? &*maps : nullptr, window));
     io::write_file_atomically((d / kPerformanceFile).string(),
                               performance_json(run, engine, result, segments_so_far()));
     return result;

@@ -95,6 +95,7 @@ std::vector<Binding> bindings(Config& c) {
         {"run", "seed", &c.run.seed, non_negative()},
         {"run", "threads", &c.run.threads, non_negative()},
         {"run", "stop_when_steady", &c.run.stop_when_steady, any()},
+        {"run", "stop_when_known", &c.run.stop_when_known, any()},
         {"init", "file", &c.init.file, any()},
         {"init", "temperature", &c.init.temperature, non_negative()},
         {"init", "packing", &c.init.packing, any()},
@@ -241,6 +242,9 @@ void cross_checks(Config& c) {
     resolve_base(c);
     if (c.flow.mass_holdup && c.flow.particles)
         throw ConfigError("flow.mass_holdup and flow.particles: give one of them, not both");
+    if (c.run.stop_when_steady && c.run.stop_when_known)
+        throw ConfigError("run.stop_when_known: one stopping rule at a time; remove "
+                          "run.stop_when_steady");
     if (c.init.packing != "lattice" && c.init.packing != "random")
         throw ConfigError(fmt::format("init.packing: must be \"lattice\" or \"random\", got \"{}\"",
                                       c.init.packing));

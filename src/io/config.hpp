@@ -57,6 +57,8 @@ struct Config {
         std::int64_t seed = 1;
         std::int64_t threads = 0; // 0: all cores
         bool stop_when_steady = false;
+        // ext: stop when the answers are known (analysis/stop_rule.hpp); run.duration the cap.
+        bool stop_when_known = false;
     } run;
     struct Init {
         std::string file; // absolute once loaded

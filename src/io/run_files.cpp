@@ -117,6 +117,19 @@ std::string summary_json(const analysis::Summary& s, const std::optional<Provena
     } else {
         j.null("regime"); // no field maps (a run shorter than its first sample)
     }
+    if (s.stop) {
+        // run.stop_when_known's verdict (stop.toml): why the run ended, where its window began.
+        const analysis::StopState& r = *s.stop;
+        j.string("stop", analysis::stop_reason_name(r.reason));
+        j.number("stop_saturated_at", r.saturated_at); // NaN (never saturated) is null
+        j.boolean("stop_at_rest", r.at_rest);
+        j.number("stop_remaining_transient", r.remaining);
+        j.number("stop_transient_tolerance", r.tolerance);
+        j.string("stop_unmet", r.unmet);
+        j.string("stop_first_half_regime", std::string(1, r.first_half));
+        j.string("stop_second_half_regime", std::string(1, r.second_half));
+        j.number("stop_least_window", r.least_window);
+    }
     j.number("window_start", s.window_start);
     j.number("window_end", s.window_end);
     j.integer("window_samples", s.window_samples);

@@ -83,6 +83,8 @@ namespace {
 std::string stop_reason(const SweepPoint& p, const analysis::Summary& s,
                         const std::string& status) {
     if (status != "finished") return "";
+    // run.stop_when_known says it itself: saturated, rest or cap.
+    if (s.stop) return analysis::stop_reason_name(s.stop->reason);
     const double duration = p.config.run.duration;
     if (s.window_end >= duration * (1.0 - 1e-9)) return "duration";
     return s.steady_at_rest ? "rest" : "steady";

@@ -1,0 +1,125 @@
+#include "analysis/stop_rule.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace chuteflow::analysis {
+
+double vx_target(double v) {
+    return std::max(kTargetVxRelative * std::abs(v), kTargetVxAbsolute);
+}
+
+namespace {
+// The first row of the last `window` of time.
+std::size_t first_row_of_last(std::span<const double> t, double window) {
+    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - window) -
+                                    t.begin());
+}
+
+// An error bar within its target (an unknown error, too few samples, is not).
+bool within(const Estimate& e, double target) {
+    return std::isfinite(e.error) && e.error <= target;
+}
+
+void add(std::string& list, const char* what) {
+    if (!list.empty()) list += ", ";
+    list += what;
+}
+} // namespace
+
+SaturationTest test_saturation(const EnergySeries& s) {
+    SaturationTest r;
+    const auto& t = s.t;
+    if (t.empty()) return r;
+    if (at_rest_over_last(s)) {
+        r.saturated = r.at_rest = true;
+        return r;
+    }
+    if (t.back() - t.front() < kSaturationTrendWindow) return r;
+    const std::size_t first = first_row_of_last(t, kSaturationTrendWindow);
+    if (!kinetic_energy_steady(s.kinetic_energy.subspan(first)).steady) return r;
+    const SaturationFit fit = fit_saturation(t, s.vx_mean);
+    const double span = t.back() - t.front();
+    r.fit_used = fit.converged && fit.tau > 0 && fit.tau <= span;
+    if (r.fit_used) {
+        r.remaining = std::abs(fit.v_limit - fit.v_initial) * std::exp(-span / fit.tau);
+        r.tolerance = kTransientFraction * vx_target(fit.v_limit);
+        r.saturated = r.remaining <= r.tolerance;
+    } else {
+        // No saturation to fit (none left, or none begun): the velocity itself must be steady.
+        r.saturated = kinetic_energy_steady(s.vx_mean.subspan(first)).steady;
+    }
+    return r;
+}
+
+WindowVerdict judge_window(const WindowEvidence& e) {
+    WindowVerdict v;
+    if (!within(e.vx_mean, vx_target(e.vx_mean.value))) add(v.unmet, "vx_mean");
+    if (!within(e.mu_b, kTargetFriction)) add(v.unmet, "mu_b");
+    // mu_w is undefined without wall contacts (periodic_y): nothing to know.
+    if (std::isfinite(e.mu_w.value) && !within(e.mu_w, kTargetFriction)) add(v.unmet, "mu_w");
+    if (!within(e.wall_weight_ratio, kTargetWallWeight)) add(v.unmet, "wall_weight_ratio");
+    if (!within(e.com_z, std::max(kTargetComZRelative * std::abs(e.com_z.value),
+                                  kTargetComZAbsolute)))
+        add(v.unmet, "com_z");
+    if (e.first_half != e.second_half) add(v.unmet, "regime_halves");
+    if (e.whole) {
+        const RegimeFeatures& f = e.whole->features;
+        double period = 0;
+        if (f.energy_oscillates) period = std::max(period, f.energy.period);
+        if (f.lateral.period > 0 && f.lateral.coherence >= kOscillationCoherence)
+            period = std::max(period, f.lateral.period);
+        v.least_window = kOscillationPeriods * period;
+        if (e.window < v.least_window) add(v.unmet, "oscillation_periods");
+    }
+    v.first_half = e.first_half;
+    v.second_half = e.second_half;
+    v.known = v.unmet.empty();
+    return v;
+}
+
+const char* stop_reason_name(StopReason r) {
+    switch (r) {
+    case StopReason::saturated:
+        return "saturated";
+    case StopReason::rest:
+        return "rest";
+    case StopReason::cap:
+        return "cap";
+    default:
+        return "";
+    }
+}
+
+bool look_for_saturation(StopState& state, const EnergySeries& s) {
+    if (state.averaging || state.done() || s.t.empty()) return false;
+    const SaturationTest r = test_saturation(s);
+    if (!r.saturated) return false;
+    state.averaging = true;
+    state.at_rest = r.at_rest;
+    state.saturated_at = s.t.back();
+    state.half = r.at_rest ? 0.5 * kRestAveraging : kFirstHalfWindow;
+    state.remaining = r.remaining;
+    state.tolerance = r.tolerance;
+    return true;
+}
+
+void judge(StopState& state, const WindowVerdict& v) {
+    state.unmet = v.unmet;
+    state.least_window = v.least_window;
+    state.first_half = v.first_half;
+    state.second_half = v.second_half;
+    if (state.at_rest) {
+        state.reason = StopReason::rest;
+    } else if (v.known) {
+        state.reason = StopReason::saturated;
+    } else {
+        state.half *= 2.0;
+    }
+}
+
+void reach_cap(StopState& state) {
+    if (!state.done()) state.reason = StopReason::cap;
+}
+
+} // namespace chuteflow::analysis

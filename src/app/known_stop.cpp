@@ -1,0 +1,109 @@
+#include "app/known_stop.hpp"
+
+#include "app/run_directory.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace chuteflow::app {
+
+namespace {
+SummaryWindow between(double start, std::optional<double> stop) {
+    SummaryWindow w;
+    w.start = start;
+    w.stop = stop;
+    return w;
+}
+
+analysis::EnergySeries series_of(const analysis::Columns& ts, std::size_t grains) {
+    return {ts.at("t"), ts.at("kinetic_energy"), ts.at("vx_mean"), grains};
+}
+} // namespace
+
+KnownStop::KnownStop(const PreparedRun& run, measure::FieldAccumulator& fields,
+                     measure::FieldObserver& window)
+    : run_(run), fields_(fields), window_(window),
+      second_half_(run.params.channel, run.config.output.field_bin, run.params.threads,
+                   run.temperature_block_samples),
+      second_observer_(second_half_, run.sample_every, 1.0, 0.0) {} // an empty window
+
+std::uint64_t KnownStop::steps_of(double t) const {
+    return static_cast<std::uint64_t>(std::llround(t / run_.params.dt));
+}
+
+void KnownStop::start_second_half() {
+    second_half_.reset();
+    // From just after the midpoint (whose sample the first half holds) to the window's end.
+    const double interval = static_cast<double>(run_.sample_every) * run_.params.dt;
+    second_observer_.set_window(state_.midpoint() + 0.5 * interval, state_.window_end());
+}
+
+analysis::WindowVerdict KnownStop::verdict(const analysis::Columns& ts) const {
+    const SummaryWindow whole = between(state_.saturated_at, std::nullopt);
+    const analysis::FieldMaps maps = fields_.maps();
+    const analysis::Summary s = summarize_run(run_, ts, std::nullopt, &maps, whole);
+    measure::FieldAccumulator first(run_.params.channel, run_.config.output.field_bin,
+                                    run_.params.threads, run_.temperature_block_samples);
+    first.restore(first_half_);
+    const analysis::FieldMaps first_maps = first.maps(), second_maps = second_half_.maps();
+    const auto label = [&](const analysis::FieldMaps& m, SummaryWindow w) {
+        const analysis::Summary h = summarize_run(run_, ts, std::nullopt, &m, w);
+        return h.regime ? h.regime->label : '?';
+    };
+    analysis::WindowEvidence e;
+    e.window = state_.window_end() - state_.saturated_at;
+    e.vx_mean = s.vx_mean;
+    e.mu_b = s.mu_b;
+    e.mu_w = s.mu_w;
+    e.wall_weight_ratio = s.wall_weight_ratio;
+    e.com_z = s.com_z;
+    e.whole = s.regime ? &*s.regime : nullptr;
+    e.first_half = label(first_maps, between(state_.saturated_at, state_.midpoint()));
+    e.second_half = label(second_maps, between(state_.midpoint(), std::nullopt));
+    return analysis::judge_window(e);
+}
+
+std::uint64_t KnownStop::after_sample(std::uint64_t step, const analysis::Columns& ts,
+                                      std::uint64_t end_step) {
+    const std::uint64_t cap = run_.total_steps;
+    if (state_.done()) return end_step;
+    if (!state_.averaging) {
+        const bool test = step % (analysis::kSteadyTestEvery * run_.sample_every) == 0;
+        if (test && analysis::look_for_saturation(state_, series_of(ts, run_.particles.size()))) {
+            // The window starts here: its sums start over.
+            fields_.reset();
+            window_.set_window(state_.saturated_at, static_cast<double>(cap) * run_.params.dt);
+            first_half_ = {};
+            start_second_half();
+            return std::min(cap, steps_of(state_.window_end()));
+        }
+    } else if (first_half_.samples == 0 && step >= steps_of(state_.midpoint())) {
+        first_half_ = fields_.state();
+    }
+    if (state_.averaging && step >= steps_of(state_.window_end())) {
+        analysis::judge(state_, verdict(ts));
+        if (state_.done()) return step;
+        // The window doubles: all of it so far is the next one's first half.
+        first_half_ = fields_.state();
+        start_second_half();
+        end_step = std::min(cap, steps_of(state_.window_end()));
+    }
+    if (step >= cap) analysis::reach_cap(state_);
+    return end_step;
+}
+
+KnownStop::Saved KnownStop::saved() const {
+    return {state_, first_half_, second_half_.state()};
+}
+
+void KnownStop::restore(Saved s) {
+    state_ = std::move(s.state);
+    first_half_ = std::move(s.first_half);
+    if (state_.averaging && !state_.done()) {
+        second_observer_.set_window(0, 0);
+        start_second_half();
+        second_half_.restore(std::move(s.second_half));
+    }
+}
+
+} // namespace chuteflow::app
