@@ -268,7 +268,7 @@ TEST(Sweep, EmitSlurmWritesAnArrayAndItsTasksRunOnePointEach) {
     ASSERT_EQ(r.status, 0) << r.output;
     const std::string array = slurp(dir / "out" / "sweep.slurm");
     EXPECT_NE(array.find("#SBATCH --array=0-3\n"), std::string::npos) << array;
-    EXPECT_NE(array.find("--point \"$SLURM_ARRAY_TASK_ID\""), std::string::npos);
+    EXPECT_NE(array.find("--point \"${POINTS[$SLURM_ARRAY_TASK_ID]}\""), std::string::npos);
     EXPECT_NE(slurp(dir / "out" / "aggregate.slurm").find(" analyze "), std::string::npos);
     EXPECT_NE(slurp(dir / "out" / "submit.sh").find("--dependency=afterany"), std::string::npos);
     EXPECT_FALSE(fs::exists(dir / "out" / "theta25_H2")); // nothing run

@@ -98,11 +98,32 @@ void write_summary(const std::string& dir, const analysis::Summary& summary) {
                               io::summary_json(summary, io::provenance_from_comment(text)));
 }
 
+namespace {
+// The run of `dir` as its summary needs it (N, the holdup, the channel). A run started from
+// an init file (a chain's point) whose file is no longer beside it (a copy in validation/)
+// is prepared with the grain count its config.toml records ("derived from N grains").
+PreparedRun prepare_for_analysis(const std::string& dir) {
+    const fs::path config_file = fs::path(dir) / kConfigFile;
+    io::Config c = io::load_config(config_file.string());
+    if (c.init.file.empty() || fs::exists(c.init.file)) return prepare_run(c);
+    std::ifstream in(config_file);
+    const std::string text{std::istreambuf_iterator<char>(in), {}};
+    const std::string marker = "(derived from ";
+    const auto at = text.find(marker);
+    if (at == std::string::npos)
+        throw std::runtime_error(c.init.file + ": missing, and " + config_file.string() +
+                                 " does not record the grain count");
+    c.flow.particles = std::stoll(text.substr(at + marker.size()));
+    c.init.file.clear();
+    return prepare_run(c);
+}
+} // namespace
+
 analysis::Summary summarize_run_directory(const std::string& dir) {
     const fs::path d(dir);
     if (!fs::exists(d / kConfigFile))
         throw std::runtime_error(dir + ": holds no run (no " + kConfigFile + ")");
-    const PreparedRun run = prepare_run(io::load_config((d / kConfigFile).string()));
+    const PreparedRun run = prepare_for_analysis(dir);
     const analysis::Columns ts = io::read_csv_columns((d / kTimeseriesFile).string());
     std::optional<analysis::Profile> profile;
     if (fs::exists(d / kProfileFile)) {

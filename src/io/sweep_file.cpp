@@ -67,10 +67,10 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
     toml::table root = parse_toml(text, source_name);
     for (const auto& [k, v] : root)
         if (k != "base" && k != "angles_deg" && k != "mass_holdups" && k != "threads_per_point" &&
-            k != "overrides" && k != "scaling_angles_deg")
+            k != "overrides" && k != "scaling_angles_deg" && k != "chain")
             refuse(source_name, std::string(k.str()),
                    "unknown key (base, angles_deg, mass_holdups, threads_per_point, overrides, "
-                   "scaling_angles_deg)");
+                   "scaling_angles_deg, chain)");
     SweepSpec s;
     s.source = source_name;
     const auto base = root["base"].value_exact<std::string>();
@@ -112,6 +112,13 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
         s.scaling_min_angle = range[0];
         s.scaling_max_angle = range[1];
     }
+    if (const toml::node* c = root.get("chain")) {
+        const auto v = c->value_exact<std::string>();
+        if (!v || (*v != "none" && *v != "ascending" && *v != "descending" && *v != "both"))
+            refuse(source_name, "chain",
+                   "must be \"none\", \"ascending\", \"descending\" or \"both\"");
+        s.chain = *v;
+    }
     return s;
 }
 
@@ -138,6 +145,7 @@ std::string sweep_to_toml(const SweepSpec& s) {
     t.insert("threads_per_point", s.threads_per_point);
     t.insert("overrides", overrides);
     t.insert("scaling_angles_deg", toml::array{s.scaling_min_angle, s.scaling_max_angle});
+    t.insert("chain", s.chain);
     std::ostringstream out;
     out << "# The resolved sweep (chuteflow sweep); `chuteflow analyze` on this directory reads "
            "it.\n"

@@ -7,6 +7,9 @@
 //   threads_per_point = 1                      # 0 (default): chosen by the sweep
 //   overrides = ["run.duration=300", ...]      # --set assignments applied to every point
 //   scaling_angles_deg = [20, 90]              # the angles the velocity law is fitted over
+//   chain = "ascending"                        # continuation: each holdup's angles in turn,
+//                                              # each from its predecessor's final state
+//                                              # ("none", "ascending", "descending", "both")
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -20,6 +23,7 @@ struct SweepSpec {
     std::int64_t threads_per_point = 0;
     std::vector<std::string> overrides;
     double scaling_min_angle = 20.0, scaling_max_angle = 90.0; // analysis::kScaling*Angle
+    std::string chain = "none";
 };
 
 // Throws ConfigError naming the file and key.

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -74,18 +75,54 @@ PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>&
     for (std::size_t i : indices) work.push_back(point_work(plan.points[i]));
     SweepProgress progress(o.log, o.log_is_terminal, indices.size(), work);
     std::map<pid_t, std::size_t> running; // pid -> position in `indices`
-    std::size_t next = 0;
+    // A chained point waits for its predecessor: for one of this pool's points to finish,
+    // or (already finished before) not at all.
+    enum class Wait { ready, predecessor, started, dropped };
+    std::vector<Wait> wait(indices.size(), Wait::ready);
+    std::map<std::size_t, std::size_t> position; // plan index -> position in `indices`
+    for (std::size_t k = 0; k < indices.size(); ++k) position[indices[k]] = k;
+    const auto drop = [&](std::size_t k, const std::string& why) {
+        wait[k] = Wait::dropped;
+        ++result.failed;
+        result.failures.push_back(plan.points[indices[k]].name + ": " + why);
+        progress.done(k, plan.points[indices[k]].name, "FAILED: " + why, running.size(), false);
+    };
+    for (std::size_t k = 0; k < indices.size(); ++k) {
+        const auto& before = plan.points[indices[k]].predecessor;
+        if (!before) continue;
+        if (position.count(*before))
+            wait[k] = Wait::predecessor;
+        else if (!point_finished(plan, plan.points[*before], o.out_dir))
+            drop(k, "its predecessor " + plan.points[*before].name + " has not finished");
+    }
+    // The points whose predecessor was position k: ready, or dropped when it failed.
+    const auto release = [&](std::size_t k, bool finished) {
+        for (std::size_t j = 0; j < indices.size(); ++j) {
+            const auto& before = plan.points[indices[j]].predecessor;
+            if (wait[j] != Wait::predecessor || !before || *before != indices[k]) continue;
+            if (finished)
+                wait[j] = Wait::ready;
+            else
+                drop(j, "its predecessor " + plan.points[indices[k]].name + " did not finish");
+        }
+    };
+    const auto next_ready = [&] {
+        return static_cast<std::size_t>(std::find(wait.begin(), wait.end(), Wait::ready) -
+                                        wait.begin());
+    };
     bool stopping = false;
     // Once stopping, the points not started stay for the resumed sweep: only the running
     // ones are waited for.
-    while ((!stopping && next < indices.size()) || !running.empty()) {
+    while ((!stopping && next_ready() < indices.size()) || !running.empty()) {
         if (!stopping && o.stop_requested && o.stop_requested->load()) {
             stopping = result.stopped = true;
             for (const auto& [pid, k] : running) kill(pid, SIGTERM);
         }
-        while (!stopping && next < indices.size() && static_cast<int>(running.size()) < o.jobs) {
+        for (std::size_t next = next_ready();
+             !stopping && next < indices.size() && static_cast<int>(running.size()) < o.jobs;
+             next = next_ready()) {
             running[spawn_point(o, plan, indices[next])] = next;
-            ++next;
+            wait[next] = Wait::started;
         }
         int status = 0;
         const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -103,6 +140,7 @@ PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>&
         if (code == 0) {
             ++result.finished;
             progress.done(k, point.name, "done", running.size(), true);
+            release(k, true);
         } else if (code > 128 && stopping) {
             ++result.interrupted;
             progress.done(k, point.name, "interrupted (checkpoint written)", running.size(), false);
@@ -111,6 +149,7 @@ PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>&
             const std::string why = last_error(plan.point_dir(o.out_dir, point));
             result.failures.push_back(point.name + ": " + why);
             progress.done(k, point.name, "FAILED: " + why, running.size(), false);
+            release(k, false);
         }
     }
     progress.finish();

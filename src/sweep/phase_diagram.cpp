@@ -48,6 +48,7 @@ SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir,
     for (const SweepPoint& p : plan.points) {
         PointRow row;
         row.point = &p;
+        if (p.predecessor) row.start = plan.points[*p.predecessor].name;
         const std::string dir = plan.point_dir(out_dir, p);
         if (!fs::exists(fs::path(dir) / app::kTimeseriesFile)) {
             row.status = "not started";
@@ -95,7 +96,24 @@ std::string phase_diagram_csv(const SweepTables& t) {
     std::string out = "angle_deg,mass_holdup,N,V_L,tau,mu_b,mu_w,com_z,median_z,"
                       "wall_weight_ratio,regime,steady,V_L_err,tau_err,mu_b_err,mu_w_err,"
                       "com_z_err,median_z_err,wall_weight_ratio_err,regime_ambiguous,t_end,"
-                      "stop,status,dir\n";
+                      "stop,status,dir,start,hysteretic\n";
+    // Hysteresis: the ascending and the descending chain's points at one (angle, holdup) in
+    // different regimes (1), the same (0); empty without both.
+    const auto label = [](const PointRow& r) {
+        return r.summary && r.summary->regime && r.status == "finished" ? r.summary->regime->label
+                                                                        : '\0';
+    };
+    const auto hysteretic = [&](const PointRow& r) -> std::string {
+        for (const PointRow& o : t.rows) {
+            if (&o == &r || o.point->descending == r.point->descending ||
+                o.point->angle_deg != r.point->angle_deg ||
+                o.point->mass_holdup != r.point->mass_holdup)
+                continue;
+            if (!label(r) || !label(o)) return "";
+            return label(r) != label(o) ? "1" : "0";
+        }
+        return "";
+    };
     for (const PointRow& r : t.rows) {
         out += fmt::format("{},{},", r.point->angle_deg, r.point->mass_holdup);
         if (r.summary) {
@@ -114,7 +132,7 @@ std::string phase_diagram_csv(const SweepTables& t) {
             out += std::string(20, ',');
         }
         // Statuses and names hold no commas or quotes.
-        out += fmt::format("{},{}\n", r.status, r.point->name);
+        out += fmt::format("{},{},{},{}\n", r.status, r.point->name, r.start, hysteretic(r));
     }
     return out;
 }

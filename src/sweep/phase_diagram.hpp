@@ -17,6 +17,7 @@ struct PointRow {
     const SweepPoint* point = nullptr;
     std::string status; // finished, unfinished, not started, unreadable: <why>
     std::optional<analysis::Summary> summary;
+    std::string start = "lattice"; // or the point it continued (a chain's predecessor)
 };
 
 struct SweepTables {

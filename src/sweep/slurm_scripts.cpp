@@ -18,9 +18,14 @@ void write_slurm_scripts(const SweepPlan& plan, const std::string& out_dir,
     const std::string exe = fs::absolute(executable).lexically_normal().string();
     const std::string name = fs::path(out).filename().string();
     const std::int64_t threads = plan.spec.threads_per_point;
+    // A chain runs in one task, in its order: the task runs its last point, which runs the
+    // points before it first. Without a chain each group is one point.
+    std::string last_points;
+    for (const auto& g : plan.groups()) last_points += fmt::format(" {}", g.back());
+    const std::size_t tasks = plan.groups().size();
     const std::string array = fmt::format(
         "#!/bin/bash\n"
-        "# chuteflow sweep {name}: one array task per point ({n} points), written by\n"
+        "# chuteflow sweep {name}: one array task per point or chain ({n} of them), written by\n"
         "# `chuteflow sweep --emit-slurm`. Add your site's #SBATCH lines (partition, account,\n"
         "# --time). A task cut by its time limit gets SIGTERM 120 s before, writes a\n"
         "# checkpoint and resumes when submitted again; finished points return at once.\n"
@@ -31,9 +36,10 @@ void write_slurm_scripts(const SweepPlan& plan, const std::string& out_dir,
         "#SBATCH --signal=TERM@120\n"
         "#SBATCH --output={log}/slurm-%A_%a.log\n"
         "export OMP_NUM_THREADS={threads}\n"
-        "exec {exe} sweep {sweep} --out {out} --point \"$SLURM_ARRAY_TASK_ID\"\n",
-        fmt::arg("name", name), fmt::arg("n", plan.points.size()),
-        fmt::arg("last", plan.points.size() - 1), fmt::arg("threads", threads),
+        "POINTS=({points})\n"
+        "exec {exe} sweep {sweep} --out {out} --point \"${{POINTS[$SLURM_ARRAY_TASK_ID]}}\"\n",
+        fmt::arg("name", name), fmt::arg("n", tasks), fmt::arg("last", tasks - 1),
+        fmt::arg("points", last_points.substr(1)), fmt::arg("threads", threads),
         fmt::arg("log", out), fmt::arg("exe", io::shell_quoted(exe)),
         fmt::arg("sweep", io::shell_quoted((fs::path(out) / kSweepFile).string())),
         fmt::arg("out", io::shell_quoted(out)));

@@ -73,14 +73,17 @@ SweepResult run_mpi(const io::SweepSpec& spec, const SweepOptions& o) {
     const SweepPlan plan = plan_sweep(spec, threads_per_point(spec));
     if (mpi.rank() == 0) write_resolved_sweep(plan, o.out_dir);
     mpi.barrier();
-    // Round-robin over the grid: neighbouring points (similar cost) go to different ranks.
+    // Round-robin over the grid: neighbouring points (similar cost) go to different ranks; a
+    // chain's points stay on one rank, in their order.
     std::vector<double> work;
     std::vector<std::size_t> mine;
-    for (std::size_t i = static_cast<std::size_t>(mpi.rank()); i < plan.points.size();
-         i += static_cast<std::size_t>(mpi.size())) {
-        mine.push_back(i);
-        work.push_back(point_work(plan.points[i]));
-    }
+    const auto groups = plan.groups();
+    for (std::size_t g = static_cast<std::size_t>(mpi.rank()); g < groups.size();
+         g += static_cast<std::size_t>(mpi.size()))
+        for (std::size_t i : groups[g]) {
+            mine.push_back(i);
+            work.push_back(point_work(plan.points[i]));
+        }
     if (mpi.rank() == 0 && o.log)
         *o.log << fmt::format("chuteflow sweep: {} points over {} MPI ranks x {} threads -> {} "
                               "(rank 0 reports its own points; each point's run.log has its "
@@ -157,7 +160,7 @@ SweepResult run_sweep(SweepOptions o) {
             *o.log << fmt::format("chuteflow sweep: wrote {0}/sweep.slurm ({1} array tasks), "
                                   "{0}/aggregate.slurm and {0}/submit.sh; submit with: bash "
                                   "{0}/submit.sh\n",
-                                  o.out_dir, plan.points.size());
+                                  o.out_dir, plan.groups().size());
         return {};
     }
     if (launched_by_mpi()) return run_mpi(spec, o);

@@ -6,6 +6,7 @@
 #include "io/sweep_file.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ struct SweepPoint {
     std::string name;                   // e.g. theta33_H5
     std::vector<std::string> overrides; // the sweep's, then flow and run.threads
     io::Config config;                  // the base file read with the overrides
+    // Continuation (the sweep's `chain`): the point whose final state this one starts from,
+    // as an index into the plan's points; none for a start from the lattice.
+    std::optional<std::size_t> predecessor;
+    bool descending = false; // of a descending chain (named theta<angle>_H<holdup>_down)
 };
 
 struct SweepPlan {
@@ -28,9 +33,21 @@ struct SweepPlan {
     std::vector<SweepPoint> points;
     // Point directory: out_dir/name.
     std::string point_dir(const std::string& out_dir, const SweepPoint& p) const;
+    // What the point runs: its configuration, or for a chained point the same with the
+    // grains of its predecessor's final state (init.file = its kInitialState, the holdup
+    // then following from the file).
+    io::Config run_config(const std::string& out_dir, const SweepPoint& p) const;
+    // The points in groups that must run in order, each in its order: a holdup's chain (an
+    // ascending and the descending one that continues it), or each point alone without a chain.
+    std::vector<std::vector<std::size_t>> groups() const;
 };
 
-// Angles outer, holdups inner. Throws io::ConfigError when the base cannot be swept (its
+// A chained point's initial grains, exported from its predecessor's final checkpoint.
+inline constexpr const char* kInitialState = "initial_state.csv";
+
+// Angles outer, holdups inner; with a chain, each holdup's angles in ascending order are linked
+// (`ascending`, `both`), and `descending` points (`both`: continuing from the highest angle's
+// ascending point) follow. Throws io::ConfigError when the base cannot be swept (its
 // flow.particles or init.file fix N) or when a point's configuration is refused.
 SweepPlan plan_sweep(io::SweepSpec spec, std::int64_t threads_per_point);
 
