@@ -25,6 +25,7 @@ add_executable(chuteflow_tests
   test_checkpoint.cpp
   test_regime.cpp
   test_sweep.cpp
+  test_stop_rule.cpp
   test_snapshots.cpp
   test_report.cpp
   test_staggered_allocator.cpp

@@ -174,6 +174,12 @@ TEST(Config, InitPackingChoosesTheStartAndNamesAWrongChoice) {
               "init.packing: the grains come from init.file; remove init.packing");
 }
 
+TEST(Config, OneStoppingRuleAtATime) {
+    EXPECT_EQ(refusal("[run]\nstop_when_steady = true\nstop_when_known = true\n"),
+              "run.stop_when_known: one stopping rule at a time; remove run.stop_when_steady");
+    EXPECT_EQ(refusal("[run]\nstop_when_known = 1\n").substr(0, 21), "run.stop_when_known: ");
+}
+
 TEST(Config, RefusesGrainsThatDoNotFit) {
     EXPECT_NE(refusal("[geometry]\nwidth = 0.9\n").find("geometry.width"), std::string::npos);
     EXPECT_NE(refusal("[geometry]\nlength = 1.5\n").find("geometry.length"), std::string::npos);

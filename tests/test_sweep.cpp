@@ -6,12 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -88,7 +90,9 @@ TEST(SweepFile, RefusalsNameTheKey) {
               "s.toml: base: " + (dir / "nope.toml").string() + " does not exist");
     EXPECT_EQ(error("base = \"base.toml\"\nangles = [30]\n" + ok_lists),
               "s.toml: angles: unknown key (base, angles_deg, mass_holdups, threads_per_point, "
-              "overrides, scaling_angles_deg)");
+              "overrides, scaling_angles_deg, chain)");
+    EXPECT_EQ(error("base = \"base.toml\"\nchain = \"up\"\n" + ok_lists),
+              "s.toml: chain: must be \"none\", \"ascending\", \"descending\" or \"both\"");
     EXPECT_EQ(error("base = \"base.toml\"\nscaling_angles_deg = [40, 20]\n" + ok_lists),
               "s.toml: scaling_angles_deg: must be [lowest, highest] in degrees");
     EXPECT_EQ(error("base = \"base.toml\"\nangles_deg = [95]\nmass_holdups = [4]\n"),
@@ -120,22 +124,33 @@ TEST(Sweep, BaseWithAFixedGrainCountIsRefusedBeforeAnythingRuns) {
 TEST(Sweep, StopColumnSaysWhyAFinishedPointEnded) {
     sweep::SweepPoint point;
     point.config.run.duration = 2000;
-    const auto row = [&](double window_end, bool at_rest, const char* status) {
+    const auto row = [&](double window_end, bool at_rest, const char* status,
+                         std::optional<analysis::StopReason> known = std::nullopt) {
         analysis::Summary s;
         s.window_end = window_end;
         s.steady_at_rest = at_rest;
+        if (known) {
+            s.stop = analysis::StopState{};
+            s.stop->reason = *known;
+        }
         sweep::SweepTables t;
-        t.rows.push_back({&point, status, s});
+        t.rows.push_back({&point, status, s, "lattice"});
         const std::string csv = sweep::phase_diagram_csv(t);
-        // stop is the third field from the end (stop, status, dir).
-        const std::vector<std::string> cells = cells_of(csv.substr(csv.find('\n') + 1));
-        return cells.at(cells.size() - 3);
+        // The stop column, by the header's name (empty cells kept: the row ends with one).
+        const std::vector<std::string> header = cells_of(csv.substr(0, csv.find('\n')));
+        const std::vector<std::string> cells = cells_of(csv.substr(csv.find('\n') + 1) + "x");
+        const auto at = std::find(header.begin(), header.end(), "stop") - header.begin();
+        return cells.at(static_cast<std::size_t>(at));
     };
     EXPECT_EQ(row(1460, false, "finished"), "steady");
     EXPECT_EQ(row(600, true, "finished"), "rest");
     EXPECT_EQ(row(2000, true, "finished"), "duration");
     EXPECT_EQ(row(2000, false, "finished"), "duration");
     EXPECT_EQ(row(600, false, "unfinished"), "");
+    // run.stop_when_known gives its own reason.
+    EXPECT_EQ(row(812, false, "finished", analysis::StopReason::saturated), "saturated");
+    EXPECT_EQ(row(2000, false, "finished", analysis::StopReason::cap), "cap");
+    EXPECT_EQ(row(140, true, "finished", analysis::StopReason::rest), "rest");
 }
 
 // phase_diagram.csv gives V_L and tau (and their errors) as summary.json does: empty unless
@@ -299,4 +314,65 @@ TEST(Sweep, ShippedSweepExamplesPlanEveryPoint) {
             std::string::npos)
             << file;
     }
+}
+
+TEST(Sweep, AChainStartsEachPointFromItsPredecessorsFinalState) {
+    const fs::path dir = make_sweep("chain");
+    std::ofstream(dir / "sweep.toml") << "base = \"base.toml\"\nangles_deg = [40, 25]\n"
+                                         "mass_holdups = [2]\nchain = \"both\"\n";
+    const Result r = sh(sweep_cmd(dir, "out", "--jobs 2"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const fs::path out = dir / "out";
+    // Ascending from the lattice at 25, then down again from 40's final state.
+    const std::string table = slurp(out / "phase_diagram.csv");
+    EXPECT_NE(table.find(",finished,theta25_H2,lattice,"), std::string::npos) << table;
+    EXPECT_NE(table.find(",finished,theta40_H2,theta25_H2,\n"), std::string::npos) << table;
+    EXPECT_NE(table.find(",finished,theta25_H2_down,theta40_H2,"), std::string::npos) << table;
+    // The continued point holds the grains its predecessor ended with, as export-state writes
+    // them (positions to 1e-9 D, velocities to 7 digits), and starts at its speed.
+    ASSERT_EQ(sh(std::string(CHUTEFLOW_BINARY) + " export-state " + (out / "theta25_H2").string() +
+                 " " + (dir / "final25.csv").string())
+                  .status,
+              0);
+    EXPECT_EQ(slurp(out / "theta40_H2" / "initial_state.csv"), slurp(dir / "final25.csv"));
+    EXPECT_EQ(count(slurp(dir / "final25.csv"), "\n"), 184); // the header and 183 grains
+    const auto column = [](const std::string& csv, int row) {
+        std::stringstream rows(csv);
+        std::string line;
+        for (int k = 0; k <= row && std::getline(rows, line);) ++k;
+        return cells_of(line);
+    };
+    const std::string before = slurp(out / "theta25_H2" / "timeseries.csv");
+    const std::string after = slurp(out / "theta40_H2" / "timeseries.csv");
+    const int last = static_cast<int>(count(before, "\n")) - 1;
+    EXPECT_NEAR(std::stod(column(after, 1)[1]), std::stod(column(before, last)[1]),
+                1e-6 * std::abs(std::stod(column(before, last)[1])))
+        << "vx_mean at the start of theta40_H2 against the end of theta25_H2";
+    EXPECT_EQ(column(after, 1)[0], "0"); // its own clock
+    // Both chains at 25 deg: the hysteresis cell is filled (0 or 1) on both rows.
+    std::istringstream rows(table);
+    std::string row;
+    std::getline(rows, row);
+    EXPECT_EQ(row.substr(row.rfind(",dir,")), ",dir,start,hysteretic");
+    while (std::getline(rows, row)) {
+        const std::vector<std::string> cells = cells_of(row + ",");
+        if (cells[0] == "25") {
+            EXPECT_TRUE(row.back() == '0' || row.back() == '1') << row;
+        } else {
+            EXPECT_EQ(row.back(), ',') << row;
+        }
+    }
+    // On a cluster the chain is one task, which runs its last point (and the chain first).
+    ASSERT_EQ(sh(sweep_cmd(dir, "slurm", "--emit-slurm")).status, 0);
+    const std::string array = slurp(dir / "slurm" / "sweep.slurm");
+    EXPECT_NE(array.find("#SBATCH --array=0-0\n"), std::string::npos) << array;
+    EXPECT_NE(array.find("POINTS=(2)\n"), std::string::npos) << array;
+    ASSERT_EQ(sh(std::string(CHUTEFLOW_BINARY) + " sweep " +
+                 (dir / "slurm" / "sweep.toml").string() + " --out " + (dir / "slurm").string() +
+                 " --point 2")
+                  .status,
+              0);
+    for (const char* p : {"theta25_H2", "theta40_H2", "theta25_H2_down"})
+        EXPECT_EQ(slurp(dir / "slurm" / p / "timeseries.csv"), slurp(out / p / "timeseries.csv"))
+            << p;
 }

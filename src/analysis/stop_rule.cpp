@@ -59,8 +59,8 @@ WindowVerdict judge_window(const WindowEvidence& e) {
     // mu_w is undefined without wall contacts (periodic_y): nothing to know.
     if (std::isfinite(e.mu_w.value) && !within(e.mu_w, kTargetFriction)) add(v.unmet, "mu_w");
     if (!within(e.wall_weight_ratio, kTargetWallWeight)) add(v.unmet, "wall_weight_ratio");
-    if (!within(e.com_z, std::max(kTargetComZRelative * std::abs(e.com_z.value),
-                                  kTargetComZAbsolute)))
+    if (!within(e.com_z,
+                std::max(kTargetComZRelative * std::abs(e.com_z.value), kTargetComZAbsolute)))
         add(v.unmet, "com_z");
     if (e.first_half != e.second_half) add(v.unmet, "regime_halves");
     if (e.whole) {

@@ -93,7 +93,7 @@ const char* stop_reason_name(StopReason r); // "", "saturated", "rest", "cap"
 struct StopState {
     bool averaging = false; // saturation (or rest) seen: the window runs
     bool at_rest = false;
-    StopReason reason = StopReason::none; // set once the run is to stop
+    StopReason reason = StopReason::none;                           // set once the run is to stop
     double saturated_at = std::numeric_limits<double>::quiet_NaN(); // the window's start
     double half = 0; // the window's half: it ends at saturated_at + 2 half
     double remaining = std::numeric_limits<double>::quiet_NaN(); // at saturation

@@ -59,7 +59,7 @@ struct RunCheckpoint {
     std::uint64_t timeseries_bytes = 0; // timeseries.csv's length at the checkpoint
     // Between two samples (a stop request mid-interval): the interval's boundary-force sums.
     measure::TimeseriesObserver::Partial timeseries_partial;
-    std::vector<RunSegment> segments; // from step 0 to the checkpoint's step
+    std::vector<RunSegment> segments;           // from step 0 to the checkpoint's step
     std::optional<KnownStop::Saved> known_stop; // run.stop_when_known's rule and halves
 };
 

@@ -49,8 +49,8 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
                                             std::string& notice) {
     const fs::path dir(o.out_dir);
     const std::vector<const char*> files = {
-        kConfigFile,     kTimeseriesFile,         kFieldsFile,       kFieldsHdf5File,
-        kProfileFile,    kFinalMapFile,           kSummaryFile,      kPerformanceFile,
+        kConfigFile,     kTimeseriesFile,         kFieldsFile,        kFieldsHdf5File,
+        kProfileFile,    kFinalMapFile,           kSummaryFile,       kPerformanceFile,
         kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile, io::kStopRecordFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {
         const std::string diff =
@@ -354,7 +354,8 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     }
     SummaryWindow window;
     if (known) window.record = known->state();
-    write_summary(dir, summarize_run(run, sink.columns(), profile, maps ? &*maps : nullptr, window));
+    write_summary(dir,
+                  summarize_run(run, sink.columns(), profile, maps ? &*maps : nullptr, window));
     io::write_file_atomically((d / kPerformanceFile).string(),
                               performance_json(run, engine, result, segments_so_far()));
     return result;

@@ -68,7 +68,8 @@ analysis::StopState parse_stop_record(const std::string& text, const std::string
                    analysis::StopReason::rest, analysis::StopReason::cap})
         if (reason == analysis::stop_reason_name(r)) s.reason = r;
     if (reason != analysis::stop_reason_name(s.reason))
-        throw std::runtime_error(fmt::format("{}: stop = \"{}\" is not a stop reason", source, reason));
+        throw std::runtime_error(
+            fmt::format("{}: stop = \"{}\" is not a stop reason", source, reason));
     s.averaging = flag("averaging");
     s.at_rest = flag("at_rest");
     s.saturated_at = num("saturated_at");

@@ -25,7 +25,8 @@ PointResult run_point(const SweepPlan& plan, const SweepPoint& point, const std:
         if (!point_finished(plan, before, out_dir)) {
             const PointResult r = run_point(plan, before, out_dir, stop_requested);
             if (r.outcome == PointOutcome::failed) {
-                result.message = fmt::format("its predecessor {} failed: {}", before.name, r.message);
+                result.message =
+                    fmt::format("its predecessor {} failed: {}", before.name, r.message);
                 return result;
             }
             if (r.outcome == PointOutcome::interrupted) {

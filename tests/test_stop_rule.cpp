@@ -1,0 +1,318 @@
+// run.stop_when_known's rule (analysis/stop_rule.hpp) on synthetic series, its record
+// (stop.toml), and a run that stops by it.
+#include "analysis/stop_rule.hpp"
+#include "app/checkpoint.hpp"
+#include "io/stop_record.hpp"
+#include "process.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <vector>
+
+using namespace chuteflow;
+using namespace chuteflow::analysis;
+
+namespace {
+
+// A flow of `grains` saturating as V = V_L (1 - exp(-t / tau)) (the paper's law from rest),
+// with white noise of relative size `noise` on V and on the energy (N V^2 / 2), sampled
+// every 0.1.
+struct Series {
+    std::vector<double> t, v, ke;
+    std::size_t grains = 10000;
+    EnergySeries upto(std::size_t rows) const { return EnergySeries{t, ke, v, grains}.first(rows); }
+};
+
+Series saturation(double v_limit, double tau, double span, double noise, unsigned seed = 1) {
+    Series s;
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (std::size_t k = 0; k * 0.1 <= span + 1e-9; ++k) {
+        const double t = 0.1 * static_cast<double>(k);
+        const double v = v_limit * (1.0 - std::exp(-t / tau)) + noise * v_limit * n(rng);
+        s.t.push_back(t);
+        s.v.push_back(v);
+        s.ke.push_back(0.5 * static_cast<double>(s.grains) * v * v * (1.0 + noise * n(rng)) + 1.0);
+    }
+    return s;
+}
+
+// The first test time (every kSteadyTestEvery rows) at which the series saturates.
+double first_saturation(const Series& s, bool* at_rest = nullptr) {
+    for (std::size_t k = 0; k < s.t.size(); k += kSteadyTestEvery) {
+        const SaturationTest r = test_saturation(s.upto(k + 1));
+        if (r.saturated) {
+            if (at_rest) *at_rest = r.at_rest;
+            return s.t[k];
+        }
+    }
+    return NAN;
+}
+
+Estimate known(double value, double error) {
+    return {value, error};
+}
+
+WindowEvidence evidence_within_targets() {
+    WindowEvidence e;
+    e.window = 100;
+    e.vx_mean = known(30.0, 0.05);
+    e.mu_b = known(0.45, 0.001);
+    e.mu_w = known(0.40, 0.002);
+    e.wall_weight_ratio = known(-0.008, 0.0003);
+    e.com_z = known(12.0, 0.05);
+    e.first_half = e.second_half = 'C';
+    return e;
+}
+
+} // namespace
+
+TEST(StopRule, SaturationIsSeenWhenTheTransientLeftIsBelowHalfTheVelocityTarget) {
+    // The transient left at t is V_L exp(-t / tau); it is below 0.5 x 1 % of V_L from
+    // t = tau ln 200 = 5.30 tau. With 0.5 % noise the fit's V_L and tau carry errors of a
+    // few 1e-4 relative, so the first test time that passes lies within 2 % of it (and the
+    // test runs every 1 sqrt(D/g)).
+    for (double tau : {30.0, 100.0, 250.0}) {
+        const Series s = saturation(30.0, tau, 8.0 * tau, 0.005);
+        const double expected = tau * std::log(1.0 / (kTransientFraction * kTargetVxRelative));
+        const double seen = first_saturation(s);
+        ASSERT_FALSE(std::isnan(seen)) << tau;
+        EXPECT_NEAR(seen, expected, 0.02 * expected + 1.0) << "tau " << tau;
+    }
+}
+
+TEST(StopRule, AFlowStillAcceleratingIsNeverSaturated) {
+    // tau = 2000 over 600: the fit sees no saturation (tau beyond the span) and the velocity
+    // rises 2.5 % over every 50: its halves disagree.
+    const Series s = saturation(30.0, 2000.0, 600.0, 0.002);
+    EXPECT_TRUE(std::isnan(first_saturation(s)));
+}
+
+TEST(StopRule, AFlowWithoutTransientSaturatesOnceTheTrendWindowHasPassed) {
+    // A start from a developed state: V constant with noise from t = 0.
+    Series s;
+    std::mt19937 rng(3);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (std::size_t k = 0; k <= 2000; ++k) {
+        const double v = 40.0 * (1.0 + 0.003 * n(rng));
+        s.t.push_back(0.1 * static_cast<double>(k));
+        s.v.push_back(v);
+        s.ke.push_back(0.5 * 1e4 * v * v);
+    }
+    const double seen = first_saturation(s);
+    EXPECT_GE(seen, kSaturationTrendWindow);
+    EXPECT_LE(seen, kSaturationTrendWindow + 1.0);
+}
+
+TEST(StopRule, ABedAtRestIsSeenAsRest) {
+    // Every grain below the rest bound (1e-6 mgD each) and no creep, from t = 0: rest is
+    // seen once kRestWindow has passed.
+    Series s;
+    s.grains = 1000;
+    for (std::size_t k = 0; k <= 1000; ++k) {
+        s.t.push_back(0.1 * static_cast<double>(k));
+        s.v.push_back(1e-9);
+        s.ke.push_back(1e-5);
+    }
+    bool at_rest = false;
+    EXPECT_DOUBLE_EQ(first_saturation(s, &at_rest), kRestWindow);
+    EXPECT_TRUE(at_rest);
+    StopState state;
+    ASSERT_TRUE(look_for_saturation(state, s.upto(501)));
+    EXPECT_TRUE(state.at_rest);
+    EXPECT_DOUBLE_EQ(state.window_end() - state.saturated_at, kRestAveraging);
+    judge(state, {}); // a bed at rest stops after its averaging, whatever the verdict
+    EXPECT_EQ(state.reason, StopReason::rest);
+}
+
+TEST(StopRule, AWindowIsKnownWhenEveryTargetIsMetAndBothHalvesAgree) {
+    const WindowVerdict ok = judge_window(evidence_within_targets());
+    EXPECT_TRUE(ok.known) << ok.unmet;
+    EXPECT_EQ(ok.unmet, "");
+
+    WindowEvidence e = evidence_within_targets();
+    e.second_half = 'A';
+    EXPECT_EQ(judge_window(e).unmet, "regime_halves");
+    e = evidence_within_targets();
+    e.vx_mean.error = 0.31; // above 1 % of 30
+    e.mu_w.error = 0.006;
+    EXPECT_EQ(judge_window(e).unmet, "vx_mean, mu_w");
+    e = evidence_within_targets();
+    e.wall_weight_ratio.error = NAN; // too few samples to tell: not known
+    EXPECT_EQ(judge_window(e).unmet, "wall_weight_ratio");
+    e = evidence_within_targets();
+    e.mu_w = known(NAN, NAN); // no side walls (periodic_y): nothing to know of mu_w
+    EXPECT_TRUE(judge_window(e).known);
+    e = evidence_within_targets();
+    e.com_z = known(1.0, 0.015); // below 2 D the absolute target (0.02 D) holds
+    EXPECT_TRUE(judge_window(e).known);
+    e.vx_mean = known(0.5, 0.009); // slower than 1: 0.01 absolute
+    EXPECT_TRUE(judge_window(e).known);
+}
+
+TEST(StopRule, AnOscillatingFlowAveragesThreeWholePeriods) {
+    Regime whole;
+    whole.features.energy_oscillates = true;
+    whole.features.energy.period = 80;
+    WindowEvidence e = evidence_within_targets();
+    e.whole = &whole;
+    e.window = 200;
+    WindowVerdict v = judge_window(e);
+    EXPECT_EQ(v.unmet, "oscillation_periods");
+    EXPECT_DOUBLE_EQ(v.least_window, 240);
+    e.window = 400;
+    EXPECT_TRUE(judge_window(e).known);
+    // A coherent lateral swing of the core (com_y) counts likewise; an incoherent one not.
+    whole.features.energy_oscillates = false;
+    whole.features.lateral.period = 202;
+    whole.features.lateral.coherence = 0.85;
+    EXPECT_EQ(judge_window(e).unmet, "oscillation_periods");
+    whole.features.lateral.coherence = 0.1;
+    EXPECT_TRUE(judge_window(e).known);
+}
+
+TEST(StopRule, TheWindowDoublesUntilKnownAndTheCapEndsIt) {
+    const Series s = saturation(30.0, 30.0, 400.0, 0.002);
+    StopState state;
+    std::size_t row = 0;
+    while (row < s.t.size() && !look_for_saturation(state, s.upto(row + 1)))
+        row += kSteadyTestEvery;
+    ASSERT_TRUE(state.averaging);
+    const double t_s = state.saturated_at;
+    EXPECT_DOUBLE_EQ(t_s, s.t[row]);
+    EXPECT_DOUBLE_EQ(state.window_end(), t_s + 2 * kFirstHalfWindow);
+    EXPECT_FALSE(look_for_saturation(state, s.upto(row + 11))); // seen once
+    WindowVerdict unknown;
+    unknown.unmet = "mu_w";
+    judge(state, unknown);
+    EXPECT_FALSE(state.done());
+    EXPECT_DOUBLE_EQ(state.midpoint(), t_s + 2 * kFirstHalfWindow); // the old window
+    EXPECT_DOUBLE_EQ(state.window_end(), t_s + 4 * kFirstHalfWindow);
+    judge(state, judge_window(evidence_within_targets()));
+    EXPECT_EQ(state.reason, StopReason::saturated);
+    EXPECT_EQ(state.first_half, 'C');
+    StopState capped;
+    capped.averaging = true;
+    reach_cap(capped);
+    EXPECT_EQ(capped.reason, StopReason::cap);
+    reach_cap(state); // a decided stop stays
+    EXPECT_EQ(state.reason, StopReason::saturated);
+}
+
+TEST(StopRecord, RoundTripsEveryFieldAndRefusesABadOne) {
+    StopState s;
+    s.averaging = true;
+    s.reason = StopReason::saturated;
+    s.saturated_at = 412.3000000000001;
+    s.half = 100;
+    s.remaining = 0.0123456789012345;
+    s.tolerance = 0.15;
+    s.unmet = "";
+    s.first_half = 'C';
+    s.second_half = 'C';
+    s.least_window = 606;
+    EXPECT_EQ(io::parse_stop_record(io::stop_record_toml(s), "stop.toml"), s);
+    StopState fresh; // NaNs and '?' labels
+    const StopState back = io::parse_stop_record(io::stop_record_toml(fresh), "stop.toml");
+    EXPECT_TRUE(std::isnan(back.saturated_at));
+    EXPECT_EQ(back.first_half, '?');
+    EXPECT_EQ(back.reason, StopReason::none);
+    std::string bad = io::stop_record_toml(s);
+    bad.replace(bad.find("\"saturated\""), 11, "\"sideways\"");
+    try {
+        io::parse_stop_record(bad, "dir/stop.toml");
+        FAIL() << "a bad stop reason was read";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("dir/stop.toml: stop = \"sideways\""),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+namespace {
+namespace fs = std::filesystem;
+using chuteflow::testing::shell;
+using chuteflow::testing::slurp;
+
+// A bed at rest on a level base (6 x 8 channel, H 2: 183 grains) run with
+// run.stop_when_known: its energy and velocity steady over the first 50, it saturates there
+// and its first window (100) tells everything: it stops at 150 of its 300.
+std::string rest_bed_cmd(const fs::path& out) {
+    const fs::path config = fs::temp_directory_path() / "chuteflow_known_stop.toml";
+    std::ofstream(config) << "[geometry]\nlength = 6\nwidth = 8\n[flow]\nangle_deg = 0\n"
+                             "mass_holdup = 2\n[run]\nduration = 300\nstop_when_known = true\n"
+                             "threads = 1\n[output]\nfield_bin = 0.5\ncheckpoint_interval = 10\n";
+    return std::string(CHUTEFLOW_BINARY) + " run " + config.string() + " --out " + out.string();
+}
+} // namespace
+
+TEST(KnownStop, ARunStopsAtItsVerdictAndResumesAndAnalyzesToTheSameFiles) {
+    const fs::path root = fs::temp_directory_path() / "chuteflow_known_stop";
+    fs::remove_all(root);
+    const fs::path ref = root / "reference", cut = root / "cut", copy = root / "copy";
+    ASSERT_EQ(shell(rest_bed_cmd(ref)).status, 0);
+    const StopState s = io::parse_stop_record(slurp(ref / "stop.toml"), "stop.toml");
+    EXPECT_EQ(s.reason, StopReason::saturated) << slurp(ref / "stop.toml");
+    EXPECT_GE(s.saturated_at, kSaturationTrendWindow);
+    const std::string summary = slurp(ref / "summary.json");
+    EXPECT_NE(summary.find("\"stop\": \"saturated\""), std::string::npos) << summary;
+    // The window is the verdict's: from saturation to the end, the run's last row.
+    const double end = s.window_end();
+    EXPECT_LT(end, 300.0);
+    EXPECT_NE(summary.find(fmt::format("\"window_start\": {},", s.saturated_at)), std::string::npos)
+        << summary;
+    EXPECT_NE(summary.find(fmt::format("\"window_end\": {},", end)), std::string::npos) << summary;
+
+    // Killed (-9) once averaging (a checkpoint every 10 holds the rule's state and the first
+    // half's sums), then resumed: the same files.
+    shell("(" + rest_bed_cmd(cut) + " & pid=$!; until grep -q 'averaging = true' " +
+          (cut / "stop.toml").string() + " 2>/dev/null; do sleep 0.05; done; sleep 1; kill -9 " +
+          "$pid; wait $pid)");
+    EXPECT_FALSE(fs::exists(cut / "performance.json"));
+    ASSERT_EQ(shell(rest_bed_cmd(cut)).status, 0);
+    for (const char* f : {"timeseries.csv", "fields.csv", "profile.csv", "stop.toml"})
+        EXPECT_EQ(slurp(cut / f), slurp(ref / f)) << f;
+
+    // analyze of a copy (without checkpoints) writes the same summary.
+    fs::create_directories(copy);
+    for (const char* f :
+         {"config.toml", "timeseries.csv", "fields.csv", "profile.csv", "stop.toml"})
+        fs::copy_file(ref / f, copy / f);
+    ASSERT_EQ(shell(std::string(CHUTEFLOW_BINARY) + " analyze " + copy.string()).status, 0);
+    EXPECT_EQ(slurp(copy / "summary.json"), summary);
+}
+
+TEST(KnownStop, TheRulesStateAndHalvesRoundTripInACheckpoint) {
+    app::RunCheckpoint c;
+    c.engine.step = 99;
+    c.end_step = 1000;
+    app::KnownStop::Saved k;
+    k.state.averaging = true;
+    k.state.saturated_at = 250.5;
+    k.state.half = 100;
+    k.state.remaining = 0.02; // set: NaN fields would never compare equal
+    k.state.tolerance = 0.15;
+    k.state.unmet = "mu_w, regime_halves";
+    k.state.first_half = 'R';
+    k.state.second_half = 'U';
+    k.first_half.samples = 7;
+    k.first_half.grid.resize(3);
+    k.first_half.grid.mass = {1.0, 2.0, 3.5};
+    k.second_half.samples = 2;
+    c.known_stop = k;
+    const app::RunCheckpoint back = app::decode_checkpoint(app::encode_checkpoint(c));
+    ASSERT_TRUE(back.known_stop.has_value());
+    EXPECT_EQ(back.known_stop->state, k.state);
+    EXPECT_EQ(back.known_stop->first_half.samples, 7u);
+    EXPECT_EQ(back.known_stop->first_half.grid.mass, k.first_half.grid.mass);
+    EXPECT_EQ(back.known_stop->second_half.samples, 2u);
+    // Without the rule, and from version 6 (before it), none.
+    c.known_stop.reset();
+    EXPECT_FALSE(app::decode_checkpoint(app::encode_checkpoint(c)).known_stop.has_value());
+    EXPECT_FALSE(app::decode_checkpoint(app::encode_checkpoint(c, 6)).known_stop.has_value());
+}
