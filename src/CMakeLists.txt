@@ -107,6 +107,7 @@ add_library(chuteflow_sweep
   sweep/mpi_launch.cpp
   sweep/phase_diagram.cpp
   sweep/point_runner.cpp
+  sweep/refinement.cpp
   sweep/slurm_scripts.cpp
   sweep/sweep.cpp
   sweep/sweep_plan.cpp

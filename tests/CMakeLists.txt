@@ -26,6 +26,7 @@ add_executable(chuteflow_tests
   test_regime.cpp
   test_sweep.cpp
   test_stop_rule.cpp
+  test_refinement.cpp
   test_snapshots.cpp
   test_report.cpp
   test_staggered_allocator.cpp

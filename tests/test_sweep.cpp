@@ -3,6 +3,7 @@
 #include "io/sweep_file.hpp"
 #include "process.hpp"
 #include "sweep/phase_diagram.hpp"
+#include "sweep/sweep_plan.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -90,9 +92,13 @@ TEST(SweepFile, RefusalsNameTheKey) {
               "s.toml: base: " + (dir / "nope.toml").string() + " does not exist");
     EXPECT_EQ(error("base = \"base.toml\"\nangles = [30]\n" + ok_lists),
               "s.toml: angles: unknown key (base, angles_deg, mass_holdups, threads_per_point, "
-              "overrides, scaling_angles_deg, chain)");
+              "overrides, scaling_angles_deg, chain, refine, points)");
     EXPECT_EQ(error("base = \"base.toml\"\nchain = \"up\"\n" + ok_lists),
               "s.toml: chain: must be \"none\", \"ascending\", \"descending\" or \"both\"");
+    EXPECT_EQ(error("base = \"base.toml\"\nrefine = { angle_step = 0 }\n" + ok_lists),
+              "s.toml: refine.angle_step: must be positive");
+    EXPECT_EQ(error("base = \"base.toml\"\npoints = [[30]]\n" + ok_lists),
+              "s.toml: points: must be a list of [angle_deg, mass_holdup]");
     EXPECT_EQ(error("base = \"base.toml\"\nscaling_angles_deg = [40, 20]\n" + ok_lists),
               "s.toml: scaling_angles_deg: must be [lowest, highest] in degrees");
     EXPECT_EQ(error("base = \"base.toml\"\nangles_deg = [95]\nmass_holdups = [4]\n"),
@@ -375,4 +381,29 @@ TEST(Sweep, AChainStartsEachPointFromItsPredecessorsFinalState) {
     for (const char* p : {"theta25_H2", "theta40_H2", "theta25_H2_down"})
         EXPECT_EQ(slurp(dir / "slurm" / p / "timeseries.csv"), slurp(out / p / "timeseries.csv"))
             << p;
+}
+
+TEST(Sweep, AddedPointsContinueFromTheirLowerNeighbourAndLeaveTheGridsChainAlone) {
+    const fs::path dir = make_sweep("added");
+    const io::SweepSpec spec = io::parse_sweep(
+        "base = \"base.toml\"\nangles_deg = [20, 28]\nmass_holdups = [4]\nchain = \"both\"\n"
+        "refine = { angle_step = 2, mass_holdups = [4, 6] }\npoints = [[24, 4], [22, 4]]\n",
+        "s.toml", dir.string());
+    EXPECT_EQ(spec.refine_angle_step, 2);
+    const sweep::SweepPlan plan = sweep::plan_sweep(spec, 1);
+    std::map<std::string, std::string> start;
+    for (const auto& p : plan.points)
+        start[p.name] = p.predecessor ? plan.points[*p.predecessor].name : "lattice";
+    EXPECT_EQ(start, (std::map<std::string, std::string>{
+                         {"theta20_H4", "lattice"},
+                         {"theta28_H4", "theta20_H4"}, // as without the added points
+                         {"theta24_H4", "theta20_H4"},
+                         {"theta22_H4", "theta20_H4"}, // its lower neighbour (24 is above it)
+                         {"theta20_H4_down", "theta28_H4"},
+                         {"theta24_H4_down", "theta28_H4"},
+                         {"theta22_H4_down", "theta24_H4_down"}}));
+    // The resolved sweep keeps the added points and the refinement, so analyze plans them.
+    const io::SweepSpec back = io::parse_sweep(io::sweep_to_toml(spec), "r.toml", dir.string());
+    EXPECT_EQ(back.extra_points, spec.extra_points);
+    EXPECT_EQ(back.refine_mass_holdups, spec.refine_mass_holdups);
 }

@@ -67,10 +67,11 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
     toml::table root = parse_toml(text, source_name);
     for (const auto& [k, v] : root)
         if (k != "base" && k != "angles_deg" && k != "mass_holdups" && k != "threads_per_point" &&
-            k != "overrides" && k != "scaling_angles_deg" && k != "chain")
+            k != "overrides" && k != "scaling_angles_deg" && k != "chain" && k != "refine" &&
+            k != "points")
             refuse(source_name, std::string(k.str()),
                    "unknown key (base, angles_deg, mass_holdups, threads_per_point, overrides, "
-                   "scaling_angles_deg, chain)");
+                   "scaling_angles_deg, chain, refine, points)");
     SweepSpec s;
     s.source = source_name;
     const auto base = root["base"].value_exact<std::string>();
@@ -119,6 +120,40 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
                    "must be \"none\", \"ascending\", \"descending\" or \"both\"");
         s.chain = *v;
     }
+    if (const toml::node* r = root.get("refine")) {
+        const auto* table = r->as_table();
+        if (!table) refuse(source_name, "refine", "must be { angle_step, mass_holdups }");
+        for (const auto& [k, v] : *table)
+            if (k != "angle_step" && k != "mass_holdups")
+                refuse(source_name, fmt::format("refine.{}", k.str()),
+                       "unknown key (angle_step, mass_holdups)");
+        const toml::node* step = table->get("angle_step");
+        if (!step) refuse(source_name, "refine.angle_step", "missing");
+        s.refine_angle_step = number(*step, source_name, "refine.angle_step");
+        if (!(s.refine_angle_step > 0))
+            refuse(source_name, "refine.angle_step", "must be positive");
+        if (const toml::node* h = table->get("mass_holdups")) {
+            s.refine_mass_holdups = values(h, source_name, "refine.mass_holdups");
+            for (double v : s.refine_mass_holdups)
+                if (!(v > 0))
+                    refuse(source_name, "refine.mass_holdups",
+                           fmt::format("{} is not positive", v));
+        }
+    }
+    if (const toml::node* pts = root.get("points")) {
+        const auto* array = pts->as_array();
+        if (!array) refuse(source_name, "points", "must be a list of [angle_deg, mass_holdup]");
+        for (const auto& v : *array) {
+            const auto* pair = v.as_array();
+            if (!pair || pair->size() != 2)
+                refuse(source_name, "points", "must be a list of [angle_deg, mass_holdup]");
+            const double a = number(*pair->get(0), source_name, "points");
+            const double h = number(*pair->get(1), source_name, "points");
+            if (!(a >= 0 && a < 90) || !(h > 0))
+                refuse(source_name, "points", fmt::format("[{}, {}] is not a point", a, h));
+            s.extra_points.emplace_back(a, h);
+        }
+    }
     return s;
 }
 
@@ -146,6 +181,15 @@ std::string sweep_to_toml(const SweepSpec& s) {
     t.insert("overrides", overrides);
     t.insert("scaling_angles_deg", toml::array{s.scaling_min_angle, s.scaling_max_angle});
     t.insert("chain", s.chain);
+    if (s.refine_angle_step > 0) {
+        toml::array fine;
+        for (double h : s.refine_mass_holdups) fine.push_back(h);
+        t.insert("refine",
+                 toml::table{{"angle_step", s.refine_angle_step}, {"mass_holdups", fine}});
+    }
+    toml::array points;
+    for (const auto& [a, h] : s.extra_points) points.push_back(toml::array{a, h});
+    t.insert("points", points);
     std::ostringstream out;
     out << "# The resolved sweep (chuteflow sweep); `chuteflow analyze` on this directory reads "
            "it.\n"

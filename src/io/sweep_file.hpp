@@ -10,8 +10,11 @@
 //   chain = "ascending"                        # continuation: each holdup's angles in turn,
 //                                              # each from its predecessor's final state
 //                                              # ("none", "ascending", "descending", "both")
+//   refine = { angle_step = 2, mass_holdups = [1, 2, 3] }  # adaptive refinement
+//   points = [[34, 4]]                         # points beyond the grid (the refinement's)
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace chuteflow::io {
@@ -24,6 +27,13 @@ struct SweepSpec {
     std::vector<std::string> overrides;
     double scaling_min_angle = 20.0, scaling_max_angle = 90.0; // analysis::kScaling*Angle
     std::string chain = "none";
+    // Adaptive refinement (sweep/refinement.hpp): bisect in angle down to refine_angle_step
+    // (0: none) where neighbours' regimes differ, and between the holdups of
+    // refine_mass_holdups (empty: the grid's only).
+    double refine_angle_step = 0;
+    std::vector<double> refine_mass_holdups;
+    // Points beyond the grid, (angle_deg, mass_holdup): the refinement's, in the order added.
+    std::vector<std::pair<double, double>> extra_points;
 };
 
 // Throws ConfigError naming the file and key.

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 
@@ -56,43 +57,84 @@ std::vector<std::vector<std::size_t>> SweepPlan::groups() const {
 }
 
 namespace {
-// Links each holdup's points along the angles (DESIGN.md, "Sweep file": continuation).
-void chain_points(SweepPlan& plan) {
+// Links each holdup's points along the angles (DESIGN.md, "Sweep file": continuation). The
+// grid's points chain from one grid angle to the next; a point added beyond the grid (the
+// refinement's) continues from the nearest lower angle among the points before it, so that
+// adding points never changes the start of one already planned.
+void chain_points(SweepPlan& plan, std::size_t grid_points) {
     const std::string& chain = plan.spec.chain;
     if (chain == "none") return;
+    const bool up = chain == "ascending" || chain == "both";
+    const bool down = chain == "descending" || chain == "both";
     std::vector<double> angles = plan.spec.angles_deg;
     std::sort(angles.begin(), angles.end());
-    angles.erase(std::unique(angles.begin(), angles.end()), angles.end());
-    const std::size_t grid = plan.points.size();
-    const auto find = [&](double angle, double holdup) {
-        for (std::size_t i = 0; i < grid; ++i)
-            if (plan.points[i].angle_deg == angle && plan.points[i].mass_holdup == holdup) return i;
-        return grid;
+    const std::size_t primary = plan.points.size();
+    // The nearest point among the first `before` of plan.points, of `descending` kind, at
+    // `holdup`, below (or above) `angle`.
+    const auto nearest = [&](std::size_t before, double angle, double holdup, bool descending,
+                             bool below) -> std::optional<std::size_t> {
+        std::optional<std::size_t> best;
+        for (std::size_t j = 0; j < before; ++j) {
+            const SweepPoint& q = plan.points[j];
+            if (q.descending != descending || q.mass_holdup != holdup) continue;
+            if (below ? !(q.angle_deg < angle) : !(q.angle_deg > angle)) continue;
+            const double d = std::abs(q.angle_deg - angle);
+            if (!best || d < std::abs(plan.points[*best].angle_deg - angle)) best = j;
+        }
+        return best;
     };
-    for (double holdup : plan.spec.mass_holdups) {
-        if (chain == "ascending" || chain == "both")
-            for (std::size_t k = 1; k < angles.size(); ++k)
-                plan.points[find(angles[k], holdup)].predecessor = find(angles[k - 1], holdup);
-        if (chain == "descending" || chain == "both") {
-            // "both": the descending chain continues from the top angle's ascending point.
-            std::optional<std::size_t> previous;
-            if (chain == "both") previous = find(angles.back(), holdup);
-            for (std::size_t k = angles.size(); k-- > 0;) {
-                if (chain == "both" && k + 1 == angles.size()) continue;
-                SweepPoint p = plan.points[find(angles[k], holdup)];
-                p.name += "_down";
-                p.descending = true;
-                p.predecessor = previous;
-                previous = plan.points.size();
-                plan.points.push_back(std::move(p));
+    if (up)
+        for (std::size_t i = 0; i < primary; ++i)
+            plan.points[i].predecessor =
+                nearest(i < grid_points ? grid_points : i, plan.points[i].angle_deg,
+                        plan.points[i].mass_holdup, false, true);
+    if (down) {
+        // Highest angles first within the grid, then the added points in their order.
+        std::vector<std::size_t> order(primary);
+        for (std::size_t i = 0; i < primary; ++i) order[i] = i;
+        std::stable_sort(order.begin(), order.begin() + static_cast<long>(grid_points),
+                         [&](std::size_t a, std::size_t b) {
+                             return plan.points[a].angle_deg > plan.points[b].angle_deg;
+                         });
+        for (std::size_t i : order) {
+            SweepPoint p = plan.points[i];
+            // "both": the highest angle's ascending point is where the descending chain
+            // starts, not a point of it.
+            const auto higher = nearest(primary, p.angle_deg, p.mass_holdup, false, false);
+            if (chain == "both" && !higher) continue;
+            p.predecessor = nearest(plan.points.size(), p.angle_deg, p.mass_holdup, true, false);
+            if (!p.predecessor && chain == "both") {
+                double top = p.angle_deg;
+                for (std::size_t j = 0; j < primary; ++j)
+                    if (plan.points[j].mass_holdup == p.mass_holdup)
+                        top = std::max(top, plan.points[j].angle_deg);
+                p.predecessor = nearest(primary, top + 1.0, p.mass_holdup, false, true);
             }
+            p.name += "_down";
+            p.descending = true;
+            plan.points.push_back(std::move(p));
         }
     }
-    if (chain == "descending") // only the descending points are run
-        plan.points.erase(plan.points.begin(), plan.points.begin() + static_cast<long>(grid));
-    if (chain == "descending")
+    if (chain == "descending") { // only the descending points are run
+        plan.points.erase(plan.points.begin(), plan.points.begin() + static_cast<long>(primary));
         for (SweepPoint& p : plan.points)
-            if (p.predecessor) *p.predecessor -= grid;
+            if (p.predecessor) *p.predecessor -= primary;
+    }
+}
+} // namespace
+
+namespace {
+SweepPoint make_point(const io::SweepSpec& spec, double angle, double holdup) {
+    SweepPoint p;
+    p.angle_deg = angle;
+    p.mass_holdup = holdup;
+    p.name = fmt::format("theta{}_H{}", angle, holdup);
+    p.overrides = spec.overrides;
+    p.overrides.push_back(fmt::format("flow.angle_deg={}", angle));
+    p.overrides.push_back(fmt::format("flow.mass_holdup={}", holdup));
+    p.overrides.push_back(fmt::format("run.threads={}", spec.threads_per_point));
+    p.config = io::load_config(spec.base, p.overrides); // refused here, early
+    return p;
 }
 } // namespace
 
@@ -109,19 +151,16 @@ SweepPlan plan_sweep(io::SweepSpec spec, std::int64_t threads_per_point) {
     spec.threads_per_point = std::max<std::int64_t>(1, threads_per_point);
     plan.spec = std::move(spec);
     for (double angle : plan.spec.angles_deg)
-        for (double holdup : plan.spec.mass_holdups) {
-            SweepPoint p;
-            p.angle_deg = angle;
-            p.mass_holdup = holdup;
-            p.name = fmt::format("theta{}_H{}", angle, holdup);
-            p.overrides = plan.spec.overrides;
-            p.overrides.push_back(fmt::format("flow.angle_deg={}", angle));
-            p.overrides.push_back(fmt::format("flow.mass_holdup={}", holdup));
-            p.overrides.push_back(fmt::format("run.threads={}", plan.spec.threads_per_point));
-            p.config = io::load_config(plan.spec.base, p.overrides); // refused here, early
-            plan.points.push_back(std::move(p));
-        }
-    chain_points(plan);
+        for (double holdup : plan.spec.mass_holdups)
+            plan.points.push_back(make_point(plan.spec, angle, holdup));
+    const std::size_t grid_points = plan.points.size();
+    for (const auto& [angle, holdup] : plan.spec.extra_points) {
+        bool known = false;
+        for (const SweepPoint& q : plan.points)
+            known = known || (q.angle_deg == angle && q.mass_holdup == holdup);
+        if (!known) plan.points.push_back(make_point(plan.spec, angle, holdup));
+    }
+    chain_points(plan, grid_points);
     return plan;
 }
 
