@@ -406,4 +406,10 @@ TEST(Sweep, AddedPointsContinueFromTheirLowerNeighbourAndLeaveTheGridsChainAlone
     const io::SweepSpec back = io::parse_sweep(io::sweep_to_toml(spec), "r.toml", dir.string());
     EXPECT_EQ(back.extra_points, spec.extra_points);
     EXPECT_EQ(back.refine_mass_holdups, spec.refine_mass_holdups);
+    // Without holdups to add, as examples/bands_sweep.toml.
+    io::SweepSpec angles_only = spec;
+    angles_only.refine_mass_holdups.clear();
+    EXPECT_EQ(io::parse_sweep(io::sweep_to_toml(angles_only), "r.toml", dir.string())
+                  .refine_angle_step,
+              2);
 }

@@ -182,10 +182,11 @@ std::string sweep_to_toml(const SweepSpec& s) {
     t.insert("scaling_angles_deg", toml::array{s.scaling_min_angle, s.scaling_max_angle});
     t.insert("chain", s.chain);
     if (s.refine_angle_step > 0) {
+        toml::table refine{{"angle_step", s.refine_angle_step}};
         toml::array fine;
         for (double h : s.refine_mass_holdups) fine.push_back(h);
-        t.insert("refine",
-                 toml::table{{"angle_step", s.refine_angle_step}, {"mass_holdups", fine}});
+        if (!fine.empty()) refine.insert("mass_holdups", fine); // an empty list is refused
+        t.insert("refine", refine);
     }
     toml::array points;
     for (const auto& [a, h] : s.extra_points) points.push_back(toml::array{a, h});
