@@ -2,6 +2,8 @@
 // (stop.toml), and a run that stops by it.
 #include "analysis/stop_rule.hpp"
 #include "app/checkpoint.hpp"
+#include "analysis/summary.hpp"
+#include "io/csv_reader.hpp"
 #include "io/stop_record.hpp"
 #include "process.hpp"
 
@@ -9,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -315,4 +318,83 @@ TEST(KnownStop, TheRulesStateAndHalvesRoundTripInACheckpoint) {
     c.known_stop.reset();
     EXPECT_FALSE(app::decode_checkpoint(app::encode_checkpoint(c)).known_stop.has_value());
     EXPECT_FALSE(app::decode_checkpoint(app::encode_checkpoint(c, 6)).known_stop.has_value());
+}
+
+namespace {
+// A number of summary.json, by its key.
+double summary_value(const std::string& json, const std::string& key) {
+    const std::string k = "\"" + key + "\": ";
+    const auto at = json.find(k);
+    if (at == std::string::npos) return NAN;
+    const std::string rest = json.substr(at + k.size());
+    return rest.rfind("null", 0) == 0 ? NAN : std::stod(rest);
+}
+} // namespace
+
+// The rule replayed on the committed validation runs' own time series (made without it, with
+// 500-windows or the 300 of the shorter ones): where each would have saturated and stopped
+// (against where run.stop_when_steady would have: its steady_seen_at + 500), and whether its
+// window's means agree with the committed window's (summary.json). They agree within the
+// rule's targets everywhere, and within 3 combined block-averaging errors for mu_b, mu_w, the
+// wall-weight ratio and C_M; vx_mean's short-window error bar is too small for its slow
+// wander: it differs by 2.2-3.4 of them (0.3-0.5 %, under the 1 % target; docs/sweeps.md).
+// Only the time-series targets are replayed: the halves' regimes need the halves' maps, which
+// those runs did not keep. Their series are sampled every 0.5, so the replay tests every
+// 5 sqrt(D/g) instead of every 1.
+TEST(StopRule, OnTheValidationRunsTheWindowsAgreeWithTheCommittedOnes) {
+    std::printf("%-10s %6s %6s %6s %6s | %-26s %-26s %-26s %-26s\n", "point", "t_sat", "t_stop",
+                "t_old", "t_end", "vx_mean", "mu_b", "wall_weight_ratio", "com_z");
+    for (const char* point :
+         {"theta18_H5", "theta26_H4", "theta33_H5", "theta36_H8", "theta42_H8", "theta48_H8"}) {
+        const std::string dir = std::string(CHUTEFLOW_SOURCE_DIR) + "/validation/" + point;
+        const Columns ts = io::read_csv_columns(dir + "/timeseries.csv");
+        const std::string committed = slurp(dir + "/summary.json");
+        const std::size_t grains = static_cast<std::size_t>(summary_value(committed, "N"));
+        const EnergySeries all{ts.at("t"), ts.at("kinetic_energy"), ts.at("vx_mean"), grains};
+        StopState state;
+        for (std::size_t k = 0; k < all.t.size() && !state.averaging; k += kSteadyTestEvery)
+            look_for_saturation(state, all.first(k + 1));
+        ASSERT_TRUE(state.averaging) << point << " never saturates";
+        // Windows doubling from the first, judged on the series' own error bars.
+        Summary s;
+        while (true) {
+            SummaryInputs in;
+            in.grains = grains;
+            in.timeseries = &ts;
+            in.window_start = state.saturated_at;
+            in.window_stop = state.window_end();
+            s = summarize(in);
+            WindowEvidence e;
+            e.window = s.window_end - s.window_start;
+            e.vx_mean = s.vx_mean;
+            e.mu_b = s.mu_b;
+            e.mu_w = s.mu_w;
+            e.wall_weight_ratio = s.wall_weight_ratio;
+            e.com_z = s.com_z;
+            e.first_half = e.second_half = 'x'; // not replayed
+            const WindowVerdict v = judge_window(e);
+            if (v.known || state.window_end() >= all.t.back()) break;
+            judge(state, v);
+        }
+        const auto cell = [&](const char* key, const Estimate& mine, double target) {
+            const double theirs = summary_value(committed, key);
+            const double sigma = std::hypot(mine.error, summary_value(committed,
+                                                                      std::string(key) + "_err"));
+            EXPECT_LE(std::abs(mine.value - theirs), std::max(3.0 * sigma, target))
+                << point << " " << key << ": " << mine.value << " +- " << mine.error
+                << " against " << theirs;
+            return fmt::format("{:.4g} vs {:.4g} ({:+.1f} s)", mine.value, theirs,
+                               (mine.value - theirs) / sigma);
+        };
+        const std::string vx = cell("vx_mean", s.vx_mean, vx_target(s.vx_mean.value)),
+                          mu_b = cell("mu_b", s.mu_b, kTargetFriction),
+                          wwr = cell("wall_weight_ratio", s.wall_weight_ratio, kTargetWallWeight),
+                          com = cell("com_z", s.com_z, kTargetComZRelative * s.com_z.value);
+        cell("mu_w", s.mu_w, kTargetFriction);
+        const double old_stop =
+            std::min(summary_value(committed, "steady_seen_at") + 500.0, 2000.0);
+        std::printf("%-10s %6.0f %6.0f %6.0f %6.0f | %-26s %-26s %-26s %-26s\n", point,
+                    state.saturated_at, s.window_end, old_stop, all.t.back(), vx.c_str(),
+                    mu_b.c_str(), wwr.c_str(), com.c_str());
+    }
 }
