@@ -33,6 +33,9 @@ import chuteflow_data as cd  # noqa: E402
 REGIME_COLOURS = {"U": "tab:gray", "R": "tab:blue", "S": "tab:purple", "C": "tab:red",
                   "A": "tab:orange", "B": "tab:green", "G": "tab:cyan"}
 
+# The paper's velocity law V_L / H^(1/4) = A sin(theta) + B (Brodu et al. 2015, Fig. 7b).
+PAPER_VELOCITY_LAW = (122.0, -37.0)
+
 # A bin's velocity and temperature are drawn only where it held at least this many grains
 # over the averaging window (sum over samples of the grains' shares): fewer are noise.
 MIN_GRAIN_SAMPLES = 50
@@ -258,6 +261,10 @@ def sweep_figures(d, out):
         x = np.linspace(0, np.sin(np.radians(theta.max())), 50)
         ax.plot(x, quarter["A"] * x + quarter["B"], "k--", lw=1,
                 label=f"A = {quarter['A']:.3g}, B = {quarter['B']:.3g}")
+    # The paper's law (its Fig. 7b), for comparison.
+    x = np.linspace(0, np.sin(np.radians(theta.max())), 50)
+    ax.plot(x, PAPER_VELOCITY_LAW[0] * x + PAPER_VELOCITY_LAW[1], ":", color="tab:red", lw=1,
+            label="paper: 122 sin θ − 37")
     free = scaling["velocity"]
     if free["converged"]:
         ax.set_title(f"α free: {free['alpha']:.3f} ± {free['alpha_err']:.2g}")

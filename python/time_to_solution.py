@@ -85,7 +85,11 @@ def measure(run_dir, cap):
     window = float(config.get("output", {}).get("field_window", 0.0))
     t_end = float(summary["window_end"])
     seen = summary.get("steady_seen_at")
-    if seen is not None and seen + window <= cap:
+    if summary.get("stop"):
+        # run.stop_when_known stopped it itself (saturated, rest or cap): where it ended.
+        t_stop, stop = t_end, summary["stop"]
+        window = t_end - float(summary["window_start"])
+    elif seen is not None and seen + window <= cap:
         t_stop, stop = seen + window, "rest" if summary.get("steady_at_rest") else "steady"
     elif t_end >= cap or (seen is not None and seen + window > cap):
         t_stop, stop = cap, "cap"

@@ -59,6 +59,16 @@ class TimeToSolution(unittest.TestCase):
         self.assertTrue(tts.measure(self.short, 2000.0).lower_bound)
         self.assertFalse(tts.measure(self.late, 2000.0).lower_bound)
 
+    def test_a_run_that_stopped_when_its_answers_were_known_ends_where_it_says(self):
+        # run.stop_when_known: summary.json's stop and window, whatever its steady test says.
+        d = make_run(self.tmp.name, "known", 36, 8, 20000, 500, 812.5, 300, False, 2e7, 1)
+        summary = json.loads((d / "summary.json").read_text())
+        summary.update({"stop": "saturated", "window_start": 612.5})
+        (d / "summary.json").write_text(json.dumps(summary))
+        r = tts.measure(d, 2000.0)
+        self.assertEqual((r.t_stop, r.stop, r.window), (812.5, "saturated", 200.0))
+        self.assertFalse(r.lower_bound)
+
     def test_the_cost_of_a_point_is_its_grain_steps_over_its_one_thread_rate(self):
         rest = tts.measure(self.rest, 2000.0)
         self.assertAlmostEqual(rest.grain_steps, 5000 * 582 / 1e-4, delta=1.0)
