@@ -1,8 +1,8 @@
 // run.stop_when_known's rule (analysis/stop_rule.hpp) on synthetic series, its record
 // (stop.toml), and a run that stops by it.
 #include "analysis/stop_rule.hpp"
-#include "app/checkpoint.hpp"
 #include "analysis/summary.hpp"
+#include "app/checkpoint.hpp"
 #include "io/csv_reader.hpp"
 #include "io/stop_record.hpp"
 #include "process.hpp"
@@ -378,11 +378,11 @@ TEST(StopRule, OnTheValidationRunsTheWindowsAgreeWithTheCommittedOnes) {
         }
         const auto cell = [&](const char* key, const Estimate& mine, double target) {
             const double theirs = summary_value(committed, key);
-            const double sigma = std::hypot(mine.error, summary_value(committed,
-                                                                      std::string(key) + "_err"));
+            const double sigma =
+                std::hypot(mine.error, summary_value(committed, std::string(key) + "_err"));
             EXPECT_LE(std::abs(mine.value - theirs), std::max(3.0 * sigma, target))
-                << point << " " << key << ": " << mine.value << " +- " << mine.error
-                << " against " << theirs;
+                << point << " " << key << ": " << mine.value << " +- " << mine.error << " against "
+                << theirs;
             return fmt::format("{:.4g} vs {:.4g} ({:+.1f} s)", mine.value, theirs,
                                (mine.value - theirs) / sigma);
         };

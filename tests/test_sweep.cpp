@@ -409,7 +409,7 @@ TEST(Sweep, AddedPointsContinueFromTheirLowerNeighbourAndLeaveTheGridsChainAlone
     // Without holdups to add, as examples/bands_sweep.toml.
     io::SweepSpec angles_only = spec;
     angles_only.refine_mass_holdups.clear();
-    EXPECT_EQ(io::parse_sweep(io::sweep_to_toml(angles_only), "r.toml", dir.string())
-                  .refine_angle_step,
-              2);
+    EXPECT_EQ(
+        io::parse_sweep(io::sweep_to_toml(angles_only), "r.toml", dir.string()).refine_angle_step,
+        2);
 }
