@@ -88,6 +88,7 @@ add_library(chuteflow_app
   app/checkpoint.cpp
   app/export_state.cpp
   app/known_stop.cpp
+  app/run_lock.cpp
   app/prepared_run.cpp
   app/progress.cpp
   app/run_directory.cpp

@@ -161,6 +161,7 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
             put(w, c.known_stop->second_half);
         }
     }
+    if (version >= 8) w.vector(std::vector<char>(c.config_text.begin(), c.config_text.end()));
     std::string bytes = w.bytes();
     const std::uint64_t sum = io::fnv1a(bytes.data(), bytes.size());
     bytes.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
@@ -242,6 +243,10 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
             k.first_half = get_field_state(r);
             k.second_half = get_field_state(r);
             c.known_stop = std::move(k);
+        }
+        if (version >= 8) {
+            const auto text = r.vector<char>();
+            c.config_text.assign(text.begin(), text.end());
         }
     } catch (const std::runtime_error& e) {
         throw CheckpointError(e.what());

@@ -1,13 +1,15 @@
 #pragma once
 // Checkpoints of a run: everything needed to continue it exactly where it stopped.
 //
-// Format (version 7): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
+// Format (version 8): the 8 bytes "CHUTECKP", a uint32 version, the payload (engine state,
 // accumulated fields, the run loop's state, the length of timeseries.csv at the
 // checkpoint, the time series' sums of the interval in progress, the run's segments so far),
 // and a 64-bit FNV-1a checksum of all that precedes it. Values are in the machine's native layout.
 // Writing is atomic and keeps the previous checkpoint: the new one is written and synced under a
 // temporary name, then the current one becomes checkpoint.prev.bin and the new one checkpoint.bin.
 //
+// Version 8 added the resolved configuration the run was made with (its TOML), so that a
+// resume is checked against the checkpoint's own physics; older ones read without it.
 // Version 7 added run.stop_when_known's state (analysis::StopState and the window's halves);
 // older ones read without it.
 // Versions up to 5 do not give the segments: they read with one unmeasured segment from step 0
@@ -36,7 +38,7 @@ namespace chuteflow::app {
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
-inline constexpr std::uint32_t kCheckpointVersion = 7;
+inline constexpr std::uint32_t kCheckpointVersion = 8;
 
 // A stretch of a run made by one process: steps [from_step, to_step) on `threads` threads in
 // `elapsed_s` of wall time. A run resumed n times has n + 1 of them, so that its cost is what
@@ -61,6 +63,7 @@ struct RunCheckpoint {
     measure::TimeseriesObserver::Partial timeseries_partial;
     std::vector<RunSegment> segments;           // from step 0 to the checkpoint's step
     std::optional<KnownStop::Saved> known_stop; // run.stop_when_known's rule and halves
+    std::string config_text; // the run's resolved configuration (io::to_toml); "" before v8
 };
 
 class CheckpointError : public std::runtime_error {

@@ -125,7 +125,21 @@ PreparedRun prepare_run(const io::Config& config) {
     if (c.run.threads == 0) c.run.threads = omp_get_num_procs();
     p.threads = static_cast<int>(c.run.threads);
 
-    r.total_steps = static_cast<std::uint64_t>(std::llround(c.run.duration / p.dt));
+    // Counts are bounded before anything is allocated or written (and before a cast could
+    // overflow): the paper's 2000 at the automatic step is 2e7 steps and 2e4 rows.
+    const double rows = c.run.duration / c.output.sample_interval;
+    if (!(rows <= kMaxRows))
+        throw io::ConfigError(fmt::format(
+            "output.sample_interval: {} over run.duration {} gives {:.3g} rows of the time "
+            "series, more than the limit of {:.0e}; raise it or shorten the run",
+            c.output.sample_interval, c.run.duration, rows, kMaxRows));
+    const double steps = c.run.duration / p.dt;
+    if (!(steps <= kMaxSteps))
+        throw io::ConfigError(fmt::format(
+            "run.duration: {:.3g} steps of {:.3g} (run.dt, or the automatic step of the shortest "
+            "contact, {:.3g}), more than this build's limit of {:.0e}",
+            steps, p.dt, r.contact_time, kMaxSteps));
+    r.total_steps = static_cast<std::uint64_t>(std::llround(steps));
     if (r.total_steps == 0) throw io::ConfigError("run.duration: shorter than one time step");
     r.sample_every = std::max<std::uint64_t>(
         1, static_cast<std::uint64_t>(std::llround(c.output.sample_interval / p.dt)));

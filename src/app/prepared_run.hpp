@@ -24,6 +24,10 @@ struct PreparedRun {
     std::string derived_comment; // the flow quantity that was not given
 };
 
+// Bounds on what a run plans, refused by name before anything is allocated or written.
+inline constexpr double kMaxSteps = 1e12; // 5e4 times the paper's 2000 at the automatic step
+inline constexpr double kMaxRows = 1e8;   // of timeseries.csv (~15 GB)
+
 // Throws io::ConfigError or setup::InitFileError with one line naming the culprit.
 PreparedRun prepare_run(const io::Config& config);
 

@@ -6,6 +6,7 @@
 #include "app/progress.hpp"
 #include "app/provenance.hpp"
 #include "app/run_directory.hpp"
+#include "app/run_lock.hpp"
 #include "app/snapshot_series.hpp"
 #include "app/stop_poll.hpp"
 #include "io/atomic_file.hpp"
@@ -44,6 +45,26 @@ std::vector<double> row_values(const measure::TimeseriesRow& r) {
             walls.y, walls.z,           r.boundary.walls_normal()};
 }
 
+// A resume is checked against the checkpoint's own physics, whatever config.toml says (it
+// may have been edited): its grain count, and from version 8 its whole configuration, with
+// what a continuation may change (continuation_difference) aside.
+void check_checkpoint_physics(const RunCheckpoint& c, const PreparedRun& run,
+                              const std::string& dir) {
+    if (c.engine.particles.size() != run.particles.size())
+        throw io::ConfigError(fmt::format(
+            "--out {}: its checkpoint holds {} grains, the configuration {}; choose another "
+            "directory or pass --fresh",
+            dir, c.engine.particles.size(), run.particles.size()));
+    if (c.config_text.empty()) return;
+    const io::Config made = io::parse_config(c.config_text, dir + "/" + kCheckpointFile, dir);
+    const std::string diff = continuation_difference(made, run.config);
+    if (!diff.empty())
+        throw io::ConfigError(fmt::format("--out {}: its checkpoint was made with another "
+                                          "configuration ({} differs); choose another directory "
+                                          "or pass --fresh",
+                                          dir, diff));
+}
+
 // Opens the run directory: a fresh start, or the checkpoint to continue from.
 std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOptions& o,
                                             std::string& notice) {
@@ -61,7 +82,10 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
                             "differs); choose another directory or pass --fresh",
                             o.out_dir, diff));
         std::optional<RunCheckpoint> c = load_latest_checkpoint(o.out_dir, notice);
-        if (c) return c;
+        if (c) {
+            check_checkpoint_physics(*c, run, o.out_dir);
+            return c;
+        }
         notice += "no checkpoint yet: starting again from t = 0\n";
     }
     fs::create_directories(dir);
@@ -150,6 +174,7 @@ std::string performance_json(const PreparedRun& run, const core::Engine& engine,
 
 // The run; `writing` is set once it has begun to change the directory's files.
 RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writing) {
+    const RunLock lock(options.out_dir); // one run at a time in a directory
     std::string notice;
     std::optional<RunCheckpoint> resume = open_directory(run, options, notice);
     const std::string dir = options.out_dir;
@@ -266,7 +291,8 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
                          .timeseries_bytes = sink.bytes(),
                          .timeseries_partial = timeseries.partial(),
                          .segments = segments_so_far(),
-                         .known_stop = std::nullopt};
+                         .known_stop = std::nullopt,
+                         .config_text = io::to_toml(run.config)};
         if (known) {
             ck.known_stop = known->saved();
             io::write_file_atomically((d / io::kStopRecordFile).string(),

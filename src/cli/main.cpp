@@ -25,11 +25,37 @@ namespace {
 std::atomic<bool> g_stop_requested{false};
 std::atomic<int> g_signal{0};
 
-// SIGINT / SIGTERM: ask the run to checkpoint and return (a second signal kills at once).
+// SIGINT / SIGTERM / SIGHUP (a closed terminal or ssh connection): ask the run to checkpoint
+// and return (a second signal kills at once).
 void request_stop(int signal) {
     g_signal = signal;
     g_stop_requested = true;
     std::signal(signal, SIG_DFL);
+}
+
+void answer_stop_signals() {
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+    if (std::signal(SIGHUP, SIG_IGN) != SIG_IGN) // left ignored under nohup
+        std::signal(SIGHUP, request_stop);
+}
+
+// A number check whose message is short (CLI11's ranges print the largest double).
+CLI::Validator number_check(bool zero_allowed) {
+    return CLI::Validator(
+        [zero_allowed](std::string& v) {
+            double x = 0;
+            try {
+                std::size_t used = 0;
+                x = std::stod(v, &used);
+                if (used != v.size()) return std::string("must be a number");
+            } catch (const std::exception&) {
+                return std::string("must be a number");
+            }
+            if (zero_allowed ? x >= 0 : x > 0) return std::string();
+            return std::string(zero_allowed ? "must be zero or positive" : "must be positive");
+        },
+        zero_allowed ? "NONNEGATIVE" : "POSITIVE");
 }
 
 int run_command(const std::string& config_path, std::string out_dir,
@@ -48,8 +74,7 @@ int run_command(const std::string& config_path, std::string out_dir,
         out_dir);
     app::RunOptions options{out_dir, fresh, &std::cerr, static_cast<bool>(isatty(STDERR_FILENO)),
                             &g_stop_requested};
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
+    answer_stop_signals();
     const app::RunResult result = app::run_simulation(prepared, options);
     if (result.interrupted) {
         std::cerr << fmt::format("chuteflow: interrupted at t = {}, checkpoint written; run the "
@@ -90,7 +115,7 @@ int main(int argc, char** argv) {
     sweep
         ->add_option("--jobs", sweep_options.jobs,
                      "Points run at once (default: cores / threads_per_point)")
-        ->check(CLI::PositiveNumber);
+        ->check(number_check(false));
     auto* point_option =
         sweep->add_option("--point", sweep_point, "Run only this point (0-based; SLURM arrays)");
     sweep->add_flag("--emit-slurm", sweep_options.emit_slurm,
@@ -120,16 +145,19 @@ int main(int argc, char** argv) {
     bench
         ->add_option("--time-scale", bench_options.time_scale,
                      "Multiply every phase's duration (default 1)")
-        ->check(CLI::PositiveNumber);
+        ->check(number_check(false));
     bench
         ->add_option("--skin", bench_options.skin,
                      "Verlet skin in D (default 0: automatic, as run.skin; LAMMPS' anchor: 0.1)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(number_check(true));
 
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return cli.exit(e);
+        // --help prints and exits 0; a usage error is bad input: one line, exit 2.
+        if (e.get_exit_code() == 0) return cli.exit(e);
+        std::cerr << "chuteflow: error: " << e.what() << " (--help for usage)\n";
+        return 2;
     }
     if (version) {
         std::cout << chuteflow::app::provenance_text();
@@ -158,8 +186,7 @@ int main(int argc, char** argv) {
             sweep_options.log = &std::cerr;
             sweep_options.log_is_terminal = static_cast<bool>(isatty(STDERR_FILENO));
             sweep_options.stop_requested = &g_stop_requested;
-            std::signal(SIGINT, request_stop);
-            std::signal(SIGTERM, request_stop);
+            answer_stop_signals();
             const auto r = chuteflow::sweep::run_sweep(sweep_options);
             if (r.interrupted) return 128 + (g_signal.load() ? g_signal.load() : SIGTERM);
             return r.failed > 0 ? 3 : 0;

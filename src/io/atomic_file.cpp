@@ -1,28 +1,52 @@
 #include "io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 namespace chuteflow::io {
 
-void write_file_atomically(const std::string& path, const std::string& content) {
-    const std::string tmp = path + ".tmp";
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+namespace {
+// A fresh name, created exclusively (mkstemp: O_CREAT | O_EXCL), so that nothing already at a
+// temporary name -- a symlink to another file -- is ever opened or written through.
+int create_temporary(const std::string& path, std::string& tmp) {
+    const std::string pattern = path + ".tmp.XXXXXX";
+    std::vector<char> name(pattern.begin(), pattern.end());
+    name.push_back('\0');
+    const int fd = ::mkstemp(name.data());
     if (fd < 0) throw std::runtime_error(path + ": cannot be written: " + std::strerror(errno));
+    tmp = name.data();
+    return fd;
+}
+} // namespace
+
+std::string fresh_temporary_file(const std::string& path) {
+    std::string tmp;
+    ::close(create_temporary(path, tmp));
+    return tmp;
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+    std::string tmp;
+    const int fd = create_temporary(path, tmp);
+    const auto fail = [&](const std::string& why) {
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        throw std::runtime_error(path + ": cannot be written: " + why);
+    };
+    if (::fchmod(fd, 0644) != 0) fail(std::strerror(errno)); // mkstemp's 0600
     std::size_t done = 0;
     while (done < content.size()) {
         const ssize_t w = ::write(fd, content.data() + done, content.size() - done);
         if (w < 0) {
             if (errno == EINTR) continue;
-            const std::string why = std::strerror(errno);
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            throw std::runtime_error(path + ": cannot be written: " + why);
+            fail(std::strerror(errno));
         }
         done += static_cast<std::size_t>(w);
     }

@@ -60,6 +60,15 @@ Check extent() {
                    : fmt::format("must be at most {:g} D (this version's limit)", kMaxExtent);
     };
 }
+// Bins finer than this are no coarse-graining (the finest the regime classifier reads is
+// a quarter of a grain), and their grid outgrows memory: 1e-4 D bins of the paper's channel
+// would be 7e5 columns (bad_alloc); at 0.05 D its maps stay under ~1 GB.
+constexpr double kMinFieldBin = 0.05;
+Check at_least(double least, const char* unit) {
+    return [least, unit](double v) {
+        return v >= least ? std::string() : fmt::format("must be at least {} {}", least, unit);
+    };
+}
 Check any() {
     return [](double) { return std::string(); };
 }
@@ -101,7 +110,7 @@ std::vector<Binding> bindings(Config& c) {
         {"init", "packing", &c.init.packing, any()},
         {"output", "sample_interval", &c.output.sample_interval, positive()},
         {"output", "field_window", &c.output.field_window, non_negative()},
-        {"output", "field_bin", &c.output.field_bin, positive()},
+        {"output", "field_bin", &c.output.field_bin, at_least(kMinFieldBin, "D")},
         {"output", "temperature_window", &c.output.temperature_window, non_negative()},
         {"output", "snapshot_interval", &c.output.snapshot_interval, non_negative()},
         {"output", "checkpoint_interval", &c.output.checkpoint_interval, non_negative()},

@@ -1,5 +1,7 @@
 #include "io/fields_hdf5.hpp"
 
+#include "io/atomic_file.hpp"
+
 #include <hdf5.h>
 
 #include <cstdio>
@@ -36,10 +38,13 @@ void attribute(hid_t file, const std::string& path, const char* name, double val
 } // namespace
 
 void write_fields_hdf5(const std::string& path, const analysis::FieldMaps& m) {
-    const std::string tmp = path + ".tmp";
+    const std::string tmp = fresh_temporary_file(path);
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are reported by exceptions
     const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (file < 0) throw std::runtime_error(path + ": cannot be written");
+    if (file < 0) {
+        std::remove(tmp.c_str());
+        throw std::runtime_error(path + ": cannot be written");
+    }
     try {
         const hsize_t grid[2] = {m.nz, m.ny};
         dataset(file, path, "nu", m.bins.nu, 2, grid);
@@ -62,8 +67,10 @@ void write_fields_hdf5(const std::string& path, const analysis::FieldMaps& m) {
     }
     check(H5Fflush(file, H5F_SCOPE_GLOBAL), path, "the file");
     H5Fclose(file);
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        std::remove(tmp.c_str());
         throw std::runtime_error(path + ": cannot be written");
+    }
 }
 
 } // namespace chuteflow::io

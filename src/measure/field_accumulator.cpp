@@ -161,7 +161,9 @@ void FieldAccumulator::add_sample(const core::Particles& p) {
     const std::size_t n = p.size();
     double top = 0.0;
     for (std::size_t i = 0; i < n; ++i) top = std::max(top, p.z[i] + p.radius[i]);
-    const std::size_t nz = static_cast<std::size_t>(top / bin_z_) + 1;
+    // The maps stop at kMaxHeight: a grain thrown far above the flow (or given so by an init
+    // file) must not grow them without bound; above it, grains are not binned.
+    const std::size_t nz = static_cast<std::size_t>(std::min(top, kMaxHeight) / bin_z_) + 1;
     if (nz * ny_ > grid_.size()) {
         grid_.resize(nz * ny_);
         centre_.resize(nz);
@@ -191,6 +193,7 @@ void FieldAccumulator::add_sample(const core::Particles& p) {
         cb.resize(nz);
         for (std::size_t i = n * t / nt; i < n * (t + 1) / nt; ++i) {
             const double r = p.radius[i], m = p.mass[i];
+            if (!(p.z[i] - r < kMaxHeight)) continue;      // above the maps (or not a number)
             const double vol = m * std::numbers::pi / 6.0; // density 6/pi
             const double vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
             const double in_band = sphere_slab_fraction(p.y[i], r, lo, hi);

@@ -53,6 +53,10 @@ class FieldAccumulator {
 public:
     // Profile band: |y - W/2| <= half_band (the whole width if narrower).
     static constexpr double kProfileHalfBand = 5.0;
+    // The maps' top (D): far above any flow's atmosphere (validation/theta48_H8's gas reaches
+    // z = 1518), low enough that the grid stays bounded (68 x 10^4 bins of 1 D, ~170 MB of
+    // sums, only if grains go that high).
+    static constexpr double kMaxHeight = 1.0e4;
 
     // y bins tile the width: bin_y = W / round(W / bin); z bins are `bin` high from z = 0.
     // Temperature blocks hold `block_samples` samples (at least 1).

@@ -32,6 +32,22 @@ std::vector<std::string> split_csv_line(const std::string& line) {
     return cells;
 }
 
+// A line of at most kMaxLineLength characters: false at the end of the file; throws when
+// the line is longer (a file that is not CSV, read no further than that).
+constexpr std::size_t kMaxLineLength = 4096;
+bool read_line(std::istream& in, std::string& line, const std::string& path, std::size_t row) {
+    line.clear();
+    for (int ch = in.get(); ch != EOF; ch = in.get()) {
+        if (ch == '\n') return true;
+        if (line.size() == kMaxLineLength)
+            throw InitFileError(fmt::format("init.file {}: row {}: longer than {} characters: "
+                                            "not a CSV row",
+                                            path, row, kMaxLineLength));
+        line.push_back(static_cast<char>(ch));
+    }
+    return !line.empty();
+}
+
 std::optional<double> parse_number(const std::string& s) {
     double v = 0;
     const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -73,7 +89,8 @@ core::Particles read_init_file(const std::string& path, const core::Channel& cha
     std::ifstream in(path);
     if (!in) throw InitFileError(fmt::format("init.file {}: cannot be opened", path));
     std::string line;
-    if (!std::getline(in, line)) throw InitFileError(fmt::format("init.file {}: is empty", path));
+    if (!read_line(in, line, path, 1))
+        throw InitFileError(fmt::format("init.file {}: is empty", path));
 
     static constexpr std::array<const char*, 10> kColumns = {"x",  "y",  "z",  "vx", "vy",
                                                              "vz", "wx", "wy", "wz", "d"};
@@ -100,7 +117,7 @@ core::Particles read_init_file(const std::string& path, const core::Channel& cha
     core::Particles p;
     std::vector<std::size_t> line_of;
     std::size_t row = 1;
-    while (std::getline(in, line)) {
+    while (read_line(in, line, path, row + 1)) {
         ++row;
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
         const auto cells = split_csv_line(line);
