@@ -326,6 +326,13 @@ def main():
     except MissingData as e:
         print(f"chuteflow report: error: {e}", file=sys.stderr)
         return 2
+    except (ValueError, KeyError, IndexError) as e:
+        # A garbled file (rows that do not form a grid, a missing column): one line, not a
+        # traceback.
+        print(f"chuteflow report: error: {d}: its files cannot be read as a chuteflow "
+              f"{'sweep' if (d / 'sweep.toml').exists() else 'run'} ({type(e).__name__}: {e})",
+              file=sys.stderr)
+        return 2
     write_html(out, title, figures, table)
     for f in figures + [out / "report.html"]:
         print(f)

@@ -193,3 +193,61 @@ TEST(Hostile, UsageErrorsAreBadInputInOneLine) {
     }
     EXPECT_EQ(shell(bin + " run --help").status, 0);
 }
+
+TEST(Hostile, AGrainFarAboveTheBaseNeitherCrashesNorFillsTheDisk) {
+    // Its maps stop at z = 1e4 D (the cell grid already caps its layers): 2 grains, one of
+    // them at z = 1e20, run for 1 and write tens of MB, not gigabytes (it crashed before).
+    const fs::path file = kRoot / "high.csv", out = kRoot / "high";
+    fs::remove_all(out);
+    fs::create_directories(kRoot);
+    std::ofstream(file) << "x,y,z,vx,vy,vz\n1,1,0.5,0,0,0\n3,3,1e20,0,0,0\n";
+    const fs::path cfg = kRoot / "high.toml";
+    std::ofstream(cfg) << "[geometry]\nlength = 6\nwidth = 8\n[init]\nfile = \"" << file.string()
+                       << "\"\n[run]\nduration = 1\nthreads = 1\n";
+    const Result r = shell(run_cmd(cfg, out));
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::uintmax_t bytes = 0;
+    for (const auto& f : fs::directory_iterator(out)) bytes += f.file_size();
+    EXPECT_LT(bytes, 100u << 20);
+    // Files written through a temporary keep the usual mode.
+    EXPECT_EQ(fs::status(out / "fields.h5").permissions() & fs::perms::others_read,
+              fs::perms::others_read);
+}
+
+TEST(Hostile, DamagedFilesAreNamedNotAveragedOrTracedBack) {
+    const fs::path out = kRoot / "damaged";
+    fs::remove_all(out);
+    ASSERT_EQ(shell(run_cmd(config(1), out)).status, 0);
+    const std::string bin = CHUTEFLOW_BINARY;
+    // Without fields.csv analyze says why the regime is null.
+    const fs::path bare = kRoot / "bare";
+    fs::remove_all(bare);
+    fs::create_directories(bare);
+    for (const char* f : {"config.toml", "timeseries.csv"}) fs::copy_file(out / f, bare / f);
+    Result r = shell(bin + " analyze " + bare.string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("has no fields.csv: the regime is not classified"), std::string::npos)
+        << r.output;
+    EXPECT_NE(slurp(bare / "summary.json").find("\"regime\": null"), std::string::npos);
+    // A value that is not finite in the time series: refused by its row, the summary kept.
+    std::string ts = slurp(bare / "timeseries.csv");
+    const auto third = ts.find('\n', ts.find('\n', ts.find('\n') + 1) + 1) + 1; // row 4
+    ts.replace(third, ts.find(',', third) - third, "nan");
+    std::ofstream(bare / "timeseries.csv") << ts;
+    const std::string summary = slurp(bare / "summary.json");
+    r = shell(bin + " analyze " + bare.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("timeseries.csv: row 4: t is not a finite number"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(slurp(bare / "summary.json"), summary);
+    // report on a garbled fields.csv: one line naming the directory, no traceback.
+    std::ofstream(out / "fields.csv") << "y,z,nu\n0.5,0.5,0.1\n1.5,0.5\nabc,def,ghi\n";
+    r = shell(bin + " report " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("error: " + out.string() + ": its files cannot be read"),
+              std::string::npos)
+        << r.output;
+    // --version into a full device: the failed write is an error.
+    EXPECT_EQ(shell(bin + " --version > /dev/full").status, 3);
+}

@@ -7,6 +7,9 @@
 #include "io/run_files.hpp"
 #include "io/stop_record.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -125,6 +128,13 @@ analysis::Summary summarize_run_directory(const std::string& dir) {
         throw std::runtime_error(dir + ": holds no run (no " + kConfigFile + ")");
     const PreparedRun run = prepare_for_analysis(dir);
     const analysis::Columns ts = io::read_csv_columns((d / kTimeseriesFile).string());
+    // A run never writes a value that is not finite (it stops with a fault first): one is a
+    // damaged file, refused by its place rather than averaged into the summary.
+    for (const auto& [name, values] : ts)
+        for (std::size_t k = 0; k < values.size(); ++k)
+            if (!std::isfinite(values[k]))
+                throw std::runtime_error(fmt::format("{}: row {}: {} is not a finite number",
+                                                     (d / kTimeseriesFile).string(), k + 2, name));
     std::optional<analysis::Profile> profile;
     if (fs::exists(d / kProfileFile)) {
         const analysis::Columns p = io::read_csv_columns((d / kProfileFile).string());

@@ -160,7 +160,11 @@ int main(int argc, char** argv) {
         return 2;
     }
     if (version) {
-        std::cout << chuteflow::app::provenance_text();
+        std::cout << chuteflow::app::provenance_text() << std::flush;
+        if (!std::cout) {
+            std::cerr << "chuteflow: error: --version: the output cannot be written\n";
+            return 3;
+        }
         return 0;
     }
     if (cli.get_subcommands().empty()) {
@@ -204,6 +208,10 @@ int main(int argc, char** argv) {
         }
         if (*analyze) {
             const auto s = chuteflow::app::analyze_run_directory(analyze_dir);
+            if (!s.regime)
+                std::cerr << fmt::format("chuteflow: note: {} has no fields.csv: the regime is "
+                                         "not classified (null)\n",
+                                         analyze_dir);
             // V_L as summary.json gives it: none unless the fit saw the saturation.
             const std::string v_limit = s.saturation_seen ? fmt::format("{:.4g}", s.fit.v_limit)
                                                           : "none (no saturation seen)";

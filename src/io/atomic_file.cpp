@@ -28,7 +28,13 @@ int create_temporary(const std::string& path, std::string& tmp) {
 
 std::string fresh_temporary_file(const std::string& path) {
     std::string tmp;
-    ::close(create_temporary(path, tmp));
+    const int fd = create_temporary(path, tmp);
+    const bool ok = ::fchmod(fd, 0644) == 0; // mkstemp's 0600: the writer keeps the mode
+    ::close(fd);
+    if (!ok) {
+        ::unlink(tmp.c_str());
+        throw std::runtime_error(path + ": cannot be written: " + std::strerror(errno));
+    }
     return tmp;
 }
 
