@@ -6,8 +6,8 @@ cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-20}"
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DCHUTEFLOW_FUZZ=ON -DCHUTEFLOW_BUILD_TESTS=OFF -DCHUTEFLOW_BUILD_BENCH=OFF > /dev/null
-cmake --build build-fuzz -j "$(nproc)" --target fuzz_config fuzz_init_file
-for target in config init_file; do
+cmake --build build-fuzz -j "$(nproc)" --target fuzz_config fuzz_init_file fuzz_sweep_file fuzz_checkpoint fuzz_csv
+for target in config init_file sweep_file checkpoint csv; do
   work="build-fuzz/corpus_${target}"
   mkdir -p "$work"
   echo "fuzzing ${target} for ${seconds} s"

@@ -96,17 +96,28 @@ void killed_after_two_checkpoints(const fs::path& out) {
 } // namespace
 
 TEST(Checkpoint, KillNineAtARandomMomentThenResumeGivesIdenticalFiles) {
+    // The moment is a random row of the run's 41 (t = 0.4 to 3.6: past its first checkpoint,
+    // at 0.3, and before its end, whatever the machine's speed), so the kill always lands
+    // mid-run and the resume continues from a checkpoint.
     std::random_device device;
-    std::uniform_real_distribution<double> moment(0.3, 1.2);
+    std::uniform_int_distribution<int> row(5, 37);
     for (int attempt = 0; attempt < 2; ++attempt) {
         const fs::path dir = kRoot / ("kill9_" + std::to_string(attempt));
         fs::remove_all(dir);
-        const double at = moment(device);
-        interrupted(dir, "9", at);
+        const int at = row(device);
+        SCOPED_TRACE("killed at row " + std::to_string(at));
+        const std::string rows = (dir / "timeseries.csv").string();
+        const Result killed =
+            shell(std::string("(") + run_cmd(dir) + " & pid=$!; while [ \"$(wc -l < " + rows +
+                  " 2>/dev/null || echo 0)\" -lt " + std::to_string(at + 1) +
+                  " ]; do sleep 0.005; done; kill -9 $pid; wait $pid)");
+        EXPECT_EQ(killed.status, 137) << killed.output; // killed, not finished
+        EXPECT_FALSE(fs::exists(dir / "performance.json"));
         const Result resumed = shell(run_cmd(dir));
         ASSERT_EQ(resumed.status, 0) << resumed.output;
+        EXPECT_NE(resumed.output.find("continuing from the checkpoint"), std::string::npos)
+            << resumed.output;
         expect_same_results(dir);
-        SCOPED_TRACE("killed after " + std::to_string(at) + " s");
     }
 }
 

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -117,12 +118,27 @@ TEST(Cli, ADirectoryGivenAsTheConfigurationIsRefused) {
 }
 
 TEST(Cli, ShippedExamplesAreValid) {
-    for (const char* example : {"default.toml", "supported_flow.toml"}) {
-        // --set run.duration makes the check quick; the file itself is what is validated.
+    // Every configuration in examples/: a sweep file (it names a base) is planned, every point
+    // validated, by --emit-slurm; a run configuration runs for 0.01 (the file itself is what is
+    // checked).
+    int runs = 0, sweeps = 0;
+    for (const auto& entry :
+         std::filesystem::directory_iterator(std::string(CHUTEFLOW_SOURCE_DIR) + "/examples")) {
+        if (entry.path().extension() != ".toml") continue;
+        std::ifstream in(entry.path());
+        const std::string text{std::istreambuf_iterator<char>(in), {}};
+        const bool sweep =
+            text.find("\nbase = ") != std::string::npos || text.rfind("base = ", 0) == 0;
         const auto out_dir = std::filesystem::temp_directory_path() / "chuteflow_cli_example";
         std::filesystem::remove_all(out_dir);
-        const Result r = run("run " + std::string(CHUTEFLOW_SOURCE_DIR) + "/examples/" + example +
-                             " --set run.duration=0.01 --out " + out_dir.string());
-        EXPECT_EQ(r.status, 0) << r.output;
+        const Result r =
+            sweep
+                ? run("sweep " + entry.path().string() + " --emit-slurm --out " + out_dir.string())
+                : run("run " + entry.path().string() + " --set run.duration=0.01 --out " +
+                      out_dir.string());
+        EXPECT_EQ(r.status, 0) << entry.path() << ": " << r.output;
+        ++(sweep ? sweeps : runs);
     }
+    EXPECT_GE(runs, 5);   // default, supported_flow, reduced_base, bumpy_bagnold, bands_base
+    EXPECT_GE(sweeps, 4); // paper, reduced, stop_sample, bands
 }

@@ -48,6 +48,39 @@ TEST(ContactLaw, DampingRatioReproducesRestitutionOfTheUnclampedOscillator) {
               LinearSpringDashpot::contact_time(1000, 0.8, 0.5));
 }
 
+// The clamped oscillator integrated independently (RK4, 10^-6 of its period's scale): unit
+// effective mass and stiffness, the damping of restitution e, released where the force
+// k d + gamma v first reaches zero. Its exit speed over its entry speed is the clamped
+// restitution: 0.97216 for e = 0.972 and 0.80810 for 0.8 (the literature's values for the
+// linear spring-dashpot with a non-negative normal force).
+namespace {
+double integrated_clamped_restitution(double e) {
+    const double zeta = LinearSpringDashpot::damping_ratio(e), gamma = 2.0 * zeta;
+    const auto a = [gamma](double d, double v) { return -d - gamma * v; };
+    double d = 0.0, v = 1.0;
+    const double h = 1e-6;
+    for (double t = 0.0; t < 10.0; t += h) {
+        const double k1d = v, k1v = a(d, v);
+        const double k2d = v + 0.5 * h * k1v, k2v = a(d + 0.5 * h * k1d, v + 0.5 * h * k1v);
+        const double k3d = v + 0.5 * h * k2v, k3v = a(d + 0.5 * h * k2d, v + 0.5 * h * k2v);
+        const double k4d = v + h * k3v, k4v = a(d + h * k3d, v + h * k3v);
+        d += h * (k1d + 2 * k2d + 2 * k3d + k4d) / 6.0;
+        v += h * (k1v + 2 * k2v + 2 * k3v + k4v) / 6.0;
+        if (t > 0.1 && d + gamma * v <= 0.0) return -v;
+    }
+    return NAN;
+}
+} // namespace
+
+TEST(ContactLaw, ClampedRestitutionIsTheIndependentlyIntegratedOne) {
+    EXPECT_NEAR(integrated_clamped_restitution(0.972), 0.97216, 1e-5);
+    EXPECT_NEAR(integrated_clamped_restitution(0.8), 0.80810, 1e-5);
+    for (double e : {0.3, 0.8, 0.972})
+        EXPECT_NEAR(LinearSpringDashpot::clamped_restitution(e), integrated_clamped_restitution(e),
+                    1e-5)
+            << e;
+}
+
 TEST(ContactLaw, TangentialSpringAccumulatesSlipAndIsCappedByCoulomb) {
     LinearSpringDashpot law(kMat, kDt);
     Vec3 shear{};

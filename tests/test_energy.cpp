@@ -60,13 +60,36 @@ TEST(Energy, ElasticFrictionlessGasConservesTotalEnergy) {
     EXPECT_GT(engine.rebuilds(), 50u); // the gas did move and collide
 }
 
-TEST(Energy, DissipativeGasLosesEnergy) {
-    auto params = paper_params();
-    params.channel = {8.0, 8.0, false};
-    params.gravity = {0, 0, -1};
-    setup::PackingSpec spec{params.channel, 300, 1.0, 0.0, 4.0, 7};
-    core::Engine engine(params, setup::lattice_packing(spec));
-    const double e0 = total_energy(engine);
-    engine.advance(static_cast<std::uint64_t>(5.0 / params.dt));
-    EXPECT_LT(total_energy(engine), 0.9 * e0);
+TEST(Energy, DissipativeGasLosesEnergyInProportionToOneMinusESquared) {
+    // The gas of the test above, frictionless, elastic walls, no gravity: only grain-grain
+    // collisions dissipate, each losing (1 - e_c^2) of its normal relative kinetic energy
+    // (e_c the clamped law's restitution). Over a first stretch short enough that the two
+    // gases still collide alike (0.015: they lose 2-7 % of their energy), the losses stand
+    // as 1 - e_c^2: e = 0.5 loses 3.74 times what e = 0.9 does (measured: 3.97; collisions
+    // still in progress at the end make the few %). The 15 % band excludes a loss that does
+    // not grow with 1 - e (ratio 1) and one linear in it (ratio 5).
+    const auto loss = [](double e) {
+        auto params = paper_params();
+        params.channel = {8.0, 8.0, false};
+        params.grain_contact = material(e, 0.0);
+        params.wall_contact = material(1.0, 0.0);
+        params.gravity = {0, 0, 0};
+        params.dt = core::LinearSpringDashpot::contact_time(2e5, e, 0.5) / 50;
+        setup::PackingSpec spec{params.channel, 300, 1.0, 0.0, 4.0, 7};
+        core::Engine engine(params, setup::lattice_packing(spec));
+        const double e0 = total_energy(engine);
+        engine.advance(static_cast<std::uint64_t>(0.015 / params.dt));
+        return (e0 - total_energy(engine)) / e0;
+    };
+    const double strong = loss(0.5), weak = loss(0.9);
+    const auto c = [](double e) {
+        const double ec = core::LinearSpringDashpot::clamped_restitution(e);
+        return 1.0 - ec * ec;
+    };
+    std::cout << "dissipative gas: lost " << strong << " (e 0.5) and " << weak
+              << " (e 0.9) of its energy over 0.015; ratio " << strong / weak << " against "
+              << c(0.5) / c(0.9) << "\n";
+    EXPECT_GT(weak, 0.0);
+    EXPECT_LT(strong, 0.2); // still the first stretch
+    EXPECT_NEAR(strong / weak, c(0.5) / c(0.9), 0.15 * c(0.5) / c(0.9));
 }

@@ -146,7 +146,7 @@ TEST(Regime, CoreRestingOnTheBaseIsNotC) {
     const auto m = make_maps([](double y, double z) { return z < 2.0 ? 0.6 : core(0.0)(y, z); });
     const auto r = classify(m);
     EXPECT_FALSE(r.features.core_lifted);
-    EXPECT_NE(r.label, 'C');
+    EXPECT_EQ(r.label, 'U');
 }
 
 TEST(Regime, ShiftedCoreIsA) {
@@ -208,7 +208,7 @@ TEST(Regime, LatticeScaleColumnsAreNotAnAsymmetry) {
 TEST(Regime, CoarseBinsCannotResolveLayers) {
     const auto r = classify(make_maps(layered, nullptr, 1.0));
     EXPECT_FALSE(r.features.layering_resolved);
-    EXPECT_NE(r.label, 'B');
+    EXPECT_EQ(r.label, 'U');
 }
 
 TEST(Regime, AsymmetryWithoutCoreIsFlaggedAmbiguous) {
@@ -243,8 +243,7 @@ TEST(Regime, LiftedCoreTouchingAWallIsNotSupported) {
     const auto r = classify(m);
     EXPECT_TRUE(r.features.core_lifted);
     EXPECT_FALSE(r.features.core_off_walls);
-    EXPECT_NE(r.label, 'C');
-    EXPECT_NE(r.label, 'A');
+    EXPECT_EQ(r.label, 'U');
     EXPECT_TRUE(r.ambiguous);
     EXPECT_NE(r.note.find("touches a side wall"), std::string::npos) << r.note;
 }
@@ -262,7 +261,7 @@ TEST(Regime, TheCoreIsTheConnectedRegionHoldingTheMaximum) {
     const auto r = classify(m);
     EXPECT_LT(r.features.core_y, 8.0);
     EXPECT_EQ(r.features.dense_regions, 2);
-    EXPECT_NE(r.label, 'C');
+    EXPECT_EQ(r.label, 'U');
 }
 
 TEST(Oscillation, PeriodAndAmplitudeOfASineAndNoneForNoise) {

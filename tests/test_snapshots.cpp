@@ -11,6 +11,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -99,9 +100,19 @@ TEST(Snapshots, AContinuedRunWritesTheSameSnapshots) {
                               parts.string();
     shell(again, &status);
     ASSERT_EQ(status, 0);
-    for (const char* f : {"snap_000000000000.vtp", "snap_000000020140.vtp", "snap_000000030210.vtp",
-                          "snapshots.pvd"})
-        EXPECT_EQ(slurp(whole / "snapshots" / f), slurp(parts / "snapshots" / f)) << f;
+    // Every snapshot snapshots.pvd lists (t = 0 to 3: four), none of them empty.
+    const std::string pvd = slurp(whole / "snapshots" / "snapshots.pvd");
+    ASSERT_FALSE(pvd.empty());
+    EXPECT_EQ(pvd, slurp(parts / "snapshots" / "snapshots.pvd"));
+    std::vector<std::string> files;
+    for (auto at = pvd.find("file=\""); at != std::string::npos; at = pvd.find("file=\"", at + 1))
+        files.push_back(pvd.substr(at + 6, pvd.find('"', at + 6) - at - 6));
+    EXPECT_EQ(files.size(), 4u) << pvd;
+    for (const std::string& f : files) {
+        const std::string a = slurp(whole / "snapshots" / f);
+        EXPECT_FALSE(a.empty()) << f;
+        EXPECT_EQ(a, slurp(parts / "snapshots" / f)) << f;
+    }
 }
 
 TEST(Snapshots, PositionsAreWrappedIntoThePeriodicCell) {

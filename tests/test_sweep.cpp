@@ -205,7 +205,7 @@ TEST(Sweep, RunsTheGridThenRerunsWithoutRecomputing) {
         const std::vector<std::string> cells = cells_of(row);
         ASSERT_GE(cells.size(), 12u);
         EXPECT_EQ(cells[10].size(), 1u) << row;
-        EXPECT_NE(std::string("URSCAB").find(cells[10]), std::string::npos) << row;
+        EXPECT_NE(std::string("URSCABG").find(cells[10]), std::string::npos) << row;
     }
     // N from the holdup: 2 * 6 * 6 * 8 / pi = 183.3.
     EXPECT_NE(table.find("25,2,183,"), std::string::npos);

@@ -12,6 +12,10 @@ namespace chuteflow::io {
 analysis::Columns read_csv_columns(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw std::runtime_error(path + ": cannot be opened");
+    return parse_csv_columns(in, path);
+}
+
+analysis::Columns parse_csv_columns(std::istream& in, const std::string& path) {
     std::string line, cell;
     if (!std::getline(in, line)) throw std::runtime_error(path + ": is empty");
     std::vector<std::string> names;
