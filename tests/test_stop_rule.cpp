@@ -242,13 +242,13 @@ namespace fs = std::filesystem;
 using chuteflow::testing::shell;
 using chuteflow::testing::slurp;
 
-// A bed at rest on a level base (6 x 8 channel, H 2: 183 grains) run with
+// A bed at rest on a level base (4 x 6 channel, H 1: 46 grains) run with
 // run.stop_when_known: its energy and velocity steady over the first 50, it saturates there
 // and its first window (100) tells everything: it stops at 150 of its 300.
 std::string rest_bed_cmd(const fs::path& out) {
     const fs::path config = fs::temp_directory_path() / "chuteflow_known_stop.toml";
-    std::ofstream(config) << "[geometry]\nlength = 6\nwidth = 8\n[flow]\nangle_deg = 0\n"
-                             "mass_holdup = 2\n[run]\nduration = 300\nstop_when_known = true\n"
+    std::ofstream(config) << "[geometry]\nlength = 4\nwidth = 6\n[flow]\nangle_deg = 0\n"
+                             "mass_holdup = 1\n[run]\nduration = 300\nstop_when_known = true\n"
                              "threads = 1\n[output]\nfield_bin = 0.5\ncheckpoint_interval = 10\n";
     return std::string(CHUTEFLOW_BINARY) + " run " + config.string() + " --out " + out.string();
 }
