@@ -74,7 +74,7 @@ def band_figure(bands, holdup, out, figures):
                 if j == 0:
                     ax.set_ylabel(f"{'ν' if i == 0 else 'v_y'}   z [D]", fontsize=8)
     fig.suptitle(f"H̃ = {holdup:g}: regimes and (y, z) maps of ν (0-0.65) and v_y "
-                 "(±max, red +) over each point's window", fontsize=10)
+                 "(±max, red +) over each point's window", fontsize=10, y=1.0 + 0.08 / len(rows))
     cr.save(fig, out, f"band_H{holdup:g}.png", figures)
 
 
