@@ -251,3 +251,17 @@ TEST(Hostile, DamagedFilesAreNamedNotAveragedOrTracedBack) {
     // --version into a full device: the failed write is an error.
     EXPECT_EQ(shell(bin + " --version > /dev/full").status, 3);
 }
+
+TEST(Hostile, AnUnwritableDirectoryIsBadInputAndNothingRuns) {
+    // An existing directory that cannot be written (immutable: root writes through the mode
+    // bits) is refused before the run starts, exit 2 (it was 3, "the run stopped").
+    const fs::path out = kRoot / "immutable";
+    fs::remove_all(out);
+    fs::create_directories(out);
+    if (shell("chattr +i " + out.string()).status != 0)
+        GTEST_SKIP() << "chattr +i is not supported on " << kRoot << "'s file system";
+    const Result r = shell(run_cmd(config(1), out));
+    shell("chattr -i " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("run.lock: cannot be opened"), std::string::npos) << r.output;
+}

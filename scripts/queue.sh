@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The project's queue of long background sweeps: any session starts or resumes them, and
+# stops them with a checkpoint before it ends. Each entry runs in runs/<name>/ (progress in
+# runs/<name>.log) from its own copy of the binary (runs/<name>-bin/chuteflow, made at its
+# first start), so that rebuilding the project does not change a sweep under way; delete the
+# copy to move an entry to a new build. Points checkpoint every 50 sqrt(D/g) or less and a
+# sweep skips its finished points, so a later session continues where this one stopped.
+#   bash scripts/queue.sh           start or resume every entry
+#   bash scripts/queue.sh stop      SIGTERM them: each running point writes its checkpoint
+#   bash scripts/queue.sh status    what runs, and each sweep's last progress line
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# name | sweep file | workers | nice
+QUEUE=(
+  "bands|examples/bands_sweep.toml|2|10"                  # the phase diagram's first bands
+  "reduced_refine|examples/reduced_refine_sweep.toml|1|15" # refinement on the reduced sweep
+)
+
+running() { [ -f "runs/$1.pid" ] && kill -0 "$(cat "runs/$1.pid")" 2>/dev/null; }
+
+for entry in "${QUEUE[@]}"; do
+    IFS='|' read -r name sweep jobs niceness <<< "$entry"
+    case "${1:-start}" in
+    stop)
+        running "$name" && kill -TERM "$(cat "runs/$name.pid")" && echo "$name: stopping" || true
+        ;;
+    status)
+        if running "$name"; then state="running (pid $(cat "runs/$name.pid"))"; else state="stopped"; fi
+        echo "$name: $state; $(grep 'points' "runs/$name.log" 2>/dev/null | tail -1)"
+        ;;
+    start)
+        if running "$name"; then
+            echo "$name: already running (pid $(cat "runs/$name.pid"))"
+            continue
+        fi
+        mkdir -p "runs/$name-bin"
+        if [ ! -x "runs/$name-bin/chuteflow" ]; then
+            [ -x build/src/chuteflow ] || bash scripts/build.sh
+            cp build/src/chuteflow "runs/$name-bin/"
+        fi
+        nohup nice -n "$niceness" "runs/$name-bin/chuteflow" sweep "$sweep" --out "runs/$name" \
+            --jobs "$jobs" >> "runs/$name.log" 2>&1 &
+        echo $! > "runs/$name.pid"
+        echo "$name: running (pid $!): tail -f runs/$name.log"
+        ;;
+    *)
+        echo "usage: bash scripts/queue.sh [start|stop|status]" >&2
+        exit 2
+        ;;
+    esac
+done
