@@ -114,6 +114,42 @@ def load_sweep(path):
                  json.loads(need(d / "scaling.json").read_text()))
 
 
+@dataclass
+class Frame:
+    """One frame of frames.bin: the x-averaged maps of a single sample at time t."""
+    time: float
+    maps: Maps
+
+
+FRAME_FIELDS = ("nu", "vx", "vy", "vz", "T")
+
+
+def load_frames(path):
+    """frames.bin of a run (output.frame_interval): its frames in time order (src/io/
+    frame_file.hpp gives the layout); [] when the run wrote none."""
+    f = Path(path) / "frames.bin"
+    if not f.exists():
+        return []
+    data = f.read_bytes()
+    if data[:8] != b"CHUTEFRM":
+        raise MissingData(f"{f} is not a chuteflow frames file")
+    version, count = struct.unpack_from("<IQ", data, 8)
+    if version != 1:
+        raise MissingData(f"{f}: version {version}, this reader knows 1")
+    at, frames = 20, []
+    for _ in range(count):
+        t, ny, nz, bin_y, bin_z = struct.unpack_from("<dQQdd", data, at)
+        at += 40
+        n = ny * nz
+        values = {}
+        for name in FRAME_FIELDS:
+            values[name] = np.frombuffer(data, dtype="<f4", count=n, offset=at).reshape(nz, ny)
+            at += 4 * n
+        frames.append(Frame(t, Maps((np.arange(ny) + 0.5) * bin_y, (np.arange(nz) + 0.5) * bin_z,
+                                    values)))
+    return frames
+
+
 VTK_TYPES = {"Float64": ("d", 8), "Int64": ("q", 8), "Int32": ("i", 4)}
 
 

@@ -174,10 +174,76 @@ def run_figures(d, out):
     ax.set_title(f"secondary flow (v_y, v_z); regime {summary.get('regime')}")
     save(fig, out, "secondary_flow.png", figures)
 
+    frame_figures(d, out, figures, top)
+
     keys = ["N", "mass_holdup", "angle_deg", "V_L", "V_L_err", "tau", "mu_b", "mu_w", "com_z",
             "median_z", "wall_weight_ratio", "steady", "regime", "regime_ambiguous", "H_C"]
     table = [(k, summary.get(k)) for k in keys if k in summary]
     return figures, table, f"chuteflow run {d.name}"
+
+
+# Frames drawn in the strip of a run's time-resolved maps.
+FRAMES_IN_STRIP = 8
+
+
+def frame_figures(d, out, figures, top):
+    """frames.png: a strip of the run's frames (output.frame_interval), nu over v_y, evenly
+    spaced over its window; frames.gif: all of them, animated (an A core swinging, rolls
+    turning). Nothing without frames.bin."""
+    frames = cd.load_frames(d)
+    if not frames:
+        return
+    picked = [frames[round(k * (len(frames) - 1) / max(1, FRAMES_IN_STRIP - 1))]
+              for k in range(min(FRAMES_IN_STRIP, len(frames)))]
+    vmax = max(float(np.nanmax(np.abs(f.maps["vy"]))) for f in picked) or 1.0
+
+    def extent(m):
+        return [0, m.y[-1] + 0.5 * (m.y[1] - m.y[0]) if len(m.y) > 1 else 1, 0,
+                m.z[-1] + 0.5 * (m.z[1] - m.z[0]) if len(m.z) > 1 else 1]
+
+    fig, axes = plt.subplots(2, len(picked), figsize=(2.0 * len(picked), 4.2), squeeze=False,
+                             sharey=True)
+    for j, f in enumerate(picked):
+        for i, (name, cmap, lim) in enumerate([("nu", "viridis", (0, 0.65)),
+                                               ("vy", "RdBu_r", (-vmax, vmax))]):
+            ax = axes[i][j]
+            ax.imshow(f.maps[name], origin="lower", extent=extent(f.maps), aspect="auto",
+                      cmap=cmap, vmin=lim[0], vmax=lim[1])
+            ax.set_ylim(0, top)
+            ax.tick_params(labelsize=6)
+        axes[0][j].set_title(f"t = {f.time:g}", fontsize=8)
+    axes[0][0].set_ylabel("ν   z [D]", fontsize=8)
+    axes[1][0].set_ylabel(f"v_y (±{vmax:.2g})   z [D]", fontsize=8)
+    fig.suptitle(f"{len(frames)} frames of the x-averaged maps, one sample each", fontsize=9)
+    save(fig, out, "frames.png", figures)
+
+    from matplotlib import animation
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.2), sharey=True)
+    first = frames[0].maps
+    im1 = a1.imshow(first["nu"], origin="lower", extent=extent(first), aspect="auto",
+                    cmap="viridis", vmin=0, vmax=0.65)
+    im2 = a2.imshow(first["vy"], origin="lower", extent=extent(first), aspect="auto",
+                    cmap="RdBu_r", vmin=-vmax, vmax=vmax)
+    for ax, name in [(a1, "ν"), (a2, "v_y")]:
+        ax.set_ylim(0, top)
+        ax.set_xlabel("y  [D]")
+        ax.set_title(name)
+    a1.set_ylabel("z  [D]")
+    label = fig.suptitle("")
+
+    def show(k):
+        m = frames[k].maps
+        for im, name in [(im1, "nu"), (im2, "vy")]:
+            im.set_data(m[name])
+            im.set_extent(extent(m))
+        label.set_text(f"t = {frames[k].time:g}")
+        return im1, im2, label
+
+    anim = animation.FuncAnimation(fig, show, frames=len(frames))
+    path = out / "frames.gif"
+    anim.save(path, writer=animation.PillowWriter(fps=8), dpi=70)
+    plt.close(fig)
+    figures.append(path)
 
 
 # ---------------------------------------------------------------- a sweep
@@ -302,7 +368,8 @@ def write_html(out, title, figures, table):
     parts.append("</table>")
     for f in figures:
         data = base64.b64encode(f.read_bytes()).decode()
-        parts.append(f"<h2>{f.stem}</h2><img alt='{f.stem}' src='data:image/png;base64,{data}'>")
+        mime = "image/gif" if f.suffix == ".gif" else "image/png"
+        parts.append(f"<h2>{f.stem}</h2><img alt='{f.stem}' src='data:{mime};base64,{data}'>")
     parts.append("</body></html>\n")
     (out / "report.html").write_text("\n".join(parts))
 

@@ -59,6 +59,7 @@ add_library(chuteflow_io
   io/provenance.cpp
   io/run_files.cpp
   io/stop_record.cpp
+  io/frame_file.cpp
   io/sweep_file.cpp
   io/vtp_writer.cpp
 )
@@ -87,6 +88,7 @@ add_library(chuteflow_app
   app/provenance.cpp
   app/checkpoint.cpp
   app/export_state.cpp
+  app/frame_series.cpp
   app/known_stop.cpp
   app/run_lock.cpp
   app/prepared_run.cpp

@@ -145,15 +145,18 @@ PreparedRun prepare_run(const io::Config& config) {
         1, static_cast<std::uint64_t>(std::llround(c.output.sample_interval / p.dt)));
     r.temperature_block_samples = static_cast<std::size_t>(
         std::max(1LL, std::llround(c.output.temperature_window / c.output.sample_interval)));
-    if (c.output.snapshot_interval > 0) {
-        // Snapshots are taken between samples, where the loop stops anyway.
-        const double samples = c.output.snapshot_interval / c.output.sample_interval;
+    // Snapshots and frames are taken at samples, where the loop stops anyway.
+    const auto every_sample_multiple = [&](double interval, const char* key) -> std::uint64_t {
+        if (interval <= 0) return 0;
+        const double samples = interval / c.output.sample_interval;
         if (samples < 0.5 || std::abs(samples - std::round(samples)) > 1e-6 * samples)
-            throw io::ConfigError(fmt::format(
-                "output.snapshot_interval: {} must be a multiple of output.sample_interval ({})",
-                c.output.snapshot_interval, c.output.sample_interval));
-        r.snapshot_every = r.sample_every * static_cast<std::uint64_t>(std::llround(samples));
-    }
+            throw io::ConfigError(
+                fmt::format("output.{}: {} must be a multiple of output.sample_interval ({})", key,
+                            interval, c.output.sample_interval));
+        return r.sample_every * static_cast<std::uint64_t>(std::llround(samples));
+    };
+    r.snapshot_every = every_sample_multiple(c.output.snapshot_interval, "snapshot_interval");
+    r.frame_every = every_sample_multiple(c.output.frame_interval, "frame_interval");
     return r;
 }
 

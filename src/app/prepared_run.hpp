@@ -19,6 +19,7 @@ struct PreparedRun {
     std::uint64_t total_steps = 0;
     std::uint64_t sample_every = 0;   // steps between timeseries rows
     std::uint64_t snapshot_every = 0; // steps between snapshots (0: none)
+    std::uint64_t frame_every = 0;    // steps between frames of the maps (0: none)
     // Samples in a temperature block (output.temperature_window, at least one sample).
     std::size_t temperature_block_samples = 1;
     std::string derived_comment; // the flow quantity that was not given

@@ -2,6 +2,7 @@
 
 #include "analysis/steady_state.hpp"
 #include "app/checkpoint.hpp"
+#include "app/frame_series.hpp"
 #include "app/known_stop.hpp"
 #include "app/progress.hpp"
 #include "app/provenance.hpp"
@@ -72,7 +73,8 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
     const std::vector<const char*> files = {
         kConfigFile,     kTimeseriesFile,         kFieldsFile,        kFieldsHdf5File,
         kProfileFile,    kFinalMapFile,           kSummaryFile,       kPerformanceFile,
-        kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile, io::kStopRecordFile};
+        kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile, io::kStopRecordFile,
+        io::kFramesFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {
         const std::string diff =
             continuation_difference(io::load_config((dir / kConfigFile).string()), run.config);
@@ -277,11 +279,18 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
                            .elapsed_s = progress.elapsed_s()});
         return all;
     };
-    auto checkpoint = [&] {
-        write_fields(dir, fields.maps(), fields.profile());
+    // The x-averaged maps of the grains now (one sample): the final map and the frames.
+    const auto sample_maps = [&] {
         measure::FieldAccumulator now(run.params.channel, c.output.field_bin, run.params.threads);
         now.add_sample(engine.view().particles);
-        io::write_file_atomically((d / kFinalMapFile).string(), io::fields_csv(now.maps()));
+        return now.maps();
+    };
+    std::optional<FrameSeries> frames;
+    if (run.frame_every) frames.emplace(dir, resume ? engine.time() : -1.0);
+    auto checkpoint = [&] {
+        write_fields(dir, fields.maps(), fields.profile());
+        io::write_file_atomically((d / kFinalMapFile).string(), io::fields_csv(sample_maps()));
+        if (frames) frames->write();
         RunCheckpoint ck{.engine = engine.state(),
                          .fields = fields.state(),
                          .field_start = field_observer.start(),
@@ -350,6 +359,12 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
         if (known && (step % run.sample_every == 0 || step == end_step))
             end_step = known->after_sample(step, sink.columns(), end_step);
         if (snapshots && step % run.snapshot_every == 0) snapshots->write(engine);
+        if (frames && step % run.frame_every == 0) {
+            // In the averaging window, as the field observer samples it.
+            const double t = engine.time(), slack = 0.5 * dt;
+            if (t + slack >= field_observer.start() && t - slack <= field_observer.stop())
+                frames->add(t, sample_maps(), field_observer.start());
+        }
         if (stop_requested()) {
             checkpoint();
             result.interrupted = true;

@@ -53,6 +53,16 @@ public:
         at_ += n * sizeof(T);
         return v;
     }
+    // `n` values without a length before them (their count known from elsewhere).
+    template <typename T>
+    std::vector<T> vector_of(std::size_t n) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        if (n > (end_ - at_) / sizeof(T)) throw std::runtime_error("truncated data");
+        std::vector<T> v(n);
+        if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
+        at_ += n * sizeof(T);
+        return v;
+    }
     // Reads a vector into `v`, whatever its allocator.
     template <typename T, typename Allocator>
     void vector(std::vector<T, Allocator>& v) {

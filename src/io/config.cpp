@@ -113,6 +113,7 @@ std::vector<Binding> bindings(Config& c) {
         {"output", "field_bin", &c.output.field_bin, at_least(kMinFieldBin, "D")},
         {"output", "temperature_window", &c.output.temperature_window, non_negative()},
         {"output", "snapshot_interval", &c.output.snapshot_interval, non_negative()},
+        {"output", "frame_interval", &c.output.frame_interval, non_negative()},
         {"output", "checkpoint_interval", &c.output.checkpoint_interval, non_negative()},
     };
 }

@@ -73,6 +73,9 @@ struct Config {
         // mean slower than this are mean flow, not agitation.
         double temperature_window = 5.0;
         double snapshot_interval = 0.0;
+        // ext: a frame of the x-averaged maps of one sample every this, in the averaging
+        // window (frames.bin; 0: none).
+        double frame_interval = 0.0;
         double checkpoint_interval = 100.0;
     } output;
 };
