@@ -289,7 +289,10 @@ TEST(Sweep, EmitSlurmWritesAnArrayAndItsTasksRunOnePointEach) {
     ASSERT_EQ(r.status, 0) << r.output;
     const std::string array = slurp(dir / "out" / "sweep.slurm");
     EXPECT_NE(array.find("#SBATCH --array=0-3\n"), std::string::npos) << array;
-    EXPECT_NE(array.find("--point \"${POINTS[$SLURM_ARRAY_TASK_ID]}\""), std::string::npos);
+    EXPECT_NE(array.find("for point in ${POINTS[$SLURM_ARRAY_TASK_ID]//,/ }; do"),
+              std::string::npos)
+        << array;
+    EXPECT_NE(array.find("POINTS=(0 1 2 3)\n"), std::string::npos) << array;
     EXPECT_NE(slurp(dir / "out" / "aggregate.slurm").find(" analyze "), std::string::npos);
     EXPECT_NE(slurp(dir / "out" / "submit.sh").find("--dependency=afterany"), std::string::npos);
     EXPECT_FALSE(fs::exists(dir / "out" / "theta25_H2")); // nothing run
@@ -368,11 +371,12 @@ TEST(Sweep, AChainStartsEachPointFromItsPredecessorsFinalState) {
             EXPECT_EQ(row.back(), ',') << row;
         }
     }
-    // On a cluster the chain is one task, which runs its last point (and the chain first).
+    // On a cluster the chain is one task, which runs its points in order; --point on the
+    // chain's last runs the points before it first.
     ASSERT_EQ(sh(sweep_cmd(dir, "slurm", "--emit-slurm")).status, 0);
     const std::string array = slurp(dir / "slurm" / "sweep.slurm");
     EXPECT_NE(array.find("#SBATCH --array=0-0\n"), std::string::npos) << array;
-    EXPECT_NE(array.find("POINTS=(2)\n"), std::string::npos) << array;
+    EXPECT_NE(array.find("POINTS=(1,0,2)\n"), std::string::npos) << array; // 25 deg first
     ASSERT_EQ(sh(std::string(CHUTEFLOW_BINARY) + " sweep " +
                  (dir / "slurm" / "sweep.toml").string() + " --out " + (dir / "slurm").string() +
                  " --point 2")

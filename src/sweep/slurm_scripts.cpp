@@ -18,10 +18,15 @@ void write_slurm_scripts(const SweepPlan& plan, const std::string& out_dir,
     const std::string exe = fs::absolute(executable).lexically_normal().string();
     const std::string name = fs::path(out).filename().string();
     const std::int64_t threads = plan.spec.threads_per_point;
-    // A chain runs in one task, in its order: the task runs its last point, which runs the
-    // points before it first. Without a chain each group is one point.
-    std::string last_points;
-    for (const auto& g : plan.groups()) last_points += fmt::format(" {}", g.back());
+    // A chain (with the refinement's points that hang on it) runs in one task, its points in
+    // order, each after its predecessor; without a chain each group is one point.
+    std::string groups;
+    for (const auto& g : plan.groups()) {
+        std::string points;
+        for (std::size_t i : g) points += fmt::format(",{}", i);
+        groups += ' ';
+        groups += points.substr(1);
+    }
     const std::size_t tasks = plan.groups().size();
     const std::string array = fmt::format(
         "#!/bin/bash\n"
@@ -37,10 +42,12 @@ void write_slurm_scripts(const SweepPlan& plan, const std::string& out_dir,
         "#SBATCH --output={log}/slurm-%A_%a.log\n"
         "export OMP_NUM_THREADS={threads}\n"
         "POINTS=({points})\n"
-        "exec {exe} sweep {sweep} --out {out} --point \"${{POINTS[$SLURM_ARRAY_TASK_ID]}}\"\n",
+        "for point in ${{POINTS[$SLURM_ARRAY_TASK_ID]//,/ }}; do\n"
+        "  {exe} sweep {sweep} --out {out} --point \"$point\" || exit $?\n"
+        "done\n",
         fmt::arg("name", name), fmt::arg("n", tasks), fmt::arg("last", tasks - 1),
-        fmt::arg("points", last_points.substr(1)), fmt::arg("threads", threads),
-        fmt::arg("log", out), fmt::arg("exe", io::shell_quoted(exe)),
+        fmt::arg("points", groups.substr(1)), fmt::arg("threads", threads), fmt::arg("log", out),
+        fmt::arg("exe", io::shell_quoted(exe)),
         fmt::arg("sweep", io::shell_quoted((fs::path(out) / kSweepFile).string())),
         fmt::arg("out", io::shell_quoted(out)));
     const std::string aggregate =
