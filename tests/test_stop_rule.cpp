@@ -158,6 +158,23 @@ TEST(StopRule, AWindowIsKnownWhenEveryTargetIsMetAndBothHalvesAgree) {
     EXPECT_TRUE(judge_window(e).known);
 }
 
+TEST(StopRule, AWindowAtRestIsKnownWhateverElseItSays) {
+    WindowEvidence e = evidence_within_targets();
+    e.wall_weight_ratio.error = NAN;
+    e.second_half = 'B';
+    e.at_rest = true;
+    const WindowVerdict v = judge_window(e);
+    EXPECT_TRUE(v.known);
+    EXPECT_TRUE(v.at_rest);
+    StopState state;
+    state.averaging = true;
+    state.saturated_at = 51;
+    state.half = kFirstHalfWindow;
+    judge(state, v);
+    EXPECT_EQ(state.reason, StopReason::rest);
+    EXPECT_TRUE(state.at_rest);
+}
+
 TEST(StopRule, AnOscillatingFlowAveragesThreeWholePeriods) {
     Regime whole;
     whole.features.energy_oscillates = true;
@@ -242,14 +259,19 @@ namespace fs = std::filesystem;
 using chuteflow::testing::shell;
 using chuteflow::testing::slurp;
 
-// A bed at rest on a level base (4 x 6 channel, H 1: 46 grains) run with
+// A bed at rest on a level base (4 x 6 channel, H 1: 46 grains; dt 4e-4, 12 steps a contact:
+// the rule's mechanics are tested here, and sanitizer builds run it too) run with
 // run.stop_when_known: its energy and velocity steady over the first 50, it saturates there
-// and its first window (100) tells everything: it stops at 150 of its 300.
+// (as a flow: its collapse is in that stretch, so it was not yet at rest over it), and its
+// first window (100) is at rest throughout: it stops there, at 151 of its 300, as `rest`
+// (its vanishing vibration's relative swings would otherwise read as an oscillation that
+// asks for ever longer windows: it ran to the cap before the rest test of the window).
 std::string rest_bed_cmd(const fs::path& out) {
     const fs::path config = fs::temp_directory_path() / "chuteflow_known_stop.toml";
-    std::ofstream(config) << "[geometry]\nlength = 4\nwidth = 6\n[flow]\nangle_deg = 0\n"
-                             "mass_holdup = 1\n[run]\nduration = 300\nstop_when_known = true\n"
-                             "threads = 1\n[output]\nfield_bin = 0.5\ncheckpoint_interval = 10\n";
+    std::ofstream(config)
+        << "[geometry]\nlength = 4\nwidth = 6\n[flow]\nangle_deg = 0\n"
+           "mass_holdup = 1\n[run]\nduration = 300\nstop_when_known = true\n"
+           "threads = 1\ndt = 4e-4\n[output]\nfield_bin = 0.5\ncheckpoint_interval = 10\n";
     return std::string(CHUTEFLOW_BINARY) + " run " + config.string() + " --out " + out.string();
 }
 } // namespace
@@ -260,10 +282,12 @@ TEST(KnownStop, ARunStopsAtItsVerdictAndResumesAndAnalyzesToTheSameFiles) {
     const fs::path ref = root / "reference", cut = root / "cut", copy = root / "copy";
     ASSERT_EQ(shell(rest_bed_cmd(ref)).status, 0);
     const StopState s = io::parse_stop_record(slurp(ref / "stop.toml"), "stop.toml");
-    EXPECT_EQ(s.reason, StopReason::saturated) << slurp(ref / "stop.toml");
+    EXPECT_EQ(s.reason, StopReason::rest) << slurp(ref / "stop.toml");
+    EXPECT_TRUE(s.at_rest);
     EXPECT_GE(s.saturated_at, kSaturationTrendWindow);
+    EXPECT_DOUBLE_EQ(s.window_end() - s.saturated_at, 2 * kFirstHalfWindow);
     const std::string summary = slurp(ref / "summary.json");
-    EXPECT_NE(summary.find("\"stop\": \"saturated\""), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"stop\": \"rest\""), std::string::npos) << summary;
     // The window is the verdict's: from saturation to the end, the run's last row.
     const double end = s.window_end();
     EXPECT_LT(end, 300.0);
@@ -271,11 +295,12 @@ TEST(KnownStop, ARunStopsAtItsVerdictAndResumesAndAnalyzesToTheSameFiles) {
         << summary;
     EXPECT_NE(summary.find(fmt::format("\"window_end\": {},", end)), std::string::npos) << summary;
 
-    // Killed (-9) once averaging (a checkpoint every 10 holds the rule's state and the first
-    // half's sums), then resumed: the same files.
-    shell("(" + rest_bed_cmd(cut) + " & pid=$!; until grep -q 'averaging = true' " +
-          (cut / "stop.toml").string() + " 2>/dev/null; do sleep 0.05; done; sleep 1; kill -9 " +
-          "$pid; wait $pid)");
+    // Killed (-9) at t = 130, past the midpoint (101) and its checkpoint at 110 or 120 (one
+    // every 10: the rule's state and the first half's sums), before the end (151); resumed:
+    // the same files.
+    shell("(" + rest_bed_cmd(cut) + " & pid=$!; while [ \"$(wc -l < " +
+          (cut / "timeseries.csv").string() +
+          " 2>/dev/null || echo 0)\" -lt 1302 ]; do sleep 0.002; done; kill -9 $pid; wait $pid)");
     EXPECT_FALSE(fs::exists(cut / "performance.json"));
     ASSERT_EQ(shell(rest_bed_cmd(cut)).status, 0);
     for (const char* f : {"timeseries.csv", "fields.csv", "profile.csv", "stop.toml"})

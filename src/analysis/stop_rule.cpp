@@ -54,6 +54,12 @@ SaturationTest test_saturation(const EnergySeries& s) {
 
 WindowVerdict judge_window(const WindowEvidence& e) {
     WindowVerdict v;
+    v.first_half = e.first_half;
+    v.second_half = e.second_half;
+    if (e.at_rest) {
+        v.known = v.at_rest = true;
+        return v;
+    }
     if (!within(e.vx_mean, vx_target(e.vx_mean.value))) add(v.unmet, "vx_mean");
     if (!within(e.mu_b, kTargetFriction)) add(v.unmet, "mu_b");
     // mu_w is undefined without wall contacts (periodic_y): nothing to know.
@@ -72,8 +78,6 @@ WindowVerdict judge_window(const WindowEvidence& e) {
         v.least_window = kOscillationPeriods * period;
         if (e.window < v.least_window) add(v.unmet, "oscillation_periods");
     }
-    v.first_half = e.first_half;
-    v.second_half = e.second_half;
     v.known = v.unmet.empty();
     return v;
 }
@@ -109,7 +113,8 @@ void judge(StopState& state, const WindowVerdict& v) {
     state.least_window = v.least_window;
     state.first_half = v.first_half;
     state.second_half = v.second_half;
-    if (state.at_rest) {
+    if (state.at_rest || v.at_rest) {
+        state.at_rest = true;
         state.reason = StopReason::rest;
     } else if (v.known) {
         state.reason = StopReason::saturated;

@@ -75,6 +75,10 @@ struct WindowEvidence {
     Estimate vx_mean, mu_b, mu_w, wall_weight_ratio, com_z;
     const Regime* whole = nullptr;
     char first_half = '?', second_half = '?';
+    // The bed at rest through the window (at_rest_through): nothing moves, so everything is
+    // known (a bed that settled after it saturated as a flow; its vanishing energy's relative
+    // fluctuations would otherwise read as an oscillation).
+    bool at_rest = false;
 };
 
 struct WindowVerdict {
@@ -82,6 +86,7 @@ struct WindowVerdict {
     std::string unmet;       // what is not yet known, comma-separated (empty when known)
     double least_window = 0; // the window the oscillations ask for (0: none)
     char first_half = '?', second_half = '?'; // the halves' labels judged
+    bool at_rest = false;                     // the window was at rest: stop as rest
 };
 
 WindowVerdict judge_window(const WindowEvidence& e);
@@ -112,8 +117,8 @@ struct StopState {
 // After a test sample in the transient: true when saturation or rest was seen at the series'
 // last time (the window then starts there).
 bool look_for_saturation(StopState& state, const EnergySeries& s);
-// At state.window_end(): stop (reason saturated, or rest for a bed at rest) or double the
-// window.
+// At state.window_end(): stop (reason saturated, or rest for a bed at rest, seen at rest
+// before the window or through it) or double the window.
 void judge(StopState& state, const WindowVerdict& v);
 // At the cap, not yet known: stop there.
 void reach_cap(StopState& state);

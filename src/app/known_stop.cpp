@@ -58,6 +58,11 @@ analysis::WindowVerdict KnownStop::verdict(const analysis::Columns& ts) const {
     e.wall_weight_ratio = s.wall_weight_ratio;
     e.com_z = s.com_z;
     e.whole = s.regime ? &*s.regime : nullptr;
+    const analysis::EnergySeries series = series_of(ts, run_.particles.size());
+    const auto& t = ts.at("t");
+    const auto window_row =
+        std::lower_bound(t.begin(), t.end(), state_.saturated_at - 1e-9) - t.begin();
+    e.at_rest = analysis::at_rest_through(series, static_cast<std::size_t>(window_row));
     e.first_half = label(first_maps, between(state_.saturated_at, state_.midpoint()));
     e.second_half = label(second_maps, between(state_.midpoint(), std::nullopt));
     return analysis::judge_window(e);
