@@ -371,6 +371,14 @@ TEST(Sweep, AChainStartsEachPointFromItsPredecessorsFinalState) {
             EXPECT_EQ(row.back(), ',') << row;
         }
     }
+    // Run again from the sweep's folder with a relative --out (as scripts/queue.sh does): every
+    // point, chained ones included, is found finished (their init files are recorded as
+    // absolute paths).
+    const Result rel =
+        sh("cd " + dir.string() + " && " + CHUTEFLOW_BINARY + " sweep sweep.toml --out rel && " +
+           CHUTEFLOW_BINARY + " sweep sweep.toml --out rel");
+    ASSERT_EQ(rel.status, 0) << rel.output;
+    EXPECT_NE(rel.output.find("3 points (3 already finished)"), std::string::npos) << rel.output;
     // On a cluster the chain is one task, which runs its points in order; --point on the
     // chain's last runs the points before it first.
     ASSERT_EQ(sh(sweep_cmd(dir, "slurm", "--emit-slurm")).status, 0);

@@ -21,7 +21,11 @@ io::Config SweepPlan::run_config(const std::string& out_dir, const SweepPoint& p
     io::Config c = p.config;
     c.flow.mass_holdup.reset();
     c.flow.particles.reset();
-    c.init.file = (std::filesystem::path(point_dir(out_dir, p)) / kInitialState).string();
+    // Absolute, as a loaded configuration's init.file is: the run's config.toml records it,
+    // and read back it must name the same file from any working directory.
+    c.init.file = (std::filesystem::absolute(point_dir(out_dir, p)) / kInitialState)
+                      .lexically_normal()
+                      .string();
     return c;
 }
 
