@@ -425,3 +425,19 @@ TEST(Sweep, AddedPointsContinueFromTheirLowerNeighbourAndLeaveTheGridsChainAlone
         io::parse_sweep(io::sweep_to_toml(angles_only), "r.toml", dir.string()).refine_angle_step,
         2);
 }
+
+TEST(Sweep, AChainStopsAtAPointThatFailsAndSaysWhy) {
+    // The chain's first point cannot run (its directory holds a run of another configuration):
+    // it fails, the points after it are not started and say why, and the sweep exits 3.
+    const fs::path dir = make_sweep("chain_fails");
+    std::ofstream(dir / "sweep.toml") << "base = \"base.toml\"\nangles_deg = [25, 40]\n"
+                                         "mass_holdups = [2]\nchain = \"ascending\"\n";
+    fs::create_directories(dir / "out" / "theta25_H2");
+    std::ofstream(dir / "out" / "theta25_H2" / "config.toml") << "[flow]\nangle_deg = 3\n";
+    const Result r = sh(sweep_cmd(dir, "out", "--jobs 2"));
+    EXPECT_EQ(r.status, 3) << r.output;
+    EXPECT_NE(r.output.find("theta40_H2: its predecessor theta25_H2 did not finish"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out" / "theta40_H2" / "timeseries.csv"));
+}
