@@ -283,6 +283,33 @@ TEST(Sweep, MpiRanksGiveTheSameTableAsLocalWorkers) {
 #endif
 }
 
+TEST(Sweep, MpiRanksRunChainsAndAddedPointsAsLocalWorkersDo) {
+#ifndef CHUTEFLOW_HAVE_MPI
+    GTEST_SKIP() << "built without MPI";
+#else
+    if (sh("command -v mpirun").status != 0) GTEST_SKIP() << "no mpirun";
+    // Each holdup a chain (one per rank) with a point added on it (as the refinement adds
+    // them: chained from its lower neighbour, on that chain's rank), then the refinement
+    // rounds every rank plans alike.
+    const fs::path dir = make_sweep("mpi_chain");
+    std::ofstream(dir / "sweep.toml") << "base = \"base.toml\"\nangles_deg = [25, 45]\n"
+                                         "mass_holdups = [2, 4]\nchain = \"ascending\"\n"
+                                         "refine = { angle_step = 5 }\npoints = [[35, 2]]\n";
+    ASSERT_EQ(sh(sweep_cmd(dir, "local", "--jobs 2")).status, 0);
+    const Result r = sh("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                        "ASAN_OPTIONS=detect_leaks=0 mpirun -np 2 --oversubscribe " +
+                        sweep_cmd(dir, "mpi"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    // The tables name each point's directory: the same names, the same values.
+    EXPECT_EQ(slurp(dir / "mpi" / "phase_diagram.csv"), slurp(dir / "local" / "phase_diagram.csv"));
+    EXPECT_EQ(slurp(dir / "mpi" / "sweep.toml").substr(0, 10),
+              slurp(dir / "local" / "sweep.toml").substr(0, 10));
+    const std::string table = slurp(dir / "mpi" / "phase_diagram.csv");
+    EXPECT_NE(table.find(",theta45_H4,theta25_H4,"), std::string::npos) << table;
+    EXPECT_NE(table.find(",finished,theta35_H2,theta25_H2,"), std::string::npos) << table;
+#endif
+}
+
 TEST(Sweep, EmitSlurmWritesAnArrayAndItsTasksRunOnePointEach) {
     const fs::path dir = make_sweep("slurm");
     const Result r = sh(sweep_cmd(dir, "out", "--emit-slurm"));
