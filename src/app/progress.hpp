@@ -26,6 +26,9 @@ public:
     // Ends the in-place line (a terminal) once the run is over.
     void finish(const core::StepView& view);
     double elapsed_s() const;
+    // A run that stops by itself moves its end (a stop rule's window): the line and its ETA
+    // then count to the end planned now (which a window that doubles moves again).
+    void set_end(std::uint64_t step) { total_ = step; }
 
 private:
     void report(const core::StepView& view);

@@ -358,6 +358,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
         }
         if (known && (step % run.sample_every == 0 || step == end_step))
             end_step = known->after_sample(step, sink.columns(), end_step);
+        progress.set_end(end_step);
         if (snapshots && step % run.snapshot_every == 0) snapshots->write(engine);
         if (frames && step % run.frame_every == 0) {
             // In the averaging window, as the field observer samples it.
