@@ -29,6 +29,7 @@ add_executable(chuteflow_tests
   test_refinement.cpp
   test_hostile.cpp
   test_frames.cpp
+  test_bands.cpp
   test_snapshots.cpp
   test_report.cpp
   test_staggered_allocator.cpp
