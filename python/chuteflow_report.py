@@ -102,11 +102,19 @@ def run_figures(d, out):
         vl, v0, tau = summary["V_L"], summary["V_0"], summary["tau"]
         ax.plot(t, vl - (vl - v0) * np.exp(-t / tau), "k--", lw=1,
                 label=f"fit: V_L = {vl:.3g} ± {summary['V_L_err']:.2g}, τ = {tau:.3g}")
+    # The averaging window, and with run.stop_when_known where saturation was seen and why
+    # the run stopped.
+    ax.axvspan(summary["window_start"], summary["window_end"], color="tab:green", alpha=0.1,
+               label=f"window {summary['window_start']:g}–{summary['window_end']:g}"
+               + (f" (stop: {summary['stop']})" if summary.get("stop") else ""))
+    if summary.get("stop_saturated_at") is not None:
+        ax.axvline(summary["stop_saturated_at"], color="tab:green", lw=1, ls=":",
+                   label=f"saturated at {summary['stop_saturated_at']:g}")
     ax.set_xlabel("t  [√(D/g)]")
     ax.set_ylabel("V  [√(gD)]")
     ax.set_title(f"θ = {summary['angle_deg']}°, H̃ = {summary['mass_holdup']:.3g}, "
                  f"N = {summary['N']}")
-    ax.legend()
+    ax.legend(fontsize=8)
     save(fig, out, "velocity.png", figures)
 
     fig, ax = plt.subplots(figsize=(6, 4))
