@@ -70,6 +70,8 @@ WindowEvidence evidence_within_targets() {
     e.wall_weight_ratio = known(-0.008, 0.0003);
     e.com_z = known(12.0, 0.05);
     e.first_half = e.second_half = 'C';
+    e.vx_first_half = 29.9;
+    e.vx_second_half = 30.1;
     return e;
 }
 
@@ -142,6 +144,9 @@ TEST(StopRule, AWindowIsKnownWhenEveryTargetIsMetAndBothHalvesAgree) {
     e.second_half = 'A';
     EXPECT_EQ(judge_window(e).unmet, "regime_halves");
     e = evidence_within_targets();
+    e.vx_second_half = 30.35; // the halves 0.45 apart, more than 1 % of 30: still creeping
+    EXPECT_EQ(judge_window(e).unmet, "vx_halves");
+    e = evidence_within_targets();
     e.vx_mean.error = 0.31; // above 1 % of 30
     e.mu_w.error = 0.006;
     EXPECT_EQ(judge_window(e).unmet, "vx_mean, mu_w");
@@ -155,7 +160,11 @@ TEST(StopRule, AWindowIsKnownWhenEveryTargetIsMetAndBothHalvesAgree) {
     e.com_z = known(1.0, 0.015); // below 2 D the absolute target (0.02 D) holds
     EXPECT_TRUE(judge_window(e).known);
     e.vx_mean = known(0.5, 0.009); // slower than 1: 0.01 absolute
+    e.vx_first_half = 0.495;
+    e.vx_second_half = 0.504;
     EXPECT_TRUE(judge_window(e).known);
+    e.vx_second_half = 0.507; // 0.012 apart
+    EXPECT_EQ(judge_window(e).unmet, "vx_halves");
 }
 
 TEST(StopRule, AWindowAtRestIsKnownWhateverElseItSays) {
@@ -397,6 +406,11 @@ TEST(StopRule, OnTheValidationRunsTheWindowsAgreeWithTheCommittedOnes) {
             e.wall_weight_ratio = s.wall_weight_ratio;
             e.com_z = s.com_z;
             e.first_half = e.second_half = 'x'; // not replayed
+            SummaryInputs first_half = in, second_half = in;
+            first_half.window_stop = state.midpoint();
+            second_half.window_start = state.midpoint();
+            e.vx_first_half = summarize(first_half).vx_mean.value;
+            e.vx_second_half = summarize(second_half).vx_mean.value;
             const WindowVerdict v = judge_window(e);
             if (v.known || state.window_end() >= all.t.back()) break;
             judge(state, v);

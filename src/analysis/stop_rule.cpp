@@ -68,6 +68,8 @@ WindowVerdict judge_window(const WindowEvidence& e) {
     if (!within(e.com_z,
                 std::max(kTargetComZRelative * std::abs(e.com_z.value), kTargetComZAbsolute)))
         add(v.unmet, "com_z");
+    if (!(std::abs(e.vx_second_half - e.vx_first_half) <= vx_target(e.vx_mean.value)))
+        add(v.unmet, "vx_halves");
     if (e.first_half != e.second_half) add(v.unmet, "regime_halves");
     if (e.whole) {
         const RegimeFeatures& f = e.whole->features;

@@ -15,7 +15,8 @@
 //    answers are known (judge_window): the block-averaging standard errors of vx_mean, mu_b,
 //    mu_w, the wall-weight ratio and C_M within the targets below (the blocking errors
 //    grow with slow fluctuations: no separate test of the energy's trend is needed once
-//    saturated), the regime label the same on both halves, and, for an
+//    saturated), the halves' mean velocities within the vx_mean target of each other and
+//    their regime labels the same, and, for an
 //    oscillating flow (a coherent oscillation of the kinetic energy or of com_y), at least
 //    kOscillationPeriods whole periods. Doubling keeps the halves cheap: the first half of
 //    the next window is the whole of this one.
@@ -75,6 +76,9 @@ struct WindowEvidence {
     Estimate vx_mean, mu_b, mu_w, wall_weight_ratio, com_z;
     const Regime* whole = nullptr;
     char first_half = '?', second_half = '?';
+    // The halves' mean velocities: the window's answer must not depend on the half (a slow
+    // creep the single-exponential fit missed shows here).
+    double vx_first_half = 0, vx_second_half = 0;
     // The bed at rest through the window (at_rest_through): nothing moves, so everything is
     // known (a bed that settled after it saturated as a flow; its vanishing energy's relative
     // fluctuations would otherwise read as an oscillation).

@@ -46,10 +46,14 @@ analysis::WindowVerdict KnownStop::verdict(const analysis::Columns& ts) const {
                                     run_.params.threads, run_.temperature_block_samples);
     first.restore(first_half_);
     const analysis::FieldMaps first_maps = first.maps(), second_maps = second_half_.maps();
-    const auto label = [&](const analysis::FieldMaps& m, SummaryWindow w) {
-        const analysis::Summary h = summarize_run(run_, ts, std::nullopt, &m, w);
-        return h.regime ? h.regime->label : '?';
+    const auto half = [&](const analysis::FieldMaps& m, SummaryWindow w) {
+        return summarize_run(run_, ts, std::nullopt, &m, w);
     };
+    const analysis::Summary first_summary =
+        half(first_maps, between(state_.saturated_at, state_.midpoint()));
+    const analysis::Summary second_summary =
+        half(second_maps, between(state_.midpoint(), std::nullopt));
+    const auto label = [](const analysis::Summary& h) { return h.regime ? h.regime->label : '?'; };
     analysis::WindowEvidence e;
     e.window = state_.window_end() - state_.saturated_at;
     e.vx_mean = s.vx_mean;
@@ -63,8 +67,10 @@ analysis::WindowVerdict KnownStop::verdict(const analysis::Columns& ts) const {
     const auto window_row =
         std::lower_bound(t.begin(), t.end(), state_.saturated_at - 1e-9) - t.begin();
     e.at_rest = analysis::at_rest_through(series, static_cast<std::size_t>(window_row));
-    e.first_half = label(first_maps, between(state_.saturated_at, state_.midpoint()));
-    e.second_half = label(second_maps, between(state_.midpoint(), std::nullopt));
+    e.first_half = label(first_summary);
+    e.second_half = label(second_summary);
+    e.vx_first_half = first_summary.vx_mean.value;
+    e.vx_second_half = second_summary.vx_mean.value;
     return analysis::judge_window(e);
 }
 
