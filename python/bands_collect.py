@@ -11,7 +11,8 @@ fields.csv, fields_final.csv) go to VALIDATION_DIR/H<H>/theta<angle>[_down]/, an
 `chuteflow analyze` of that copy must write its summary.json byte for byte (else the point is
 refused, exit 1). phase_diagram.csv and scaling.json are copied beside them, and
 time_to_solution.json is written: each point's cost and stop (python/time_to_solution.py's
-reading), the fraction of the 2-degree grid the bands ran, and the extrapolated cost of the
+reading), the fraction of the 2-degree grid the bands ran (once every planned point has
+finished; 1 until then), and the extrapolated cost of the
 paper's grid (--grid, default examples/paper_sweep.toml) under the stop, continuation and
 refinement (`paper_grid_core_hours`), with the same grid priced from the --baseline runs
 (today's rule, every point from the lattice: `paper_grid_core_hours_baseline`) beside it.
@@ -115,11 +116,15 @@ def main():
     holdups = tts.grid_axis(grid.get("mass_holdups"), "mass_holdups")
     measured = [tts.measure(args.validation / p["dir"], args.cap) for p in points
                 if not p["dir"].endswith("_down")]
+    # Refinement's saving is known once the sweep has run every point it planned: until then
+    # the grid is priced unrefined (fraction 1).
+    complete = all(r["status"] == "finished" for r in rows)
     run_points, full = grid_fraction([r for r in finished])
-    fraction = run_points / full
+    fraction = run_points / full if complete else 1.0
     core_s, bound = tts.sweep_cost(measured, angles, holdups)
     out = {"points": points,
            "grid": args.grid, "grid_points": len(angles) * len(holdups),
+           "bands_complete": complete,
            "band_points_run": run_points, "band_grid_points": full,
            "refined_fraction": fraction,
            "paper_grid_core_hours": core_s * fraction / 3600.0,
