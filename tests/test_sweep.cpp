@@ -61,6 +61,14 @@ std::string sweep_cmd(const fs::path& dir, const std::string& out, const std::st
            (dir / out).string() + " " + extra;
 }
 
+// The same sweep under `mpirun -np 2`. OpenMPI refuses root without the first two; its own
+// allocations are not ours to leak-check.
+std::string mpi_sweep_cmd(const fs::path& dir, const std::string& out) {
+    return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+           "ASAN_OPTIONS=detect_leaks=0 mpirun -np 2 --oversubscribe " +
+           sweep_cmd(dir, out);
+}
+
 } // namespace
 
 TEST(SweepFile, RangesIncludeTheirEndsExactly) {
@@ -272,10 +280,7 @@ TEST(Sweep, MpiRanksGiveTheSameTableAsLocalWorkers) {
     if (sh("command -v mpirun").status != 0) GTEST_SKIP() << "no mpirun";
     const fs::path dir = make_sweep("mpi");
     ASSERT_EQ(sh(sweep_cmd(dir, "local", "--jobs 2")).status, 0);
-    // OpenMPI refuses root without these; its own allocations are not ours to leak-check.
-    const Result r = sh("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-                        "ASAN_OPTIONS=detect_leaks=0 mpirun -np 2 --oversubscribe " +
-                        sweep_cmd(dir, "mpi"));
+    const Result r = sh(mpi_sweep_cmd(dir, "mpi"));
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(slurp(dir / "mpi" / "phase_diagram.csv"), slurp(dir / "local" / "phase_diagram.csv"));
     EXPECT_EQ(slurp(dir / "mpi" / "theta40_H4" / "timeseries.csv"),
@@ -296,9 +301,7 @@ TEST(Sweep, MpiRanksRunChainsAndAddedPointsAsLocalWorkersDo) {
                                          "mass_holdups = [2, 4]\nchain = \"ascending\"\n"
                                          "refine = { angle_step = 5 }\npoints = [[35, 2]]\n";
     ASSERT_EQ(sh(sweep_cmd(dir, "local", "--jobs 2")).status, 0);
-    const Result r = sh("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-                        "ASAN_OPTIONS=detect_leaks=0 mpirun -np 2 --oversubscribe " +
-                        sweep_cmd(dir, "mpi"));
+    const Result r = sh(mpi_sweep_cmd(dir, "mpi"));
     ASSERT_EQ(r.status, 0) << r.output;
     // The tables name each point's directory: the same names, the same values.
     EXPECT_EQ(slurp(dir / "mpi" / "phase_diagram.csv"), slurp(dir / "local" / "phase_diagram.csv"));
