@@ -98,6 +98,11 @@ TEST(SweepFile, RefusalsNameTheKey) {
     EXPECT_EQ(error(ok_lists), "s.toml: base: missing (a run configuration file)");
     EXPECT_EQ(error("base = \"nope.toml\"\n" + ok_lists),
               "s.toml: base: " + (dir / "nope.toml").string() + " does not exist");
+    // A name longer than the system allows (found by fuzzing): refused the same way.
+    const std::string long_name(5000, 'b');
+    EXPECT_EQ(error("base = \"" + long_name + "\"\n" + ok_lists),
+              "s.toml: base: " + (dir / long_name).string() +
+                  " cannot be read: File name too long");
     EXPECT_EQ(error("base = \"base.toml\"\nangles = [30]\n" + ok_lists),
               "s.toml: angles: unknown key (base, angles_deg, mass_holdups, threads_per_point, "
               "overrides, scaling_angles_deg, chain, refine, points)");

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <system_error>
 #include <variant>
 
 namespace chuteflow::io {
@@ -338,7 +339,8 @@ Config parse_config(const std::string& text, const std::string& source_name,
 }
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
-    if (std::filesystem::is_directory(path))
+    std::error_code ec; // a name the system refuses is refused below, by the open
+    if (std::filesystem::is_directory(path, ec))
         throw ConfigError(fmt::format("{}: is a directory, not a configuration file", path));
     std::ifstream in(path);
     if (!in) throw ConfigError(fmt::format("{}: cannot be opened", path));

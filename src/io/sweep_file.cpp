@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 namespace chuteflow::io {
 
@@ -79,8 +80,13 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
     std::filesystem::path p(*base);
     if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
     s.base = std::filesystem::absolute(p).lexically_normal().string();
-    if (!std::filesystem::exists(s.base))
-        refuse(source_name, "base", fmt::format("{} does not exist", s.base));
+    // The error_code overload: a name the system refuses (too long, a loop) is a refusal of
+    // the key, not an exception of another type.
+    std::error_code ec;
+    if (!std::filesystem::exists(s.base, ec))
+        refuse(source_name, "base",
+               ec ? fmt::format("{} cannot be read: {}", s.base, ec.message())
+                  : fmt::format("{} does not exist", s.base));
     s.angles_deg = values(root.get("angles_deg"), source_name, "angles_deg");
     for (double a : s.angles_deg)
         if (!(a >= 0 && a < 90))
@@ -158,7 +164,8 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
 }
 
 SweepSpec load_sweep(const std::string& path) {
-    if (std::filesystem::is_directory(path))
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
         throw ConfigError(fmt::format("{}: is a directory, not a configuration file", path));
     std::ifstream in(path);
     if (!in) throw ConfigError(fmt::format("{}: cannot open the sweep file", path));
