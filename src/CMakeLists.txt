@@ -22,6 +22,7 @@ add_library(chuteflow_analysis
   analysis/least_squares.cpp
   analysis/oscillation.cpp
   analysis/regime.cpp
+  analysis/rheology.cpp
   analysis/saturation_fit.cpp
   analysis/scaling.cpp
   analysis/statistics.cpp

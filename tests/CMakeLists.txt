@@ -20,6 +20,7 @@ add_executable(chuteflow_tests
   test_run.cpp
   test_cli.cpp
   test_fields.cpp
+  test_stress.cpp
   test_analysis.cpp
   test_measurements.cpp
   test_checkpoint.cpp

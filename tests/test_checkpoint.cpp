@@ -424,16 +424,16 @@ TEST(CheckpointFormat, OlderVersionsReadWithTheirMissingPartsEmpty) {
         for (const auto& b : c.engine.wall_shear.base_grain) EXPECT_TRUE(b.empty());
     }
     std::string bytes = chuteflow::app::encode_checkpoint(small_checkpoint());
-    std::string v9 = bytes.substr(0, bytes.size() - 8);
-    const std::uint32_t future = 9;
-    std::memcpy(v9.data() + 8, &future, sizeof(future));
-    const std::uint64_t sum = chuteflow::io::fnv1a(v9.data(), v9.size());
-    v9.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+    std::string v10 = bytes.substr(0, bytes.size() - 8);
+    const std::uint32_t future = 10;
+    std::memcpy(v10.data() + 8, &future, sizeof(future));
+    const std::uint64_t sum = chuteflow::io::fnv1a(v10.data(), v10.size());
+    v10.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
     try {
-        chuteflow::app::decode_checkpoint(v9);
-        ADD_FAILURE() << "version 9 was read";
+        chuteflow::app::decode_checkpoint(v10);
+        ADD_FAILURE() << "version 10 was read";
     } catch (const chuteflow::app::CheckpointError& e) {
-        EXPECT_NE(std::string(e.what()).find("version 9"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("version 10"), std::string::npos) << e.what();
     }
 }
 

@@ -1,4 +1,5 @@
 // Coarse-grained fields against packings and velocities whose fields are known exactly.
+#include "analysis/rheology.hpp"
 #include "measure/coarse_graining.hpp"
 #include "measure/field_accumulator.hpp"
 #include "setup/random.hpp"
@@ -88,18 +89,28 @@ TEST(Fields, GrainVolumeIsConservedIncludingAtWallsAndBase) {
     EXPECT_NEAR(volume, expected, 1e-9 * expected);
 }
 
-TEST(Fields, VelocityAndDensityOfPrescribedVelocities) {
-    // Grains centred in bins (each wholly inside one bin) moving at v0 +- u along x,
-    // v0 +- w along z: mean (v0, 0, 0). Eight grains a bin at one position: the fit is
-    // their mean, and T the unbiased variance 8/7 (u^2 + w^2) / 3.
-    core::Channel ch{8.0, 4.0, true};
+namespace {
+// Grains centred in the bins of the row z = 2.5 of an 8 x 4 periodic channel (each wholly
+// inside one bin, eight a bin at one position) moving at v0 + s u along x and s w along z,
+// s = +-1 alternately along x.
+constexpr double kV0 = 2.0, kU = 0.3, kW = 0.1;
+core::Particles alternating_row() {
     core::Particles p;
-    const double v0 = 2.0, u = 0.3, w = 0.1;
     for (int ix = 0; ix < 8; ++ix)
         for (int iy = 0; iy < 4; ++iy) {
             const double s = (ix % 2) ? 1.0 : -1.0;
-            p.add(ix + 0.5, iy + 0.5, 2.5, v0 + s * u, 0, s * w, 0, 0, 0, 1.0);
+            p.add(ix + 0.5, iy + 0.5, 2.5, kV0 + s * kU, 0, s * kW, 0, 0, 0, 1.0);
         }
+    return p;
+}
+} // namespace
+
+TEST(Fields, VelocityAndDensityOfPrescribedVelocities) {
+    // Mean (v0, 0, 0); the fit is the bin's mean, and T the unbiased variance
+    // 8/7 (u^2 + w^2) / 3.
+    core::Channel ch{8.0, 4.0, true};
+    const core::Particles p = alternating_row();
+    const double v0 = kV0, u = kU, w = kW;
     measure::FieldAccumulator f(ch, 1.0, 1);
     f.add_sample(p);
     const auto m = f.maps();
@@ -113,6 +124,36 @@ TEST(Fields, VelocityAndDensityOfPrescribedVelocities) {
     const auto pr = f.profile();
     EXPECT_NEAR(pr.bins.T[2], 32.0 / 30.0 * (u * u + w * w) / 3, 1e-13);
     EXPECT_NEAR(pr.bins.nu[2], 32 * std::numbers::pi / 6 / (8.0 * 4.0), 1e-14);
+}
+
+// The stress's kinetic part is the bin's mass per volume times the velocities' covariance
+// (the unbiased estimate, as T: n / (n - 1) for n grains at one position): the alternating
+// row gives xx = rho u^2, zz = rho w^2, xz = rho u w, and trace / 3 = rho_p nu T.
+TEST(Fields, KineticStressIsTheVelocityCovariance) {
+    core::Channel ch{8.0, 4.0, true};
+    const core::Particles p = alternating_row();
+    const double u = kU, w = kW;
+    measure::FieldAccumulator f(ch, 1.0, 1);
+    const std::vector<core::ContactForce> none;
+    f.add_sample(p, &none);
+    const auto m = f.maps();
+    const std::size_t b = 2 * m.ny + 1;
+    const double rho = 8.0 / 8.0; // eight grains of unit mass in a bin of volume 8
+    const double unbiased = 8.0 / 7.0;
+    const auto& k = m.bins.stress_kinetic;
+    EXPECT_NEAR(k[0][b], rho * unbiased * u * u, 1e-14);
+    EXPECT_NEAR(k[1][b], 0.0, 1e-14);
+    EXPECT_NEAR(k[2][b], rho * unbiased * w * w, 1e-14);
+    EXPECT_NEAR(k[4][b], rho * unbiased * u * w, 1e-14);
+    EXPECT_NEAR(k[3][b], 0.0, 1e-14);
+    EXPECT_NEAR((k[0][b] + k[1][b] + k[2][b]) / 3.0,
+                analysis::kGrainDensity * m.bins.nu[b] * m.bins.T[b], 1e-14);
+    EXPECT_EQ(m.bins.stress[7][b], k[4][b]); // zx: no contacts, the kinetic xz
+    // Samples without their contacts carry no stress at all.
+    measure::FieldAccumulator bare(ch, 1.0, 1);
+    bare.add_sample(p);
+    EXPECT_FALSE(bare.maps().bins.has_stress());
+    EXPECT_TRUE(bare.wall_profile().fx.empty());
 }
 
 TEST(Fields, TimeAverageOfTwoSamples) {

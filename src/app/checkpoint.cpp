@@ -27,32 +27,75 @@ core::Vec3 get_vec3(io::BinaryReader& r) {
     return v;
 }
 
-void put(io::BinaryWriter& w, const measure::BinSums& s) {
-    for (const auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz, &s.thermal, &s.dof})
-        w.vector(*v);
+// Version 9 added the stress: the residual's tensor (in place of its trace), the contacts'
+// sums, three moments per bin of a block and the side walls' load by height. An older build's sums
+// are read past (see decode_checkpoint: usable only if they hold no sample) and written from the
+// trace.
+constexpr std::uint32_t kStressVersion = 9;
+
+void put(io::BinaryWriter& w, const measure::BinSums& s, std::uint32_t version) {
+    for (const auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz}) w.vector(*v);
+    if (version < kStressVersion) {
+        std::vector<double> trace(s.size());
+        for (std::size_t b = 0; b < trace.size(); ++b)
+            trace[b] = s.kinetic[0][b] + s.kinetic[1][b] + s.kinetic[2][b];
+        w.vector(trace);
+        w.vector(s.dof);
+        return;
+    }
+    w.vector(s.dof);
+    for (const auto& v : s.kinetic) w.vector(v);
+    for (const auto& v : s.contact) w.vector(v);
 }
-measure::BinSums get_sums(io::BinaryReader& r) {
+measure::BinSums get_sums(io::BinaryReader& r, std::uint32_t version) {
     measure::BinSums s;
-    for (auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz, &s.thermal, &s.dof})
-        *v = r.vector<double>();
+    for (auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz}) *v = r.vector<double>();
+    if (version < kStressVersion) r.vector<double>(); // the residual's trace
+    s.dof = r.vector<double>();
+    if (version >= kStressVersion) {
+        for (auto& v : s.kinetic) v = r.vector<double>();
+        for (auto& v : s.contact) v = r.vector<double>();
+    }
     return s;
 }
-void put(io::BinaryWriter& w, const measure::FieldAccumulator::State& f) {
-    w.value<std::uint64_t>(f.samples);
-    put(w, f.grid);
-    put(w, f.centre);
-    w.value<std::uint64_t>(f.block_samples_seen);
-    w.vector(f.grid_block.m);
-    w.vector(f.centre_block.m);
+// A block's moments in an older layout: each bin's first 24.
+std::vector<double> block_moments(const measure::BlockMoments& b, std::uint32_t version) {
+    if (version >= kStressVersion) return b.m;
+    constexpr std::size_t kOld = 24;
+    std::vector<double> old;
+    for (std::size_t k = 0; k < b.size(); ++k)
+        old.insert(old.end(), b.m.begin() + k * measure::BlockMoments::kPerBin,
+                   b.m.begin() + k * measure::BlockMoments::kPerBin + kOld);
+    return old;
 }
-measure::FieldAccumulator::State get_field_state(io::BinaryReader& r) {
+void put(io::BinaryWriter& w, const measure::FieldAccumulator::State& f, std::uint32_t version) {
+    w.value<std::uint64_t>(f.samples);
+    if (version >= kStressVersion) w.value<std::uint64_t>(f.contact_samples);
+    put(w, f.grid, version);
+    put(w, f.centre, version);
+    w.value<std::uint64_t>(f.block_samples_seen);
+    w.vector(block_moments(f.grid_block, version));
+    w.vector(block_moments(f.centre_block, version));
+    if (version >= kStressVersion)
+        for (const auto& v : f.walls) w.vector(v);
+}
+// An older build's sums hold no stress: kept only when empty (`usable` is cleared otherwise).
+measure::FieldAccumulator::State get_field_state(io::BinaryReader& r, std::uint32_t version,
+                                                 bool& usable) {
     measure::FieldAccumulator::State f;
     f.samples = r.value<std::uint64_t>();
-    f.grid = get_sums(r);
-    f.centre = get_sums(r);
+    if (version >= kStressVersion) f.contact_samples = r.value<std::uint64_t>();
+    f.grid = get_sums(r, version);
+    f.centre = get_sums(r, version);
     f.block_samples_seen = r.value<std::uint64_t>();
     f.grid_block.m = r.vector<double>();
     f.centre_block.m = r.vector<double>();
+    if (version >= kStressVersion)
+        for (auto& v : f.walls) v = r.vector<double>();
+    if (version < kStressVersion) {
+        usable = usable && f.samples == 0;
+        f = {};
+    }
     return f;
 }
 
@@ -133,7 +176,7 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
     }
     std::vector<std::uint64_t> block(e.block.begin(), e.block.end());
     w.vector(block);
-    put(w, c.fields);
+    put(w, c.fields, version);
     w.value(c.field_start);
     w.value(c.field_stop);
     w.value<std::uint8_t>(c.steady_seen ? 1 : 0);
@@ -157,8 +200,8 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
         w.value<std::uint8_t>(c.known_stop ? 1 : 0);
         if (c.known_stop) {
             put(w, c.known_stop->state);
-            put(w, c.known_stop->first_half);
-            put(w, c.known_stop->second_half);
+            put(w, c.known_stop->first_half, version);
+            put(w, c.known_stop->second_half, version);
         }
     }
     if (version >= 8) w.vector(std::vector<char>(c.config_text.begin(), c.config_text.end()));
@@ -200,19 +243,14 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         }
         const auto block = r.vector<std::uint64_t>();
         e.block.assign(block.begin(), block.end());
-        c.fields.samples = r.value<std::uint64_t>();
         if (version == 1) {
+            const auto samples = r.value<std::uint64_t>();
             skip_version1_sums(r);
             skip_version1_sums(r);
             // No samples yet: empty sums of either kind are the same.
-            c.fields_usable = c.fields.samples == 0;
-            c.fields = {};
+            c.fields_usable = samples == 0;
         } else {
-            c.fields.grid = get_sums(r);
-            c.fields.centre = get_sums(r);
-            c.fields.block_samples_seen = r.value<std::uint64_t>();
-            c.fields.grid_block.m = r.vector<double>();
-            c.fields.centre_block.m = r.vector<double>();
+            c.fields = get_field_state(r, version, c.fields_usable);
         }
         c.field_start = r.value<double>();
         c.field_stop = r.value<double>();
@@ -240,8 +278,8 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         if (version >= 7 && r.value<std::uint8_t>() != 0) {
             KnownStop::Saved k;
             k.state = get_stop_state(r);
-            k.first_half = get_field_state(r);
-            k.second_half = get_field_state(r);
+            k.first_half = get_field_state(r, version, c.fields_usable);
+            k.second_half = get_field_state(r, version, c.fields_usable);
             c.known_stop = std::move(k);
         }
         if (version >= 8) {

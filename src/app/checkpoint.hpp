@@ -38,7 +38,7 @@ namespace chuteflow::app {
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
-inline constexpr std::uint32_t kCheckpointVersion = 8;
+inline constexpr std::uint32_t kCheckpointVersion = 9;
 
 // A stretch of a run made by one process: steps [from_step, to_step) on `threads` threads in
 // `elapsed_s` of wall time. A run resumed n times has n + 1 of them, so that its cost is what
@@ -54,7 +54,7 @@ struct RunSegment {
 struct RunCheckpoint {
     core::EngineState engine;
     measure::FieldAccumulator::State fields;
-    bool fields_usable = true; // false: version 1 sums of some samples
+    bool fields_usable = true; // false: an older build's sums of some samples (before 9)
     double field_start = 0, field_stop = 0;
     bool steady_seen = false;
     std::uint64_t end_step = 0;

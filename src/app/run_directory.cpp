@@ -62,10 +62,13 @@ bool run_finished(const std::string& dir, const io::Config& requested) {
 }
 
 void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
-                  const analysis::Profile& profile) {
+                  const analysis::Profile& profile, const analysis::WallProfile& walls) {
     io::write_file_atomically((fs::path(dir) / kFieldsFile).string(), io::fields_csv(maps));
     io::write_fields_hdf5((fs::path(dir) / kFieldsHdf5File).string(), maps);
     io::write_file_atomically((fs::path(dir) / kProfileFile).string(), io::profile_csv(profile));
+    if (!walls.fx.empty())
+        io::write_file_atomically((fs::path(dir) / kWallProfileFile).string(),
+                                  io::wall_profile_csv(walls));
 }
 
 analysis::Summary summarize_run(const PreparedRun& run, const analysis::Columns& timeseries,

@@ -14,6 +14,7 @@ inline constexpr const char* kConfigFile = "config.toml";
 inline constexpr const char* kTimeseriesFile = "timeseries.csv";
 inline constexpr const char* kFieldsFile = "fields.csv";
 inline constexpr const char* kFieldsHdf5File = "fields.h5";
+inline constexpr const char* kWallProfileFile = "wall_profile.csv";
 inline constexpr const char* kProfileFile = "profile.csv";
 // The x-averaged maps of the run's last sample alone (fields.csv's columns): the paper's
 // single-time panels (Fig. 5, right).
@@ -31,9 +32,10 @@ std::string continuation_difference(io::Config stored, const io::Config& request
 // performance.json is written last; run.threads and output.checkpoint_interval aside).
 bool run_finished(const std::string& dir, const io::Config& requested);
 
-// Writes fields.csv, fields.h5 and profile.csv (atomically).
+// Writes fields.csv, fields.h5, profile.csv and (if it has rows) wall_profile.csv
+// (atomically).
 void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
-                  const analysis::Profile& profile);
+                  const analysis::Profile& profile, const analysis::WallProfile& walls);
 
 // Where a summary averages: by default the last output.field_window; with run.stop_when_known
 // the window its rule chose (from the record's saturated_at), or explicit bounds (a half).

@@ -74,7 +74,7 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
         kConfigFile,     kTimeseriesFile,         kFieldsFile,        kFieldsHdf5File,
         kProfileFile,    kFinalMapFile,           kSummaryFile,       kPerformanceFile,
         kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile, io::kStopRecordFile,
-        io::kFramesFile};
+        io::kFramesFile, kWallProfileFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {
         const std::string diff =
             continuation_difference(io::load_config((dir / kConfigFile).string()), run.config);
@@ -288,7 +288,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     std::optional<FrameSeries> frames;
     if (run.frame_every) frames.emplace(dir, resume ? engine.time() : -1.0);
     auto checkpoint = [&] {
-        write_fields(dir, fields.maps(), fields.profile());
+        write_fields(dir, fields.maps(), fields.profile(), fields.wall_profile());
         io::write_file_atomically((d / kFinalMapFile).string(), io::fields_csv(sample_maps()));
         if (frames) frames->write();
         RunCheckpoint ck{.engine = engine.state(),
@@ -375,7 +375,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
             checkpoint();
             last_checkpoint = last_flush = step;
         } else if (step - last_flush >= flush_every && fields.samples() > 0) {
-            write_fields(dir, fields.maps(), fields.profile());
+            write_fields(dir, fields.maps(), fields.profile(), fields.wall_profile());
             last_flush = step;
         }
     }

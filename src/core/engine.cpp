@@ -256,9 +256,15 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
         // kick is done with the next step's first and drift inside the contact pass (same
         // operations, same order: bitwise the same trajectory; see step_once).
         bool finish = s + 1 == steps;
-        for (Observer* o : observers) finish = finish || o->reads_grains(step_ + 1);
+        record_contacts_ = false;
+        for (Observer* o : observers) {
+            record_contacts_ = record_contacts_ || o->reads_contacts(step_ + 1);
+            finish = finish || o->reads_grains(step_ + 1) || o->reads_contacts(step_ + 1);
+        }
         step_once(finish);
         ++step_;
+        if (record_contacts_) contacts_step_ = step_;
+        record_contacts_ = false;
         notify(before);
     }
 }
@@ -448,7 +454,13 @@ Engine::Engine(const EngineParams& params, EngineState s)
 }
 
 StepView Engine::view() const {
-    return {step_, time(), params_.dt, p_, params_.gravity, boundary_};
+    return {step_,
+            time(),
+            params_.dt,
+            p_,
+            params_.gravity,
+            boundary_,
+            contacts_step_ == step_ ? &contacts_ : nullptr};
 }
 
 void Engine::compute_forces() {
@@ -529,6 +541,13 @@ void Engine::gather_forces() {
     for (const ThreadLoads& l : loads_) {
         boundary_ += l.boundary;
         max_overlap_ = std::max(max_overlap_, l.max_overlap);
+    }
+    if (record_contacts_) {
+        contacts_.clear();
+        for (ThreadLoads& l : loads_) {
+            contacts_.insert(contacts_.end(), l.contacts.begin(), l.contacts.end());
+            l.contacts.clear();
+        }
     }
     check_overlap(max_overlap_, step_);
 }
@@ -689,6 +708,7 @@ void Engine::add_contact_loads(const Law& wall_law, std::size_t first, std::size
     const std::uint32_t* __restrict pair = batch.pair.data();
     const std::uint32_t* __restrict other = batch.partner.data();
     double max_overlap = 0.0; // the walls'
+    const bool record = record_contacts_;
     std::size_t e = 0;
     for (std::size_t i = first; i < last; ++i) {
         const double ri = radius[i];
@@ -706,6 +726,11 @@ void Engine::add_contact_loads(const Law& wall_law, std::size_t first, std::size
             const Vec3 torque_per_radius{c[B::tx * w], c[B::ty * w], c[B::tz * w]};
             fi += force;
             ti += ri * torque_per_radius;
+            if (record) // the branch from i to j: minus the separation i - j
+                l.contacts.push_back({static_cast<std::uint32_t>(i),
+                                      j,
+                                      force,
+                                      {-c[B::dx * w], -c[B::dy * w], -c[B::dz * w]}});
             const Vec3 tj = c[B::rj * w] * torque_per_radius;
             // The reaction on j: into the block's loads, or past it into the interface.
             const auto react = [&](double* ax, double* ay, double* az, double* bx, double* by,
@@ -793,6 +818,10 @@ inline void Engine::wall_contacts(const Law& law, std::size_t i, ThreadLoads& l,
         torque += r * c.torque_per_radius;
         Vec3& on_boundary = w == 0 ? l.boundary.base : w == 1 ? l.boundary.left : l.boundary.right;
         on_boundary += -c.force;
+        if (record_contacts_) // to the contact point on the wall's plane
+            l.contacts.push_back({static_cast<std::uint32_t>(i),
+                                  ContactForce::kBase + static_cast<std::uint32_t>(w), c.force,
+                                  -distance[w] * kNormal[w]});
         max_overlap = std::max(max_overlap, (r - distance[w]) / (2.0 * r));
     }
     if (slots_ > WallShear::kWalls) base_grain_contacts(law, i, l, force, torque, max_overlap);
@@ -829,6 +858,9 @@ void Engine::base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& l, 
         force += c.force;
         torque += r * c.torque_per_radius;
         l.boundary.base += -c.force;
+        if (record_contacts_) // to the contact point on the glued grain's surface
+            l.contacts.push_back({static_cast<std::uint32_t>(i), ContactForce::kBase, c.force,
+                                  -((d - rb) / d) * sep});
         max_overlap = std::max(max_overlap, (reach - d) / (2.0 * std::min(r, rb)));
         return true;
     };

@@ -165,7 +165,8 @@ private:
         std::vector<double> fx, fy, fz, tx, ty, tz;
         BoundaryForces boundary;
         double max_overlap = 0.0;
-        ContactBatch batch; // the closed contacts of the rows in progress
+        ContactBatch batch;                 // the closed contacts of the rows in progress
+        std::vector<ContactForce> contacts; // recorded ones (record_contacts_), in row order
     };
     void contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l);
     // The rows' scheduling in three passes (gather the touching pairs, the law in lanes on
@@ -254,6 +255,11 @@ private:
     // evaluation (by the fused pass), so the next step starts with its forces.
     bool drifted_ = false;
     BoundaryForces boundary_;
+    // The step being taken records its contacts (an observer reads them after it); they are
+    // kept, in thread order, for the view of the step they were recorded at.
+    bool record_contacts_ = false;
+    std::vector<ContactForce> contacts_;
+    std::uint64_t contacts_step_ = UINT64_MAX;
     double max_overlap_ = 0.0;
     double max_radius_ = 0.0;
     std::uint64_t step_ = 0;

@@ -33,7 +33,8 @@ int Engine::fronts_for(std::uint64_t s, std::uint64_t steps,
     // Every step of the sweep must be one nobody looks at (see advance).
     while (fronts < kMaxFronts && s + fronts + 1 < steps) {
         for (Observer* o : observers)
-            if (o->reads_grains(step_ + fronts + 1)) return fronts;
+            if (o->reads_grains(step_ + fronts + 1) || o->reads_contacts(step_ + fronts + 1))
+                return fronts;
         ++fronts;
     }
     return fronts;

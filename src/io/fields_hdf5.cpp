@@ -11,15 +11,15 @@
 namespace chuteflow::io {
 
 namespace {
-void check(herr_t status, const std::string& path, const char* what) {
+void check(herr_t status, const std::string& path, const std::string& what) {
     if (status < 0) throw std::runtime_error(path + ": HDF5 error writing " + what);
 }
 
-void dataset(hid_t file, const std::string& path, const char* name, const std::vector<double>& data,
-             int rank, const hsize_t* dims) {
+void dataset(hid_t file, const std::string& path, const std::string& name,
+             const std::vector<double>& data, int rank, const hsize_t* dims) {
     const hid_t space = H5Screate_simple(rank, dims, nullptr);
-    const hid_t set =
-        H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t set = H5Dcreate2(file, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                                 H5P_DEFAULT, H5P_DEFAULT);
     const herr_t status =
         set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
     if (set >= 0) H5Dclose(set);
@@ -52,6 +52,14 @@ void write_fields_hdf5(const std::string& path, const analysis::FieldMaps& m) {
         dataset(file, path, "vy", m.bins.vy, 2, grid);
         dataset(file, path, "vz", m.bins.vz, 2, grid);
         dataset(file, path, "T", m.bins.T, 2, grid);
+        if (m.bins.has_stress()) {
+            for (std::size_t k = 0; k < analysis::kStressComponents; ++k)
+                dataset(file, path, std::string("s_") + analysis::kStressNames[k], m.bins.stress[k],
+                        2, grid);
+            for (std::size_t k = 0; k < analysis::kKineticComponents; ++k)
+                dataset(file, path, std::string("s_kin_") + analysis::kStressNames[k],
+                        m.bins.stress_kinetic[k], 2, grid);
+        }
         std::vector<double> y(m.ny), z(m.nz);
         for (std::size_t k = 0; k < m.ny; ++k) y[k] = m.y(k);
         for (std::size_t k = 0; k < m.nz; ++k) z[k] = m.z(k);

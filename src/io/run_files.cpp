@@ -2,6 +2,8 @@
 
 #include "io/json_writer.hpp"
 
+#include "analysis/rheology.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -12,16 +14,42 @@
 namespace chuteflow::io {
 
 namespace {
-std::string bins_row(const analysis::BinAverages& b, std::size_t k) {
-    return fmt::format("{},{},{},{},{}", b.nu[k], b.vx[k], b.vy[k], b.vz[k], b.T[k]);
+// The columns after the position: the fields, then (with a stress) its components, its
+// kinetic part and the rheology read off them (analysis/rheology.hpp).
+std::string header(const analysis::BinAverages& b) {
+    std::string h = "nu,vx,vy,vz,T";
+    if (!b.has_stress()) return h;
+    for (const char* c : analysis::kStressNames) h += fmt::format(",s_{}", c);
+    for (std::size_t k = 0; k < analysis::kKineticComponents; ++k)
+        h += fmt::format(",s_kin_{}", analysis::kStressNames[k]);
+    return h + ",pressure,shear_stress,mu_eff,shear_rate,inertial_number";
+}
+
+std::string bins_row(const analysis::BinAverages& b, const analysis::Rheology& r, std::size_t k) {
+    std::string row = fmt::format("{},{},{},{},{}", b.nu[k], b.vx[k], b.vy[k], b.vz[k], b.T[k]);
+    if (!b.has_stress()) return row;
+    for (const auto& c : b.stress) row += fmt::format(",{}", c[k]);
+    for (const auto& c : b.stress_kinetic) row += fmt::format(",{}", c[k]);
+    return row + fmt::format(",{},{},{},{},{}", r.pressure[k], r.shear_stress[k], r.mu_eff[k],
+                             r.shear_rate[k], r.inertial_number[k]);
+}
+
+// The stress columns of a file that has them (all or none).
+void read_stress(const analysis::Columns& c, analysis::BinAverages& b) {
+    if (!c.count("s_xx")) return;
+    for (std::size_t k = 0; k < analysis::kStressComponents; ++k)
+        b.stress[k] = c.at(std::string("s_") + analysis::kStressNames[k]);
+    for (std::size_t k = 0; k < analysis::kKineticComponents; ++k)
+        b.stress_kinetic[k] = c.at(std::string("s_kin_") + analysis::kStressNames[k]);
 }
 } // namespace
 
 std::string fields_csv(const analysis::FieldMaps& m) {
-    std::string out = "y,z,nu,vx,vy,vz,T\n";
+    const analysis::Rheology r = analysis::rheology_of(m, m.periodic_y);
+    std::string out = "y,z," + header(m.bins) + "\n";
     for (std::size_t iz = 0; iz < m.nz; ++iz)
         for (std::size_t iy = 0; iy < m.ny; ++iy)
-            out += fmt::format("{},{},{}\n", m.y(iy), m.z(iz), bins_row(m.bins, iz * m.ny + iy));
+            out += fmt::format("{},{},{}\n", m.y(iy), m.z(iz), bins_row(m.bins, r, iz * m.ny + iy));
     return out;
 }
 
@@ -36,14 +64,27 @@ analysis::FieldMaps field_maps_from_columns(const analysis::Columns& c) {
     m.nz = y.size() / m.ny;
     m.bin_y = 2.0 * y[0];
     m.bin_z = 2.0 * z[0];
-    m.bins = {c.at("nu"), c.at("vx"), c.at("vy"), c.at("vz"), c.at("T")};
+    m.bins.nu = c.at("nu");
+    m.bins.vx = c.at("vx");
+    m.bins.vy = c.at("vy");
+    m.bins.vz = c.at("vz");
+    m.bins.T = c.at("T");
+    read_stress(c, m.bins);
     return m;
 }
 
 std::string profile_csv(const analysis::Profile& p) {
-    std::string out = "z,nu,vx,vy,vz,T\n";
+    const analysis::Rheology r = analysis::rheology_of(p);
+    std::string out = "z," + header(p.bins) + "\n";
     for (std::size_t iz = 0; iz < p.bins.nu.size(); ++iz)
-        out += fmt::format("{},{}\n", (iz + 0.5) * p.bin, bins_row(p.bins, iz));
+        out += fmt::format("{},{}\n", (iz + 0.5) * p.bin, bins_row(p.bins, r, iz));
+    return out;
+}
+
+std::string wall_profile_csv(const analysis::WallProfile& w) {
+    std::string out = "z,walls_fx,walls_fz,walls_normal\n";
+    for (std::size_t iz = 0; iz < w.fx.size(); ++iz)
+        out += fmt::format("{},{},{},{}\n", (iz + 0.5) * w.bin, w.fx[iz], w.fz[iz], w.normal[iz]);
     return out;
 }
 

@@ -16,6 +16,8 @@ std::string fields_csv(const analysis::FieldMaps& maps);
 // if the rows do not form a full grid.
 analysis::FieldMaps field_maps_from_columns(const analysis::Columns& columns);
 std::string profile_csv(const analysis::Profile& profile);
+// wall_profile.csv: z, walls_fx, walls_fz, walls_normal (see analysis::WallProfile).
+std::string wall_profile_csv(const analysis::WallProfile& walls);
 // The run's provenance (the build that ran it; none for a run written before config.toml
 // recorded it) ends the summary: chuteflow_version, chuteflow_commit, build_compiler,
 // build_flags, build_isa (null without one), as in performance.json.

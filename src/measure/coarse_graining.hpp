@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 namespace chuteflow::measure {
 
@@ -34,6 +35,41 @@ void for_each_slab_share(double c, double r, double bin, std::size_t count, bool
         if (f <= 0.0) continue;
         const long target = periodic ? ((k % n) + n) % n : std::clamp(k, 0L, n - 1);
         share(static_cast<std::size_t>(target), f);
+    }
+}
+
+// A contact's share of a bin's stress is the fraction of its branch (a segment in the (y, z)
+// plane, from (y0, z0) by (ly, lz)) lying in the bin: so that the contact part of a bin's
+// stress is the mean, over the bin, of the force crossing each plane in it. Calls
+// piece(y, z, fraction) for each piece of the segment between the grid lines y = k bin_y and
+// z = k bin_z (and the extra lines y = cut), with the piece's midpoint; the fractions sum to
+// one. `cuts` is scratch space.
+template <typename Piece>
+void for_each_segment_piece(double y0, double z0, double ly, double lz, double bin_y, double bin_z,
+                            const std::vector<double>& extra_y, std::vector<double>& cuts,
+                            Piece&& piece) {
+    cuts.clear();
+    cuts.push_back(0.0);
+    cuts.push_back(1.0);
+    const auto lines = [&](double start, double length, double bin) {
+        if (length == 0.0) return;
+        const double a = std::min(start, start + length), b = std::max(start, start + length);
+        for (double k = std::ceil(a / bin); k * bin < b; k += 1.0)
+            cuts.push_back((k * bin - start) / length);
+    };
+    lines(y0, ly, bin_y);
+    lines(z0, lz, bin_z);
+    if (ly != 0.0)
+        for (double y : extra_y) {
+            const double s = (y - y0) / ly;
+            if (s > 0.0 && s < 1.0) cuts.push_back(s);
+        }
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+        const double f = cuts[k + 1] - cuts[k];
+        if (!(f > 0.0)) continue;
+        const double s = 0.5 * (cuts[k] + cuts[k + 1]);
+        piece(y0 + s * ly, z0 + s * lz, f);
     }
 }
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 namespace chuteflow::measure {
 
@@ -23,10 +24,12 @@ constexpr double kMinGrainsForGradient = 6.0;
 constexpr double kMinSpreadFraction = 0.05;
 
 // Weighted least squares of v on the selected columns of x = (1, dy, dz), at most 3.
-// Returns the residual sum of squares over the three components and the degrees of freedom
-// sum w - tr(A^-1 B) (A = X^T W X, B = X^T W^2 X), which make the estimate unbiased.
+// Returns the residual sums of products of the components (the stress components' order)
+// and the degrees of freedom sum w - tr(A^-1 B) (A = X^T W X, B = X^T W^2 X), which make
+// the estimate unbiased.
 struct Residual {
-    double rss = 0, dof = 0;
+    std::array<double, kKineticComponents> rss{};
+    double dof = 0;
 };
 
 Residual fit_bin(const double* m, double min_var_y, double min_var_z) {
@@ -75,14 +78,19 @@ Residual fit_bin(const double* m, double min_var_y, double min_var_z) {
         for (int j = 0; j < p; ++j) trace += inv[i][j] * B[col[j]][col[i]];
     r.dof = s - trace;
     if (r.dof <= 1e-12 * s) return {};
-    for (int c = 0; c < 3; ++c) {
-        const double* v = m + 12 + 4 * c;
-        const double b[3] = {v[0], v[1], v[2]};
-        double explained = 0.0;
+    // The fit's part of sum w v_a v_b: b_a^T A^-1 b_b (b_a = X^T W v_a).
+    const auto explained = [&](int a, int b) {
+        const double* va = m + 12 + 4 * a;
+        const double* vb = m + 12 + 4 * b;
+        double e = 0.0;
         for (int i = 0; i < p; ++i)
-            for (int j = 0; j < p; ++j) explained += b[col[i]] * inv[i][j] * b[col[j]];
-        r.rss += std::max(0.0, v[3] - explained);
-    }
+            for (int j = 0; j < p; ++j) e += va[col[i]] * inv[i][j] * vb[col[j]];
+        return e;
+    };
+    for (int c = 0; c < 3; ++c) r.rss[c] = std::max(0.0, m[12 + 4 * c + 3] - explained(c, c));
+    r.rss[3] = m[24] - explained(0, 1);
+    r.rss[4] = m[25] - explained(0, 2);
+    r.rss[5] = m[26] - explained(1, 2);
     return r;
 }
 
@@ -92,27 +100,41 @@ void fold(const BlockMoments& block, BinSums& sums, double span_y, double span_z
     const double vy = kMinSpreadFraction * span_y, vz = kMinSpreadFraction * span_z;
     for (std::size_t b = 0; b < block.size(); ++b) {
         const Residual r = fit_bin(block.m.data() + b * BlockMoments::kPerBin, vy * vy, vz * vz);
-        sums.thermal[b] += r.rss;
+        for (std::size_t k = 0; k < kKineticComponents; ++k) sums.kinetic[k][b] += r.rss[k];
         sums.dof[b] += r.dof;
     }
 }
 
 } // namespace
 
+namespace {
+// Every per-bin array of the sums, in one order (for resizing and adding alike).
+template <typename Sums>
+auto arrays(Sums& s) {
+    std::array<decltype(&s.volume), 6 + kKineticComponents + kStressComponents> a{
+        &s.volume, &s.mass, &s.px, &s.py, &s.pz, &s.dof};
+    for (std::size_t k = 0; k < kKineticComponents; ++k) a[6 + k] = &s.kinetic[k];
+    for (std::size_t k = 0; k < kStressComponents; ++k)
+        a[6 + kKineticComponents + k] = &s.contact[k];
+    return a;
+}
+} // namespace
+
 void BinSums::resize(std::size_t bins) {
-    for (auto* v : {&volume, &mass, &px, &py, &pz, &thermal, &dof}) v->resize(bins, 0.0);
+    for (auto* v : arrays(*this)) v->resize(bins, 0.0);
+}
+
+bool BinSums::consistent() const {
+    for (const auto* v : arrays(*this))
+        if (v->size() != size()) return false;
+    return true;
 }
 
 void BinSums::add(const BinSums& o) {
-    for (std::size_t b = 0; b < o.size(); ++b) {
-        volume[b] += o.volume[b];
-        mass[b] += o.mass[b];
-        px[b] += o.px[b];
-        py[b] += o.py[b];
-        pz[b] += o.pz[b];
-        thermal[b] += o.thermal[b];
-        dof[b] += o.dof[b];
-    }
+    const auto to = arrays(*this);
+    const auto from = arrays(o);
+    for (std::size_t a = 0; a < to.size(); ++a)
+        for (std::size_t b = 0; b < o.size(); ++b) (*to[a])[b] += (*from[a])[b];
 }
 
 void BlockMoments::add(std::size_t bin, double w, double dy, double dz, double vx, double vy,
@@ -139,6 +161,9 @@ void BlockMoments::add(std::size_t bin, double w, double dy, double dz, double v
         s[2] += w * v[c] * dz;
         s[3] += w * v[c] * v[c];
     }
+    q[24] += w * vx * vy;
+    q[25] += w * vx * vz;
+    q[26] += w * vy * vz;
 }
 
 void BlockMoments::add(const BlockMoments& o) {
@@ -155,9 +180,11 @@ FieldAccumulator::FieldAccumulator(const core::Channel& channel, double bin, int
     thread_centre_.resize(threads_);
     thread_grid_block_.resize(threads_);
     thread_centre_block_.resize(threads_);
+    thread_cuts_.resize(threads_);
 }
 
-void FieldAccumulator::add_sample(const core::Particles& p) {
+void FieldAccumulator::add_sample(const core::Particles& p,
+                                  const std::vector<core::ContactForce>* contacts) {
     const std::size_t n = p.size();
     double top = 0.0;
     for (std::size_t i = 0; i < n; ++i) top = std::max(top, p.z[i] + p.radius[i]);
@@ -221,6 +248,10 @@ void FieldAccumulator::add_sample(const core::Particles& p) {
             });
         }
     }
+    if (contacts) {
+        add_contacts(p, *contacts, nz);
+        ++contact_samples_;
+    }
     for (int t = 0; t < threads_; ++t) {
         grid_.add(thread_grid_[t]);
         centre_.add(thread_centre_[t]);
@@ -237,29 +268,106 @@ void FieldAccumulator::add_sample(const core::Particles& p) {
     }
 }
 
+// Into the threads' sums of this sample, before add_sample adds them up.
+void FieldAccumulator::add_contacts(const core::Particles& p,
+                                    const std::vector<core::ContactForce>& contacts,
+                                    std::size_t nz) {
+    const double width = channel_.width, mid = 0.5 * width;
+    const double lo = std::max(0.0, mid - kProfileHalfBand),
+                 hi = std::min(width, mid + kProfileHalfBand);
+    const bool periodic_y = channel_.periodic_y;
+    const std::size_t n = contacts.size();
+#pragma omp parallel num_threads(threads_)
+    {
+        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+        BinSums& g = thread_grid_[t];
+        BinSums& c = thread_centre_[t];
+        std::vector<double>& cuts = thread_cuts_[t];
+        // The band's edges are cut lines too (their periodic images across a seam).
+        std::vector<double> band_edges;
+        for (std::size_t k = n * t / nt; k < n * (t + 1) / nt; ++k) {
+            const core::ContactForce& q = contacts[k];
+            const double y0 = p.y[q.i], z0 = p.z[q.i];
+            const core::Vec3 f = q.force, l = q.branch;
+            // Beyond the maps (or not a number): left out, as the grain is.
+            if (!(z0 < kMaxHeight && z0 + l.z < kMaxHeight)) continue;
+            const std::array<double, kStressComponents> s{-f.x * l.x, -f.y * l.y, -f.z * l.z,
+                                                          -f.x * l.y, -f.x * l.z, -f.y * l.z,
+                                                          -f.y * l.x, -f.z * l.x, -f.z * l.y};
+            band_edges.clear();
+            if (periodic_y) {
+                const double a = std::min(y0, y0 + l.y), b = std::max(y0, y0 + l.y);
+                for (double m = std::floor(a / width); m * width <= b; m += 1.0) {
+                    band_edges.push_back(lo + m * width);
+                    band_edges.push_back(hi + m * width);
+                }
+            } else {
+                band_edges = {lo, hi};
+            }
+            for_each_segment_piece(
+                y0, z0, l.y, l.z, bin_y_, bin_z_, band_edges, cuts,
+                [&](double y, double z, double fraction) {
+                    if (periodic_y) y -= width * std::floor(y / width);
+                    const auto row = static_cast<std::size_t>(
+                        std::clamp(std::floor(z / bin_z_), 0.0, static_cast<double>(nz - 1)));
+                    const auto column = static_cast<std::size_t>(
+                        std::clamp(std::floor(y / bin_y_), 0.0, static_cast<double>(ny_ - 1)));
+                    const bool in_band = y >= lo && y <= hi;
+                    for (std::size_t a = 0; a < kStressComponents; ++a) {
+                        g.contact[a][row * ny_ + column] += fraction * s[a];
+                        if (in_band) c.contact[a][row] += fraction * s[a];
+                    }
+                });
+        }
+    } // the threads' sums are added with the grains' (add_sample)
+    // The side walls' load by the contact point's height (few contacts: one pass).
+    for (auto& w : walls_)
+        if (w.size() < nz) w.resize(nz, 0.0);
+    for (const core::ContactForce& q : contacts) {
+        if (q.j != core::ContactForce::kLeftWall && q.j != core::ContactForce::kRightWall) continue;
+        const double z = p.z[q.i] + q.branch.z;
+        if (!(z < kMaxHeight)) continue;
+        const auto row = static_cast<std::size_t>(
+            std::clamp(std::floor(z / bin_z_), 0.0, static_cast<double>(nz - 1)));
+        // What the grains exert on the wall: minus the force on the grain.
+        walls_[0][row] -= q.force.x;
+        walls_[1][row] -= q.force.z;
+        walls_[2][row] += q.j == core::ContactForce::kLeftWall ? q.force.y : -q.force.y;
+    }
+}
+
 void FieldAccumulator::reset() {
     grid_ = {};
     centre_ = {};
     grid_block_ = {};
     centre_block_ = {};
-    samples_ = block_seen_ = 0;
+    walls_ = {};
+    samples_ = contact_samples_ = block_seen_ = 0;
 }
 
 FieldAccumulator::State FieldAccumulator::state() const {
-    return {samples_, grid_, centre_, block_seen_, grid_block_, centre_block_};
+    return {samples_,    contact_samples_, grid_,         centre_,
+            block_seen_, grid_block_,      centre_block_, walls_};
 }
 
 void FieldAccumulator::restore(State s) {
-    if (s.grid.size() % ny_ != 0 || s.centre.size() != s.grid.size() / ny_ ||
-        s.grid_block.size() != s.grid.size() || s.centre_block.size() != s.centre.size() ||
-        s.block_samples_seen >= block_samples_)
+    if (!s.grid.consistent() || !s.centre.consistent() || s.grid.size() % ny_ != 0 ||
+        s.centre.size() != s.grid.size() / ny_ || s.grid_block.size() != s.grid.size() ||
+        s.grid_block.m.size() % BlockMoments::kPerBin != 0 ||
+        s.centre_block.size() != s.centre.size() ||
+        s.centre_block.m.size() % BlockMoments::kPerBin != 0 ||
+        s.block_samples_seen >= block_samples_ || s.contact_samples > s.samples ||
+        s.walls[1].size() != s.walls[0].size() || s.walls[2].size() != s.walls[0].size() ||
+        s.walls[0].size() > s.centre.size())
         throw std::invalid_argument("field sums do not fit the grid");
     samples_ = s.samples;
+    contact_samples_ = s.contact_samples;
     grid_ = std::move(s.grid);
     centre_ = std::move(s.centre);
     block_seen_ = s.block_samples_seen;
     grid_block_ = std::move(s.grid_block);
     centre_block_ = std::move(s.centre_block);
+    walls_ = std::move(s.walls);
 }
 
 BinAverages FieldAccumulator::average(const BinSums& closed, const BlockMoments& open,
@@ -278,7 +386,26 @@ BinAverages FieldAccumulator::average(const BinSums& closed, const BlockMoments&
         a.vx[b] = s.px[b] * inv;
         a.vy[b] = s.py[b] * inv;
         a.vz[b] = s.pz[b] * inv;
-        if (s.dof[b] > 0.0) a.T[b] = s.thermal[b] / (3.0 * s.dof[b]);
+        if (s.dof[b] > 0.0)
+            a.T[b] = (s.kinetic[0][b] + s.kinetic[1][b] + s.kinetic[2][b]) / (3.0 * s.dof[b]);
+    }
+    if (contact_samples_ != samples_) return a; // some samples without their contacts
+    for (std::size_t k = 0; k < kKineticComponents; ++k) {
+        auto& kinetic = a.stress_kinetic[k];
+        kinetic.assign(bins, 0.0);
+        // The bin's mass per volume times <v'_a v'_b> (per unit of mass, as T is).
+        for (std::size_t b = 0; b < bins; ++b)
+            if (s.dof[b] > 0.0)
+                kinetic[b] = s.mass[b] / (bin_volume[b] * static_cast<double>(samples_)) *
+                             s.kinetic[k][b] / s.dof[b];
+    }
+    for (std::size_t k = 0; k < kStressComponents; ++k) {
+        const auto& kinetic = a.stress_kinetic[analysis::kinetic_component(k)];
+        auto& total = a.stress[k];
+        total.assign(bins, 0.0);
+        for (std::size_t b = 0; b < bins; ++b)
+            total[b] =
+                kinetic[b] + s.contact[k][b] / (bin_volume[b] * static_cast<double>(samples_));
     }
     return a;
 }
@@ -289,6 +416,7 @@ FieldMaps FieldAccumulator::maps() const {
     m.nz = grid_.size() / ny_;
     m.bin_y = bin_y_;
     m.bin_z = bin_z_;
+    m.periodic_y = channel_.periodic_y;
     m.bins = average(grid_, grid_block_, bin_y_,
                      std::vector<double>(grid_.size(), channel_.length * bin_y_ * bin_z_));
     return m;
@@ -304,6 +432,23 @@ Profile FieldAccumulator::profile() const {
         centre_, centre_block_, pr.band_hi - pr.band_lo,
         std::vector<double>(centre_.size(), channel_.length * (pr.band_hi - pr.band_lo) * bin_z_));
     return pr;
+}
+
+} // namespace chuteflow::measure
+
+namespace chuteflow::measure {
+
+WallProfile FieldAccumulator::wall_profile() const {
+    WallProfile w;
+    w.bin = bin_z_;
+    if (samples_ == 0 || contact_samples_ != samples_) return w;
+    const double per = 1.0 / (bin_z_ * static_cast<double>(samples_));
+    for (auto [to, from] :
+         {std::pair{&w.fx, &walls_[0]}, {&w.fz, &walls_[1]}, {&w.normal, &walls_[2]}}) {
+        to->assign(centre_.size(), 0.0);
+        for (std::size_t k = 0; k < from->size(); ++k) (*to)[k] = (*from)[k] * per;
+    }
+    return w;
 }
 
 } // namespace chuteflow::measure

@@ -13,22 +13,38 @@
 // (a core oscillating sideways: u changes from block to block) do not count. A bin's block
 // with too few grains, or grains all at one position, is fitted by its mean alone; one with
 // at most one grain's worth of mass carries no information on the spread and is skipped.
+//
+// The stress (docs/rheology.md) is the same residual as a tensor (its kinetic part: the bin's
+// mass per volume times <v'_a v'_b>, whose trace / 3 is rho_p nu T) plus the contacts' part:
+// each contact's -f_a l_b (f the force on grain i, l the branch from i, see
+// core::ContactForce) shared among the bins its branch crosses in proportion to the length
+// in each (measure/coarse_graining.hpp), over the bin's volume. Samples given no contacts
+// (a single-time map) leave the stress out of the averages.
 #include "analysis/fields.hpp"
 #include "core/channel.hpp"
+#include "core/observer.hpp"
 #include "core/particles.hpp"
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
 namespace chuteflow::measure {
 
+using analysis::kKineticComponents;
+using analysis::kStressComponents; // their order: analysis::kStressNames
+
 // Sums over the window, per bin: volume, mass and momentum shares (samples x grains x
-// share), and from the blocks already closed the residual m |v - u|^2 and its degrees of
-// freedom (in mass units).
+// share); from the blocks already closed the residual m (v - u)_a (v - u)_b (the stress
+// components' order, the symmetric six) and its degrees of freedom (in mass units); the
+// contacts' -f_a l_b shares.
 struct BinSums {
-    std::vector<double> volume, mass, px, py, pz, thermal, dof;
+    std::vector<double> volume, mass, px, py, pz, dof;
+    std::array<std::vector<double>, kKineticComponents> kinetic;
+    std::array<std::vector<double>, kStressComponents> contact;
     void resize(std::size_t bins);
     std::size_t size() const { return volume.size(); }
+    bool consistent() const;        // every array of size()
     void add(const BinSums& other); // other.size() <= size()
 };
 
@@ -36,8 +52,8 @@ struct BinSums {
 // share, d = (y - y_c, z - z_c) the grain's offset from the bin centre).
 struct BlockMoments {
     // Per bin: w, w^2, w d (2), w d d^T (3), w^2 d (2), w^2 d d^T (3), then for each velocity
-    // component v: w v, w v d (2), w v^2.
-    static constexpr std::size_t kPerBin = 24;
+    // component v: w v, w v d (2), w v^2, then w vx vy, w vx vz, w vy vz.
+    static constexpr std::size_t kPerBin = 27;
     std::vector<double> m; // bin-major
     void resize(std::size_t bins) { m.resize(bins * kPerBin, 0.0); }
     std::size_t size() const { return m.size() / kPerBin; }
@@ -48,6 +64,10 @@ struct BlockMoments {
 using analysis::BinAverages;
 using analysis::FieldMaps;
 using analysis::Profile;
+using analysis::WallProfile;
+
+// The side walls' load by height (WallProfile's fx, fz, normal), summed over samples.
+using WallSums = std::array<std::vector<double>, 3>;
 
 class FieldAccumulator {
 public:
@@ -63,23 +83,29 @@ public:
     FieldAccumulator(const core::Channel& channel, double bin, int threads,
                      std::size_t block_samples = 1);
 
-    void add_sample(const core::Particles& p);
+    // `contacts`: every contact of the force evaluation at this state (null: the sample
+    // carries no stress, see maps()).
+    void add_sample(const core::Particles& p,
+                    const std::vector<core::ContactForce>* contacts = nullptr);
     void reset(); // forget every sample
 
     // The accumulated sums, for checkpoints.
     struct State {
-        std::size_t samples = 0;
+        std::size_t samples = 0, contact_samples = 0; // of which given their contacts
         BinSums grid, centre;
         std::size_t block_samples_seen = 0; // samples in the open block
         BlockMoments grid_block, centre_block;
+        WallSums walls;
     };
     State state() const;
     // Throws std::invalid_argument if the state does not fit this grid.
     void restore(State s);
     std::size_t samples() const { return samples_; }
-    // The averages so far (the open block's residuals included).
+    // The averages so far (the open block's residuals included); the stress only if every
+    // sample came with its contacts.
     FieldMaps maps() const;
     Profile profile() const;
+    WallProfile wall_profile() const; // empty unless every sample had its contacts
 
 private:
     // span_y: the y extent the bins' offsets spread over (a bin, or the profile's band).
@@ -90,11 +116,16 @@ private:
     std::size_t ny_;
     int threads_;
     std::size_t block_samples_;
-    std::size_t samples_ = 0, block_seen_ = 0;
+    // One sample's contacts into the threads' sums (nz rows of bins).
+    void add_contacts(const core::Particles& p, const std::vector<core::ContactForce>& contacts,
+                      std::size_t nz);
+    std::size_t samples_ = 0, contact_samples_ = 0, block_seen_ = 0;
     BinSums grid_, centre_;
     BlockMoments grid_block_, centre_block_;
+    WallSums walls_;
     std::vector<BinSums> thread_grid_, thread_centre_;
     std::vector<BlockMoments> thread_grid_block_, thread_centre_block_;
+    std::vector<std::vector<double>> thread_cuts_; // scratch of the contacts' splitting
 };
 
 } // namespace chuteflow::measure

@@ -1,5 +1,6 @@
 #pragma once
-// Feeds a FieldAccumulator every `sample_every` steps inside a time window [start, stop].
+// Feeds a FieldAccumulator every `sample_every` steps inside a time window [start, stop],
+// with the grains and their contacts.
 #include "core/observer.hpp"
 #include "measure/field_accumulator.hpp"
 
@@ -19,12 +20,15 @@ public:
     double start() const { return start_; }
     double stop() const { return stop_; }
     bool reads_grains(std::uint64_t step) const override { return step % every_ == 0; }
+    // The stress needs the contacts of each sample (recorded at every sample step, window or
+    // not: the observer knows steps, not times; a cost of the sample steps only).
+    bool reads_contacts(std::uint64_t step) const override { return reads_grains(step); }
     void on_step(const core::StepView& view) override {
         if (!reads_grains(view.step)) return;
         // Half a step of slack: sample times are whole multiples of dt.
         const double slack = 0.5 * view.dt;
         if (view.time + slack >= start_ && view.time - slack <= stop_)
-            fields_.add_sample(view.particles);
+            fields_.add_sample(view.particles, view.contacts);
     }
 
 private:
