@@ -4,6 +4,7 @@
     import chuteflow_data as cd
     run = cd.load_run("runs/default")
     run.summary["regime"], run.timeseries["vx_mean"], run.fields["T"]   # T[iz, iy]
+    run.fields["s_xz"], run.fields["mu_eff"], run.walls["walls_fz"]     # stress, rheology
     run.fields.y, run.fields.z                                           # bin centres (D)
     sweep = cd.load_sweep("runs/reduced_sweep")
     sweep.table["V_L"], sweep.scaling["velocity_alpha_quarter"]["A"]
@@ -29,6 +30,10 @@ UNITS = {
     "median_z": "D", "com_y": "D", "base_fx": "mg", "base_fy": "mg", "base_fz": "mg",
     "walls_fx": "mg", "walls_fy": "mg", "walls_fz": "mg", "walls_fn": "mg", "y": "D", "z": "D",
     "nu": "1", "vx": "sqrt(gD)", "vy": "sqrt(gD)", "vz": "sqrt(gD)", "T": "gD",
+    "pressure": "mg/D^2", "shear_stress": "mg/D^2", "mu_eff": "1", "shear_rate": "sqrt(g/D)",
+    "inertial_number": "1", "walls_normal": "mg",
+    **{f"s_{c}": "mg/D^2" for c in ("xx", "yy", "zz", "xy", "xz", "yz", "yx", "zx", "zy")},
+    **{f"s_kin_{c}": "mg/D^2" for c in ("xx", "yy", "zz", "xy", "xz", "yz")},
 }
 
 
@@ -88,17 +93,20 @@ class Run:
     fields: Maps
     final: Maps | None  # the maps of the last sample (fields_final.csv), when written
     performance: dict | None
+    walls: dict | None = None  # wall_profile.csv (the side walls' load by height), when written
 
 
 def load_run(path):
     d = Path(path)
     final = d / "fields_final.csv"
     perf = d / "performance.json"
+    walls = d / "wall_profile.csv"
     return Run(d, json.loads(need(d / "summary.json").read_text()),
                read_columns(d / "timeseries.csv"), read_columns(d / "profile.csv"),
                grid(read_columns(d / "fields.csv")),
                grid(read_columns(final)) if final.exists() else None,
-               json.loads(perf.read_text()) if perf.exists() else None)
+               json.loads(perf.read_text()) if perf.exists() else None,
+               read_columns(walls) if walls.exists() else None)
 
 
 @dataclass

@@ -6,7 +6,9 @@
 Called by `chuteflow report DIR`. A run directory (summary.json, timeseries.csv,
 profile.csv, fields.csv) gives the paper's Fig. 2, 3 and 5 style figures: V(t) with its
 fitted saturation, the kinetic energy, vertical profiles of nu, v_x and T with the centre
-of mass and the median marked, (y, z) maps of nu and T, and the secondary flow (v_y, v_z).
+of mass and the median marked, (y, z) maps of nu and T, and the secondary flow (v_y, v_z);
+with the stress columns, maps of P, mu_eff and I, mu(I) with its fit, the kinetic-theory
+pressure ratio of the gas and the momentum balance (python/rheology.py).
 A sweep directory (phase_diagram.csv, scaling.json) gives the phase diagram with regime
 labels (Fig. 5), mu_b and mu_w against theta (Fig. 4a), C_M against tan(theta) with its fit
 (Fig. 4b), the wall weight ratio (Fig. 6) and the scaling collapse V_L / H^(1/4) against
@@ -29,6 +31,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import chuteflow_data as cd  # noqa: E402
+import rheology as rh  # noqa: E402
 
 REGIME_COLOURS = {"U": "tab:gray", "R": "tab:blue", "S": "tab:purple", "C": "tab:red",
                   "A": "tab:orange", "B": "tab:green", "G": "tab:cyan"}
@@ -183,11 +186,76 @@ def run_figures(d, out):
     save(fig, out, "secondary_flow.png", figures)
 
     frame_figures(d, out, figures, top)
+    rheology_figures(d, out, figures, top)
 
     keys = ["N", "mass_holdup", "angle_deg", "V_L", "V_L_err", "tau", "mu_b", "mu_w", "com_z",
             "median_z", "wall_weight_ratio", "steady", "regime", "regime_ambiguous", "H_C"]
     table = [(k, summary.get(k)) for k in keys if k in summary]
     return figures, table, f"chuteflow run {d.name}"
+
+
+def rheology_figures(d, out, figures, top):
+    """rheology_maps.png: pressure, mu_eff and I over (y, z); mu_of_I.png: mu_eff against I in
+    the dense bins with the mu(I) fit; kinetic_theory.png: the measured pressure over the
+    kinetic theory's in the gas; stress_balance.png: the momentum flux across each row
+    against the weight above it less the walls' share (python/rheology.py). Nothing for a
+    fields.csv without the stress columns."""
+    try:
+        w = rh.Window(d)
+    except MissingData:
+        return
+    m = w.maps
+    ys, zs = m.y, m.z
+    panels = [("pressure", "P  [mg/D²]", "magma", m["pressure"]),
+              ("mu_eff", "μ_eff = |τ| / P", "coolwarm", np.clip(m["mu_eff"], 0, 1.5)),
+              ("inertial_number", "log₁₀ I", "viridis",
+               np.log10(np.where(m["inertial_number"] > 0, m["inertial_number"], np.nan)))]
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 2.6 * len(panels)), sharex=True)
+    for ax, (key, label, cmap, values) in zip(axes, panels):
+        mesh = ax.pcolormesh(ys, zs, np.where(w.seen, values, np.nan), shading="nearest",
+                             cmap=cmap)
+        fig.colorbar(mesh, ax=ax, label=label)
+        ax.set_ylim(0, top)
+        ax.set_ylabel("z  [D]")
+    axes[-1].set_xlabel("y  [D]")
+    save(fig, out, "rheology_maps.png", figures)
+
+    I, mu = w.dense_mu_i()
+    fit = rh.fit_mu_of_i(I, mu)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.semilogx(I, mu, ".", ms=3, alpha=0.5, label=f"bins with ν ≥ {rh.DENSE_NU}")
+    if fit:
+        grid_i = np.geomspace(max(fit["I_range"][0], 1e-4), fit["I_range"][1], 100)
+        ax.semilogx(grid_i, rh.mu_of_i(grid_i, fit["mu_s"], fit["mu_2"], fit["I_0"]), "k-",
+                    label=f"μ_s = {fit['mu_s']:.3f} ± {fit['mu_s_err']:.2g}, "
+                    f"μ₂ = {fit['mu_2']:.3f} ± {fit['mu_2_err']:.2g}, "
+                    f"I₀ = {fit['I_0']:.3g} ± {fit['I_0_err']:.2g}")
+    ax.set_xlabel("I")
+    ax.set_ylabel("μ_eff")
+    ax.legend(fontsize=7)
+    save(fig, out, "mu_of_I.png", figures)
+
+    ratio = w.kinetic_ratio()
+    if np.isfinite(ratio).any():
+        fig, ax = plt.subplots(figsize=(9, 4))
+        mesh = ax.pcolormesh(ys, zs, ratio, shading="nearest", cmap="RdBu_r", vmin=0, vmax=2)
+        fig.colorbar(mesh, ax=ax, label="P / P_kinetic theory")
+        ax.set_xlabel("y  [D]")
+        ax.set_ylabel("z  [D]")
+        ax.set_title(f"gas bins (ν < {rh.GAS_NU}), e = {w.restitution:g}")
+        save(fig, out, "kinetic_theory.png", figures)
+
+    b = w.balance()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5), sharey=True)
+    for ax, flux, load, label in [(axes[0], "flux_z", "load_z", "z"),
+                                  (axes[1], "flux_x", "load_x", "x")]:
+        ax.plot(b[flux], b["z"], "b-", label=f"momentum flux across z ({label})")
+        ax.plot(b[load], b["z"], "k--", label="weight above − walls' share")
+        ax.set_xlabel("per unit length  [mg/D]")
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("z  [D]")
+    axes[0].set_ylim(0, top)
+    save(fig, out, "stress_balance.png", figures)
 
 
 # Frames drawn in the strip of a run's time-resolved maps.

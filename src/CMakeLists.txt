@@ -148,6 +148,7 @@ include(GNUInstallDirs)
 install(TARGETS chuteflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/python/chuteflow_report.py
               ${PROJECT_SOURCE_DIR}/python/chuteflow_data.py
+              ${PROJECT_SOURCE_DIR}/python/rheology.py
               ${PROJECT_SOURCE_DIR}/python/validation_report.py
               ${PROJECT_SOURCE_DIR}/python/validation_table.py
               ${PROJECT_SOURCE_DIR}/python/time_to_solution.py
