@@ -61,6 +61,8 @@ add_library(chuteflow_io
   io/run_files.cpp
   io/stop_record.cpp
   io/frame_file.cpp
+  io/lammps_input.cpp
+  io/lammps_output.cpp
   io/sweep_file.cpp
   io/vtp_writer.cpp
 )
@@ -90,6 +92,7 @@ add_library(chuteflow_app
   app/checkpoint.cpp
   app/export_state.cpp
   app/frame_series.cpp
+  app/lammps_exchange.cpp
   app/known_stop.cpp
   app/run_lock.cpp
   app/prepared_run.cpp

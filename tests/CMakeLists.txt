@@ -21,6 +21,7 @@ add_executable(chuteflow_tests
   test_cli.cpp
   test_fields.cpp
   test_stress.cpp
+  test_lammps.cpp
   test_analysis.cpp
   test_measurements.cpp
   test_checkpoint.cpp

@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace chuteflow::app {
 
@@ -15,6 +16,11 @@ inline constexpr const char* kTimeseriesFile = "timeseries.csv";
 inline constexpr const char* kFieldsFile = "fields.csv";
 inline constexpr const char* kFieldsHdf5File = "fields.h5";
 inline constexpr const char* kWallProfileFile = "wall_profile.csv";
+
+// timeseries.csv's columns (DESIGN.md), in order.
+inline const std::vector<std::string> kTimeseriesColumns = {
+    "t",       "vx_mean", "kinetic_energy", "com_z",    "median_z", "com_y",   "base_fx",
+    "base_fy", "base_fz", "walls_fx",       "walls_fy", "walls_fz", "walls_fn"};
 inline constexpr const char* kProfileFile = "profile.csv";
 // The x-averaged maps of the run's last sample alone (fields.csv's columns): the paper's
 // single-time panels (Fig. 5, right).

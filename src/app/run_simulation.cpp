@@ -35,10 +35,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kTimeseriesColumns = {
-    "t",       "vx_mean", "kinetic_energy", "com_z",    "median_z", "com_y",   "base_fx",
-    "base_fy", "base_fz", "walls_fx",       "walls_fy", "walls_fz", "walls_fn"};
-
 std::vector<double> row_values(const measure::TimeseriesRow& r) {
     const core::Vec3 walls = r.boundary.walls();
     return {r.t,     r.vx_mean,         r.kinetic_energy,         r.com_z,           r.median_z,

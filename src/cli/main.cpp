@@ -1,6 +1,7 @@
 // The chuteflow command: argument parsing and dispatch only.
 #include "app/benchmark.hpp"
 #include "app/export_state.hpp"
+#include "app/lammps_exchange.hpp"
 #include "app/prepared_run.hpp"
 #include "app/provenance.hpp"
 #include "app/report.hpp"
@@ -137,6 +138,34 @@ int main(int argc, char** argv) {
     std::string export_dir, export_file;
     export_cmd->add_option("dir", export_dir, "Run directory")->required();
     export_cmd->add_option("file", export_file, "Init file to write (CSV)")->required();
+    // A point to LAMMPS and back (docs/lammps.md).
+    auto* export_to = cli.add_subcommand("export", "Write a point as another engine's input");
+    auto* export_lammps = export_to->add_subcommand(
+        "lammps", "LAMMPS input (in.chute, data.chute) of a configuration, same physics");
+    export_to->require_subcommand(1);
+    chuteflow::app::LammpsExportOptions lammps_export;
+    export_lammps->add_option("config", lammps_export.config_path, "Configuration file (TOML)")
+        ->required();
+    export_lammps->add_option("dir", lammps_export.dir, "Directory to write and run LAMMPS in")
+        ->required();
+    export_lammps->add_option("--set", lammps_export.overrides,
+                              "Override a key: section.key=value (repeatable)");
+    export_lammps->add_option("--from", lammps_export.from_run,
+                              "Start from this run directory's latest checkpoint");
+    export_lammps
+        ->add_option("--dump-interval", lammps_export.dump_interval,
+                     "Time between the window's dumps of the grains (default: "
+                     "output.sample_interval)")
+        ->check(number_check(false));
+    auto* import_from = cli.add_subcommand("import", "Read another engine's run as a run");
+    auto* import_lammps = import_from->add_subcommand(
+        "lammps", "A LAMMPS run of an export as a run directory (timeseries, fields, summary)");
+    import_from->require_subcommand(1);
+    std::string import_source, import_run;
+    import_lammps->add_option("lammps_dir", import_source, "The export's directory, run")
+        ->required();
+    import_lammps->add_option("run_dir", import_run, "Run directory to write")->required();
+
     auto* bench = cli.add_subcommand("bench", "Throughput on a standard problem (grain-steps/s)");
     chuteflow::app::BenchOptions bench_options;
     bench->add_option("name", bench_options.name, "protocol (default), dense, deep or scaling");
@@ -169,7 +198,7 @@ int main(int argc, char** argv) {
     }
     if (cli.get_subcommands().empty()) {
         std::cerr << "chuteflow: error: a subcommand is required (run, sweep, analyze, report, "
-                     "bench, export-state; --help)\n";
+                     "bench, export-state, export, import; --help)\n";
         return 2;
     }
     try {
@@ -178,6 +207,24 @@ int main(int argc, char** argv) {
             const auto e = chuteflow::app::export_state(export_dir, export_file);
             std::cerr << fmt::format("chuteflow: {} grains at t = {} written to {}\n", e.grains,
                                      e.time, export_file);
+            return 0;
+        }
+        if (*export_lammps) {
+            const auto e = chuteflow::app::export_lammps(lammps_export);
+            std::cerr << fmt::format(
+                "chuteflow: {} grains{} and {} steps written to {}/in.chute (the window's dump: "
+                "~{:.2g} GB); run there: lmp -in in.chute, then: chuteflow import lammps {} "
+                "RUN_DIR\n",
+                e.grains, e.glued ? fmt::format(" on {} glued grains", e.glued) : "", e.steps,
+                lammps_export.dir, e.dump_bytes / 1e9, lammps_export.dir);
+            return 0;
+        }
+        if (*import_lammps) {
+            const auto r = chuteflow::app::import_lammps(import_source, import_run);
+            std::cerr << fmt::format(
+                "chuteflow: {} samples to t = {} and {} dumps of the window imported into {}{}\n",
+                r.rows, r.t_end, r.snapshots, import_run,
+                r.complete ? "" : " (the LAMMPS run stopped before run.duration)");
             return 0;
         }
         if (*bench) {
