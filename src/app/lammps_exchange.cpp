@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kExportedState = "initial_state.csv";
+constexpr const char* kSlurmScript = "lammps.slurm";
 
 std::string read_text(const fs::path& path) {
     std::ifstream in(path);
@@ -117,6 +118,16 @@ LammpsExported export_lammps(const LammpsExportOptions& o) {
                               io::lammps_data(run.params, run.particles));
     io::write_file_atomically((dir / io::kLammpsConfig).string(),
                               io::to_toml(run.config, run.derived_comment));
+    io::write_file_atomically((dir / kSlurmScript).string(),
+                              "#!/bin/bash\n"
+                              "# LAMMPS under MPI on a SLURM allocation: `sbatch lammps.slurm` "
+                              "here (size the allocation and the time to the point).\n"
+                              "#SBATCH --job-name=chuteflow-lammps\n"
+                              "#SBATCH --nodes=1\n"
+                              "#SBATCH --ntasks-per-node=32\n"
+                              "#SBATCH --time=24:00:00\n"
+                              "cd \"$SLURM_SUBMIT_DIR\"\n"
+                              "srun lmp -in in.chute -log log.lammps\n");
     LammpsExported e;
     e.grains = run.particles.size();
     e.glued = run.params.base.x.size();
