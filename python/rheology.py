@@ -192,6 +192,10 @@ def measure(paths):
                      float(np.mean(ts["base_fz"][sel])) / w.length))
     out["base_shear_per_length"] = float(np.mean([b[0] for b in base]))
     out["base_normal_per_length"] = float(np.mean([-b[1] for b in base]))
+    # The stress's own account of the base: the first two rows' fluxes (means over their
+    # planes) extrapolated linearly to z = 0.
+    out["base_shear_from_stress"] = float(1.5 * rows["flux_x"][0] - 0.5 * rows["flux_x"][1])
+    out["base_normal_from_stress"] = float(1.5 * rows["flux_z"][0] - 0.5 * rows["flux_z"][1])
     I = np.concatenate([w.dense_mu_i()[0] for w in windows])
     mu = np.concatenate([w.dense_mu_i()[1] for w in windows])
     # The fit on the mean maps when two windows are given (bins paired by position).
@@ -235,7 +239,8 @@ def main():
               f"({b['flux_z_err'][k]:.2g})  | {b['flux_x'][k]:10.3f} {b['load_x'][k]:9.3f} "
               f"({b['flux_x_err'][k]:.2g})")
     print(json.dumps({k: out[k] for k in ("balance_z", "balance_x", "base_shear_per_length",
-                                          "base_normal_per_length", "mu_of_I",
+                                          "base_shear_from_stress", "base_normal_per_length",
+                                          "base_normal_from_stress", "mu_of_I",
                                           "kinetic_theory_ratio")}, indent=1))
     return 0
 
