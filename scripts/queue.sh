@@ -3,7 +3,9 @@
 # stops them with a checkpoint before it ends. Each entry runs in runs/<name>/ (progress in
 # runs/<name>.log) from its own copy of the binary (runs/<name>-bin/chuteflow, made at its
 # first start), so that rebuilding the project does not change a sweep under way; delete the
-# copy to move an entry to a new build. Points checkpoint every 50 sqrt(D/g) or less and a
+# copy to move an entry to a new build (a point stopped inside its averaging window by a build
+# of an older checkpoint format cannot be continued by a newer one, which says so: let such an
+# entry finish on its copy). Points checkpoint every 50 sqrt(D/g) or less and a
 # sweep skips its finished points, so a later session continues where this one stopped.
 #   bash scripts/queue.sh           start or resume every entry
 #   bash scripts/queue.sh stop      SIGTERM them: each running point writes its checkpoint
