@@ -145,9 +145,12 @@ TEST(Lammps, BumpyBaseCarriesTheWeightInTheImport) {
                                          "[output]\nfield_window = 1\n");
     const std::string summary = slurp(e.imported / "summary.json");
     const double n = std::stod(summary.substr(summary.find("\"N\": ") + 5));
-    for (const char* c : {"vx_mean", "base_fz"}) {
+    // V within 1 %; the base's load, the impacts of a pile settling onto glued grains (noisier:
+    // measured 1.9 % apart), within 4 %: without the glued grains' share LAMMPS' would be a
+    // fraction of it.
+    for (const auto& [c, tolerance] : {std::pair{"vx_mean", 0.01}, std::pair{"base_fz", 0.04}}) {
         const double b = mean_between(e.chuteflow, c, 0.5, 1.5);
-        EXPECT_NEAR(mean_between(e.lammps, c, 0.5, 1.5), b, 0.02 * std::abs(b)) << c;
+        EXPECT_NEAR(mean_between(e.lammps, c, 0.5, 1.5), b, tolerance * std::abs(b)) << c;
     }
     expect_momentum_balance(e.lammps, n, 30.0);
 }
