@@ -95,8 +95,14 @@ def measure(run_dir, cap):
         t_stop, stop = cap, "cap"
     else:
         t_stop, stop = t_end, "not seen"
+    # The CPU time's rate where the run recorded it (its cost whatever shared the machine),
+    # else wall time times threads (which other work on the cores inflates).
+    per_cpu = perf.get("grain_steps_per_cpu_s")
     per_core = perf.get("grain_steps_per_core_s")
-    if per_core is not None:
+    if per_cpu is not None:
+        segments = len(perf.get("segments", []))
+        rate, rate_from = float(per_cpu), f"CPU time, {segments} segment{'s' if segments != 1 else ''}"
+    elif per_core is not None:
         segments = len(perf.get("segments", []))
         rate, rate_from = float(per_core), f"{segments} segment{'s' if segments != 1 else ''}"
     else:

@@ -328,7 +328,7 @@ TEST(Checkpoint, AStopMidIntervalResumesExactly) {
     // the thread count, so the files above would differ with another).
     const std::string perf = slurp(dir / "performance.json");
     const std::regex row(R"(\{"from_t": ([^,]+), "to_t": ([^,]+), "steps": (\d+), )"
-                         R"("threads": (\d+), "elapsed_s": ([^}]+)\})");
+                         R"("threads": (\d+), "elapsed_s": ([^,]+), "cpu_s": ([^}]+)\})");
     std::vector<std::smatch> rows;
     for (auto it = std::sregex_iterator(perf.begin(), perf.end(), row);
          it != std::sregex_iterator(); ++it)
@@ -348,6 +348,13 @@ TEST(Checkpoint, AStopMidIntervalResumesExactly) {
         return std::stod(perf.substr(perf.find("\"" + key + "\": ") + key.size() + 4));
     };
     EXPECT_NEAR(number("core_s"), 2 * (first + second), 1e-9) << perf;
+    // And the CPU time each segment used (two threads working: more than its wall time, at
+    // most twice it), summed.
+    const double cpu_first = std::stod(rows[0][6]), cpu_second = std::stod(rows[1][6]);
+    EXPECT_GT(cpu_first, 0.5 * first) << perf;
+    EXPECT_LE(cpu_first, 2.0 * first + 0.05) << perf;
+    const auto total_cpu = perf.rfind("\"cpu_s\": "); // the run's, after its segments'
+    EXPECT_NEAR(std::stod(perf.substr(total_cpu + 9)), cpu_first + cpu_second, 1e-9) << perf;
     EXPECT_EQ(number("unmeasured_steps"), 0.0) << perf;
     // The last segment's wall time includes the final checkpoint and summary: not less than
     // what the run reports as its own.
@@ -384,10 +391,15 @@ TEST(CheckpointFormat, TheIntervalSumsRoundTrip) {
 TEST(CheckpointFormat, TheRunSegmentsRoundTrip) {
     using chuteflow::app::RunSegment;
     chuteflow::app::RunCheckpoint c = small_checkpoint();
-    c.segments = {{.from_step = 0, .to_step = 1000},
-                  {.from_step = 1000, .to_step = 1234, .threads = 2, .elapsed_s = 3.25}};
+    c.segments = {
+        {.from_step = 0, .to_step = 1000},
+        {.from_step = 1000, .to_step = 1234, .threads = 2, .elapsed_s = 3.25, .cpu_s = 5.5}};
     const auto back = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c));
     EXPECT_EQ(back.segments, c.segments);
+    // Before version 10 a segment had no CPU time: it reads as not measured.
+    const auto v9 = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c, 9));
+    EXPECT_EQ(v9.segments[1].cpu_s, -1.0);
+    EXPECT_EQ(v9.segments[1].elapsed_s, 3.25);
     EXPECT_FALSE(back.segments[0].measured());
     EXPECT_TRUE(back.segments[1].measured());
     const auto v5 = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c, 5));
@@ -424,16 +436,17 @@ TEST(CheckpointFormat, OlderVersionsReadWithTheirMissingPartsEmpty) {
         for (const auto& b : c.engine.wall_shear.base_grain) EXPECT_TRUE(b.empty());
     }
     std::string bytes = chuteflow::app::encode_checkpoint(small_checkpoint());
-    std::string v10 = bytes.substr(0, bytes.size() - 8);
-    const std::uint32_t future = 10;
-    std::memcpy(v10.data() + 8, &future, sizeof(future));
-    const std::uint64_t sum = chuteflow::io::fnv1a(v10.data(), v10.size());
-    v10.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+    std::string later = bytes.substr(0, bytes.size() - 8);
+    const std::uint32_t future = chuteflow::app::kCheckpointVersion + 1;
+    std::memcpy(later.data() + 8, &future, sizeof(future));
+    const std::uint64_t sum = chuteflow::io::fnv1a(later.data(), later.size());
+    later.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+    const std::string name = "version " + std::to_string(future);
     try {
-        chuteflow::app::decode_checkpoint(v10);
-        ADD_FAILURE() << "version 10 was read";
+        chuteflow::app::decode_checkpoint(later);
+        ADD_FAILURE() << name << " was read";
     } catch (const chuteflow::app::CheckpointError& e) {
-        EXPECT_NE(std::string(e.what()).find("version 10"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
     }
 }
 

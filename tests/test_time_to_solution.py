@@ -86,6 +86,18 @@ class TimeToSolution(unittest.TestCase):
         self.assertEqual(r.rate_from, "3 segments")
         self.assertAlmostEqual(r.core_hours, 50000 * 800 / 1e-4 / 8e6 / 3600, places=9)
 
+    def test_a_run_that_recorded_its_cpu_time_is_priced_by_it(self):
+        # The same segments, the machine shared: 5e4 core-s of wall clock, but the process
+        # used 2.5e4 s of CPU (4e11 / 2.5e4 = 1.6e7 grain-steps a CPU second).
+        d = make_run(self.tmp.name, "shared", 10, 20, 50000, 500, 800, 300, True, 1e7, 1,
+                     [(1e11, 1e4), (2e11, 3e4), (1e11, 1e4)])
+        perf = json.loads((d / "performance.json").read_text())
+        perf.update({"cpu_s": 2.5e4, "grain_steps_per_cpu_s": 4e11 / 2.5e4})
+        (d / "performance.json").write_text(json.dumps(perf))
+        r = tts.measure(d, 2000.0)
+        self.assertEqual(r.rate_per_thread, 1.6e7)
+        self.assertEqual(r.rate_from, "CPU time, 3 segments")
+
     def test_a_grid_of_the_measured_points_costs_their_sum(self):
         runs = [tts.measure(d, 2000.0) for d in (self.rest, self.cap)]
         # N / H is 2500 for both, so N is 5000 at H 2 and 50000 at H 20, each with its run's

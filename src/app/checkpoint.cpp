@@ -194,6 +194,7 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
             w.value(s.to_step);
             w.value(s.threads);
             w.value(s.elapsed_s);
+            if (version >= 10) w.value(s.cpu_s);
         }
     }
     if (version >= 7) {
@@ -270,6 +271,7 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
                 s.to_step = r.value<std::uint64_t>();
                 s.threads = r.value<std::uint32_t>();
                 s.elapsed_s = r.value<double>();
+                if (version >= 10) s.cpu_s = r.value<double>();
                 c.segments.push_back(s);
             }
         } else if (e.step > 0) {

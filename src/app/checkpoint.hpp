@@ -38,7 +38,7 @@ namespace chuteflow::app {
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
-inline constexpr std::uint32_t kCheckpointVersion = 9;
+inline constexpr std::uint32_t kCheckpointVersion = 10;
 
 // A stretch of a run made by one process: steps [from_step, to_step) on `threads` threads in
 // `elapsed_s` of wall time. A run resumed n times has n + 1 of them, so that its cost is what
@@ -47,6 +47,10 @@ struct RunSegment {
     std::uint64_t from_step = 0, to_step = 0;
     std::uint32_t threads = 0;
     double elapsed_s = -1; // < 0: not measured (taken by a build before checkpoint version 6)
+    // The process's CPU time over the segment (user + system, all threads; < 0: not measured,
+    // before version 10). What the segment cost, whatever else shared the machine: wall time
+    // times threads overstates it when other work competes for the cores.
+    double cpu_s = -1;
     bool measured() const { return elapsed_s >= 0; }
     bool operator==(const RunSegment&) const = default;
 };

@@ -29,11 +29,23 @@
 #include <span>
 #include <vector>
 
+#include <sys/resource.h>
+
 namespace chuteflow::app {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+// The process's CPU time so far, user and system, all threads (s).
+double process_cpu_s() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    const auto seconds = [](const timeval& t) {
+        return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+    };
+    return seconds(u.ru_utime) + seconds(u.ru_stime);
+}
 
 std::vector<double> row_values(const measure::TimeseriesRow& r) {
     const core::Vec3 walls = r.boundary.walls();
@@ -127,7 +139,8 @@ private:
 void add_segments(io::JsonObject& j, const std::vector<RunSegment>& segments, double dt,
                   std::size_t grains) {
     std::vector<io::JsonObject> rows;
-    double core_s = 0;
+    double core_s = 0, cpu_s = 0;
+    bool all_cpu = true; // every measured segment has its CPU time
     std::uint64_t measured_steps = 0, unmeasured_steps = 0;
     for (const RunSegment& s : segments) {
         io::JsonObject row;
@@ -139,18 +152,33 @@ void add_segments(io::JsonObject& j, const std::vector<RunSegment>& segments, do
             row.number("elapsed_s", s.elapsed_s);
             core_s += s.elapsed_s * s.threads;
             measured_steps += s.to_step - s.from_step;
+            if (s.cpu_s >= 0) {
+                row.number("cpu_s", s.cpu_s);
+                cpu_s += s.cpu_s;
+            } else {
+                row.null("cpu_s");
+                all_cpu = false;
+            }
         } else {
             row.null("threads");
             row.null("elapsed_s");
+            row.null("cpu_s");
             unmeasured_steps += s.to_step - s.from_step;
         }
         rows.push_back(row);
     }
+    const auto per = [&](double seconds) {
+        return seconds > 0
+                   ? static_cast<double>(measured_steps) * static_cast<double>(grains) / seconds
+                   : std::nan("");
+    };
     j.array("segments", rows);
     j.number("core_s", core_s);
-    j.number("grain_steps_per_core_s",
-             core_s > 0 ? static_cast<double>(measured_steps) * static_cast<double>(grains) / core_s
-                        : std::nan(""));
+    j.number("grain_steps_per_core_s", per(core_s));
+    // The CPU time's account (null unless every measured segment has it): the cost whatever
+    // shared the machine.
+    j.number("cpu_s", all_cpu ? cpu_s : std::nan(""));
+    j.number("grain_steps_per_cpu_s", all_cpu ? per(cpu_s) : std::nan(""));
     j.integer("unmeasured_steps", unmeasured_steps);
 }
 
@@ -265,6 +293,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
 
     // The segments before this one (the checkpoint's), then this one up to now.
     const std::uint64_t start_step = engine.step();
+    const double cpu_at_start = process_cpu_s();
     const std::vector<RunSegment> earlier = resume ? resume->segments : std::vector<RunSegment>{};
     const auto segments_so_far = [&] {
         std::vector<RunSegment> all = earlier;
@@ -272,7 +301,8 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
             all.push_back({.from_step = start_step,
                            .to_step = engine.step(),
                            .threads = static_cast<std::uint32_t>(run.params.threads),
-                           .elapsed_s = progress.elapsed_s()});
+                           .elapsed_s = progress.elapsed_s(),
+                           .cpu_s = process_cpu_s() - cpu_at_start});
         return all;
     };
     // The x-averaged maps of the grains now (one sample): the final map and the frames.
