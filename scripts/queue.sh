@@ -17,7 +17,7 @@ cd "$(dirname "$0")/.."
 QUEUE=(
   "bands|examples/bands_sweep.toml|2|10"                  # the phase diagram's first bands
   "reduced_refine|examples/reduced_refine_sweep.toml|1|15" # refinement on the reduced sweep
-  "stress_points|examples/stress_sweep.toml|1|10"          # docs/rheology.md's flows
+  "stress_points|examples/stress_sweep.toml|1|10"          # docs/rheology.md's (26, 4)
 )
 
 running() { [ -f "runs/$1.pid" ] && kill -0 "$(cat "runs/$1.pid")" 2>/dev/null; }
