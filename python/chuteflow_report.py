@@ -226,10 +226,16 @@ def rheology_figures(d, out, figures, top):
     ax.semilogx(I, mu, ".", ms=3, alpha=0.5, label=f"bins with ν ≥ {rh.DENSE_NU}")
     if fit:
         grid_i = np.geomspace(max(fit["I_range"][0], 1e-4), fit["I_range"][1], 100)
+        if fit["constrained"]:
+            label = (f"μ_s = {fit['mu_s']:.3f} ± {fit['mu_s_err']:.2g}, "
+                     f"μ₂ = {fit['mu_2']:.3f} ± {fit['mu_2_err']:.2g}, "
+                     f"I₀ = {fit['I_0']:.3g} ± {fit['I_0_err']:.2g}")
+        else:  # the range of I too short for the law: its linear limit
+            label = (f"μ(I) unconstrained over I = {fit['I_range'][0]:.2g}–"
+                     f"{fit['I_range'][1]:.2g}: μ_s = {fit['mu_s']:.3f} ± "
+                     f"{fit['mu_s_err']:.2g}, slope {fit['slope_at_small_I']:.3g}")
         ax.semilogx(grid_i, rh.mu_of_i(grid_i, fit["mu_s"], fit["mu_2"], fit["I_0"]), "k-",
-                    label=f"μ_s = {fit['mu_s']:.3f} ± {fit['mu_s_err']:.2g}, "
-                    f"μ₂ = {fit['mu_2']:.3f} ± {fit['mu_2_err']:.2g}, "
-                    f"I₀ = {fit['I_0']:.3g} ± {fit['I_0_err']:.2g}")
+                    label=label)
     ax.set_xlabel("I")
     ax.set_ylabel("μ_eff")
     ax.legend(fontsize=7)

@@ -68,8 +68,12 @@ def fit_mu_of_i(I, mu):
         return None
     err = np.sqrt(np.diag(cov))
     rms = float(np.sqrt(np.mean((mu - mu_of_i(I, *p)) ** 2)))
+    # Over a range of I short next to I_0 the law is its linear limit, mu_s + slope I: mu_2
+    # and I_0 then run off together, their errors larger than themselves.
+    constrained = bool(np.all(np.isfinite(err)) and np.all(err < np.abs(p)))
     return {"mu_s": p[0], "mu_2": p[1], "I_0": p[2], "mu_s_err": err[0], "mu_2_err": err[1],
-            "I_0_err": err[2], "bins": int(len(I)), "rms": rms,
+            "I_0_err": err[2], "bins": int(len(I)), "rms": rms, "constrained": constrained,
+            "slope_at_small_I": float((p[1] - p[0]) / p[2]),
             "I_range": [float(I.min()), float(I.max())]}
 
 

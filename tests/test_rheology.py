@@ -96,6 +96,13 @@ class Rheology(unittest.TestCase):
         self.assertAlmostEqual(fit["mu_2"], 0.7, places=6)
         self.assertAlmostEqual(fit["I_0"], 0.3, places=6)
         self.assertEqual(fit["bins"], DEPTH * WIDTH)
+        self.assertTrue(fit["constrained"])
+        # Over a short range of I, with scatter, the law is its linear limit: said so.
+        Is = np.linspace(0.08, 0.26, 90)
+        scatter = 0.02 * np.sin(37.0 * np.arange(90))
+        linear = rh.fit_mu_of_i(Is, 0.13 + 0.66 * Is + scatter)
+        self.assertFalse(linear["constrained"])
+        self.assertAlmostEqual(linear["slope_at_small_I"], 0.66, delta=0.1)
 
     def test_kinetic_theory_pressure(self):
         # Dilute limit: the ideal gas rho nu T; at nu = 0.3 the Carnahan-Starling factor.
