@@ -37,6 +37,16 @@ UNITS = {
 }
 
 
+# A bin's velocity, temperature or stress is used only where it held at least this many
+# grains over the averaging window (sum over samples of the grains' shares): fewer are noise.
+MIN_GRAIN_SAMPLES = 50
+
+
+def grain_samples(nu, cell_volume, samples):
+    """Grains seen in a bin over the window: nu x bin volume / grain volume x samples."""
+    return nu * cell_volume / (math.pi / 6) * samples
+
+
 class MissingData(Exception):
     pass
 

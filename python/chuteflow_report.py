@@ -39,17 +39,14 @@ REGIME_COLOURS = {"U": "tab:gray", "R": "tab:blue", "S": "tab:purple", "C": "tab
 # The paper's velocity law V_L / H^(1/4) = A sin(theta) + B (Brodu et al. 2015, Fig. 7b).
 PAPER_VELOCITY_LAW = (122.0, -37.0)
 
-# A bin's velocity and temperature are drawn only where it held at least this many grains
-# over the averaging window (sum over samples of the grains' shares): fewer are noise.
-MIN_GRAIN_SAMPLES = 50
 # The maps span the height below which this fraction of the mass lies (then 3 D more): the
 # flow and the base of its atmosphere, not the few grains highest in it (at (33 deg, 5) 5 %
 # of the mass lies above z = 38, and grains reach z = 150).
 MASS_FRACTION_SHOWN = 0.95
-GRAIN_VOLUME = math.pi / 6
 
 
 MissingData, need, read_columns = cd.MissingData, cd.need, cd.read_columns
+MIN_GRAIN_SAMPLES, grain_samples = cd.MIN_GRAIN_SAMPLES, cd.grain_samples
 
 
 def save(fig, out, name, figures):
@@ -70,11 +67,6 @@ def run_length(d):
     import tomllib
     with open(need(d / "config.toml"), "rb") as f:
         return float(tomllib.load(f)["geometry"]["length"])
-
-
-def grain_samples(nu, cell_volume, samples):
-    """Grains seen in a bin over the window: nu x bin volume / grain volume x samples."""
-    return nu * cell_volume / GRAIN_VOLUME * samples
 
 
 def flow_top(zs, nu_by_z):

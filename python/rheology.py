@@ -12,6 +12,7 @@ import argparse
 import json
 import math
 import sys
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -25,10 +26,8 @@ GRAIN_DENSITY = 6.0 / math.pi  # m / D^3
 # from nu ~ 0.5 down to its dilute end); below it the kinetic pressure dominates.
 DENSE_NU = 0.45
 # The bins the kinetic-theory pressure is compared in: the gas, where binary collisions
-# carry the pressure (nu below 0.3, with at least MIN_GRAIN_SAMPLES grains seen).
+# carry the pressure (nu below 0.3, with at least cd.MIN_GRAIN_SAMPLES grains seen).
 GAS_NU = 0.3
-# A bin is used only if it held at least this many grains over the window (as in the report).
-MIN_GRAIN_SAMPLES = 50
 # g0 switches from Carnahan-Starling to Torquato's form (which diverges at random close
 # packing) at the freezing fraction.
 FREEZING_NU, RANDOM_CLOSE_NU = 0.49, 0.64
@@ -88,16 +87,20 @@ class Window:
             raise cd.MissingData(f"{d}/fields.csv has no stress columns")
         self.walls = cd.read_columns(d / "wall_profile.csv")
         self.summary = json.loads(cd.need(d / "summary.json").read_text())
-        config = (d / "config.toml").read_text()
-        self.length = float(value(config, "length"))
-        self.restitution = float(value(config, "restitution"))
+        try:
+            with open(cd.need(d / "config.toml"), "rb") as f:
+                config = tomllib.load(f)
+            self.length = float(config["geometry"]["length"])
+            self.restitution = float(config["contact"]["restitution"])
+        except (tomllib.TOMLDecodeError, KeyError) as e:
+            raise cd.MissingData(f"{d}/config.toml: {e}")
         self.angle = math.radians(self.summary["angle_deg"])
         y, z = self.maps.y, self.maps.z
         self.bin_y = y[1] - y[0] if len(y) > 1 else 2 * y[0]
         self.bin_z = 2 * z[0]
         samples = max(1, self.summary.get("window_samples") or 1)
-        self.seen = (self.maps["nu"] * self.length * self.bin_y * self.bin_z
-                     / (math.pi / 6) * samples) >= MIN_GRAIN_SAMPLES
+        self.seen = cd.grain_samples(self.maps["nu"], self.length * self.bin_y * self.bin_z,
+                                     samples) >= cd.MIN_GRAIN_SAMPLES
 
     def balance(self):
         """Per row of bins: the momentum flux across it, summed over the width, against the
@@ -139,15 +142,6 @@ class Window:
         gas = (m["nu"] < GAS_NU) & (m["nu"] > 0) & self.seen
         kt = kinetic_theory_pressure(m["nu"], m["T"], self.restitution)
         return np.where(gas & (kt > 0), m["pressure"] / np.where(kt > 0, kt, 1), np.nan)
-
-
-def value(toml_text, key):
-    """The first `key = value` of a resolved config.toml (numbers only)."""
-    for line in toml_text.splitlines():
-        name, _, rest = line.partition("=")
-        if name.strip() == key:
-            return rest.split("#")[0].strip()
-    raise cd.MissingData(f"config.toml has no {key}")
 
 
 def combine(a, b):
@@ -200,14 +194,14 @@ def measure(paths):
     # planes) extrapolated linearly to z = 0.
     out["base_shear_from_stress"] = float(1.5 * rows["flux_x"][0] - 0.5 * rows["flux_x"][1])
     out["base_normal_from_stress"] = float(1.5 * rows["flux_z"][0] - 0.5 * rows["flux_z"][1])
-    I = np.concatenate([w.dense_mu_i()[0] for w in windows])
-    mu = np.concatenate([w.dense_mu_i()[1] for w in windows])
-    # The fit on the mean maps when two windows are given (bins paired by position).
-    if len(windows) == 2:
-        Ia, mua = windows[0].dense_mu_i()
-        Ib, mub = windows[1].dense_mu_i()
-        if len(Ia) == len(Ib):
-            I, mu = 0.5 * (Ia + Ib), 0.5 * (mua + mub)
+    # With two windows the fit is on their mean (bins paired by position, where both windows
+    # hold the same dense bins), else on all their bins.
+    pairs = [w.dense_mu_i() for w in windows]
+    if len(pairs) == 2 and len(pairs[0][0]) == len(pairs[1][0]):
+        I, mu = 0.5 * (pairs[0][0] + pairs[1][0]), 0.5 * (pairs[0][1] + pairs[1][1])
+    else:
+        I = np.concatenate([p[0] for p in pairs])
+        mu = np.concatenate([p[1] for p in pairs])
     out["mu_of_I"] = fit_mu_of_i(np.asarray(I), np.asarray(mu))
     ratios = np.concatenate([w.kinetic_ratio().ravel() for w in windows])
     ratios = ratios[np.isfinite(ratios)]

@@ -87,21 +87,21 @@ std::string lammps_input(const Config& c, const core::EngineParams& p, const Lam
     // The base and side walls: the same law against an immovable plane (m_eff = m), each its
     // own fix so that its load can be summed ("contacts": per grain, flag, force, point).
     const std::string wall = "wall/gran granular " + hooke(p.wall_contact, m);
-    s << fmt::format("fix             base grains {} zplane 0.0 NULL contacts\n", wall);
-    std::string loads = "c_fbase[*]";
+    std::string loads;
+    const auto wall_fix = [&](const char* name, const std::string& plane) {
+        s << fmt::format("fix             {} grains {} {} contacts\n", name, wall, plane);
+        s << fmt::format("compute         f{0} grains reduce sum f_{0}[2] f_{0}[3] f_{0}[4]\n",
+                         name);
+        loads += fmt::format(" c_f{}[*]", name);
+    };
+    wall_fix("base", "zplane 0.0 NULL");
     if (!c.geometry.periodic_y) {
-        s << fmt::format("fix             left grains {} yplane 0.0 NULL contacts\n", wall);
-        s << fmt::format("fix             right grains {} yplane NULL {:.17g} contacts\n", wall,
-                         c.geometry.width);
-        loads += " c_fleft[*] c_fright[*]";
+        wall_fix("left", "yplane 0.0 NULL");
+        wall_fix("right", fmt::format("yplane NULL {:.17g}", c.geometry.width));
     }
     // The glued grains' share of the base's load: what fix freeze removed from them (the
     // force of the grains on them).
     if (glued) loads += " f_glued[*]";
-    for (const char* w : {"base", "left", "right"}) {
-        if (c.geometry.periodic_y && std::string(w) != "base") continue;
-        s << fmt::format("compute         f{0} grains reduce sum f_{0}[2] f_{0}[3] f_{0}[4]\n", w);
-    }
     s << "compute         ketr grains ke\n"
          "compute         kerot grains erotate/sphere\n"
          "variable        vx equal vcm(grains,x)\n"
@@ -116,8 +116,8 @@ std::string lammps_input(const Config& c, const core::EngineParams& p, const Lam
                      "file {1} format \" %.12g\"\n",
                      n, kLammpsState);
     s << fmt::format(
-        "fix             loads grains ave/time 1 {0} {0} {1} file {2} format \" %.12g\"\n", n,
-        loads, kLammpsLoads);
+        "fix             loads grains ave/time 1 {0} {0}{1} file {2} format \" %.12g\"\n", n, loads,
+        kLammpsLoads);
     const std::size_t levels = level_count(run.mass_holdup);
     std::string counts;
     for (std::size_t k = 0; k < levels; ++k) {

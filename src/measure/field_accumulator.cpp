@@ -283,8 +283,9 @@ void FieldAccumulator::add_contacts(const core::Particles& p,
         BinSums& g = thread_grid_[t];
         BinSums& c = thread_centre_[t];
         std::vector<double>& cuts = thread_cuts_[t];
-        // The band's edges are cut lines too (their periodic images across a seam).
-        std::vector<double> band_edges;
+        // The band's edges are cut lines too (across a periodic seam, their images near each
+        // branch; between walls, the same two for every branch).
+        std::vector<double> band_edges{lo, hi};
         for (std::size_t k = n * t / nt; k < n * (t + 1) / nt; ++k) {
             const core::ContactForce& q = contacts[k];
             const double y0 = p.y[q.i], z0 = p.z[q.i];
@@ -294,15 +295,13 @@ void FieldAccumulator::add_contacts(const core::Particles& p,
             const std::array<double, kStressComponents> s{-f.x * l.x, -f.y * l.y, -f.z * l.z,
                                                           -f.x * l.y, -f.x * l.z, -f.y * l.z,
                                                           -f.y * l.x, -f.z * l.x, -f.z * l.y};
-            band_edges.clear();
             if (periodic_y) {
+                band_edges.clear();
                 const double a = std::min(y0, y0 + l.y), b = std::max(y0, y0 + l.y);
                 for (double m = std::floor(a / width); m * width <= b; m += 1.0) {
                     band_edges.push_back(lo + m * width);
                     band_edges.push_back(hi + m * width);
                 }
-            } else {
-                band_edges = {lo, hi};
             }
             for_each_segment_piece(
                 y0, z0, l.y, l.z, bin_y_, bin_z_, band_edges, cuts,
