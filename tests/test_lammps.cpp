@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -153,6 +154,35 @@ TEST(Lammps, BumpyBaseCarriesTheWeightInTheImport) {
         EXPECT_NEAR(mean_between(e.lammps, c, 0.5, 1.5), b, tolerance * std::abs(b)) << c;
     }
     expect_momentum_balance(e.lammps, n, 30.0);
+}
+
+// A run directory in place of the configuration (DESIGN.md): its configuration, from its
+// latest checkpoint's grains (no LAMMPS needed to write the export).
+TEST(Lammps, ARunDirectoryExportsFromItsLatestCheckpoint) {
+    const fs::path dir = fs::temp_directory_path() / "chuteflow_lammps_from_run";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "point.toml") << "[geometry]\nlength = 6\nwidth = 6\n"
+                                         "[flow]\nmass_holdup = 2\n[run]\nduration = 0.05\n";
+    int status = 0;
+    std::string out = shell(kBin + " run " + (dir / "point.toml").string() + " --out " +
+                                (dir / "run").string() + " 2>&1",
+                            &status);
+    ASSERT_EQ(status, 0) << out;
+    out = shell(kBin + " export lammps " + (dir / "run").string() + " " + (dir / "lmp").string() +
+                    " 2>&1",
+                &status);
+    ASSERT_EQ(status, 0) << out;
+    const std::string config = slurp(dir / "lmp" / "chuteflow.toml");
+    EXPECT_NE(config.find((dir / "lmp" / "initial_state.csv").string()), std::string::npos)
+        << config;
+    const std::string data = slurp(dir / "lmp" / "data.chute");
+    const std::string state = slurp(dir / "lmp" / "initial_state.csv");
+    // "N atoms" opens the data file's header, after its title line; the state file has a
+    // header row and a row a grain.
+    const auto atoms = std::stoul(data.substr(data.find("\n\n") + 2));
+    const auto rows = static_cast<unsigned long>(std::count(state.begin(), state.end(), '\n'));
+    EXPECT_EQ(atoms, rows - 1);
 }
 
 // What LAMMPS cannot run with the same physics is refused by name, and nothing is written.

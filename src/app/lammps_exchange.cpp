@@ -68,7 +68,15 @@ double median_from_levels(const std::vector<double>& below, std::size_t grains) 
 
 } // namespace
 
-LammpsExported export_lammps(const LammpsExportOptions& o) {
+LammpsExported export_lammps(const LammpsExportOptions& options) {
+    // A run directory in place of the configuration: its configuration, from its latest
+    // checkpoint's grains (DESIGN.md: CONFIG|RUN_DIR).
+    LammpsExportOptions o = options;
+    std::error_code ec;
+    if (fs::is_directory(o.config_path, ec)) {
+        if (o.from_run.empty()) o.from_run = o.config_path;
+        o.config_path = (fs::path(o.config_path) / kConfigFile).string();
+    }
     io::Config c = io::load_config(o.config_path, o.overrides);
     io::check_lammps_exportable(c);
     const fs::path dir(o.dir);

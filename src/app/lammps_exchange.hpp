@@ -1,6 +1,6 @@
 #pragma once
 // A point taken to LAMMPS and brought back (docs/lammps.md).
-//   chuteflow export lammps CONFIG DIR [--from RUN] [--set k=v]: DIR/in.chute, data.chute and
+//   chuteflow export lammps CONFIG|RUN DIR [--from RUN] [--set k=v]: DIR/in.chute, data.chute and
 //     chuteflow.toml (the point's resolved configuration), to run as `lmp -in in.chute` (or
 //     under mpirun) in DIR;
 //   chuteflow import lammps DIR RUN: what that run wrote (all of it, or up to where it
@@ -14,7 +14,7 @@
 namespace chuteflow::app {
 
 struct LammpsExportOptions {
-    std::string config_path;
+    std::string config_path; // a configuration file, or a run directory (its config, from_run)
     std::vector<std::string> overrides;
     std::string dir;
     std::string from_run;     // a run directory whose latest checkpoint's grains start it

@@ -144,7 +144,10 @@ int main(int argc, char** argv) {
         "lammps", "LAMMPS input (in.chute, data.chute) of a configuration, same physics");
     export_to->require_subcommand(1);
     chuteflow::app::LammpsExportOptions lammps_export;
-    export_lammps->add_option("config", lammps_export.config_path, "Configuration file (TOML)")
+    export_lammps
+        ->add_option("config", lammps_export.config_path,
+                     "Configuration file (TOML), or a run directory (its configuration, from "
+                     "its latest checkpoint)")
         ->required();
     export_lammps->add_option("dir", lammps_export.dir, "Directory to write and run LAMMPS in")
         ->required();
