@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The project's queue of long background sweeps: any session starts or resumes them, and
-# stops them with a checkpoint before it ends. Each entry runs in runs/<name>/ (progress in
+# The project's queue of long background runs: any session starts or resumes them, and
+# stops them with a checkpoint before it ends. An entry is a sweep file (run by `chuteflow
+# sweep` with its workers) or a script of single runs (run as `script runs/<name>`, which
+# resumes and passes SIGTERM on). Each entry runs in runs/<name>/ (progress in
 # runs/<name>.log) from its own copy of the binary (runs/<name>-bin/chuteflow, made at its
 # first start), so that rebuilding the project does not change a sweep under way; delete the
 # copy to move an entry to a new build (a point stopped inside its averaging window by a build
@@ -13,11 +15,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# name | sweep file | workers | nice
+# name | sweep file or script | workers (sweeps) | nice
 QUEUE=(
   "bands|examples/bands_sweep.toml|2|10"                  # the phase diagram's first bands
   "reduced_refine|examples/reduced_refine_sweep.toml|1|15" # refinement on the reduced sweep
-  "stress_points|examples/stress_sweep.toml|1|10"          # docs/rheology.md's (26, 4)
+  "stress_points|examples/stress_sweep.toml|1|19"          # docs/rheology.md's (26, 4)
+  "vl_sensitivity|scripts/vl_sensitivity.sh|1|10"          # docs/validation.md's V_L offset
 )
 
 running() { [ -f "runs/$1.pid" ] && kill -0 "$(cat "runs/$1.pid")" 2>/dev/null; }
@@ -30,7 +33,7 @@ for entry in "${QUEUE[@]}"; do
         ;;
     status)
         if running "$name"; then state="running (pid $(cat "runs/$name.pid"))"; else state="stopped"; fi
-        echo "$name: $state; $(grep 'points' "runs/$name.log" 2>/dev/null | tail -1)"
+        echo "$name: $state; $(grep 'points\|^t = \|finished' "runs/$name.log" 2>/dev/null | tail -1)"
         ;;
     start)
         if running "$name"; then
@@ -42,8 +45,13 @@ for entry in "${QUEUE[@]}"; do
             [ -x build/src/chuteflow ] || bash scripts/build.sh
             cp build/src/chuteflow "runs/$name-bin/"
         fi
-        nohup nice -n "$niceness" "runs/$name-bin/chuteflow" sweep "$sweep" --out "runs/$name" \
-            --jobs "$jobs" >> "runs/$name.log" 2>&1 &
+        if [[ $sweep == *.sh ]]; then
+            CHUTEFLOW="runs/$name-bin/chuteflow" nohup nice -n "$niceness" bash "$sweep" \
+                "runs/$name" >> "runs/$name.log" 2>&1 &
+        else
+            nohup nice -n "$niceness" "runs/$name-bin/chuteflow" sweep "$sweep" \
+                --out "runs/$name" --jobs "$jobs" >> "runs/$name.log" 2>&1 &
+        fi
         echo $! > "runs/$name.pid"
         echo "$name: running (pid $!): tail -f runs/$name.log"
         ;;
