@@ -127,7 +127,9 @@ BENCHMARK(BM_WallContacts)->Unit(benchmark::kMillisecond);
 // The observers' cost per sample, to compare with 1000 steps (a sample every 0.1 at dt = 1e-4).
 static void BM_TimeseriesSample(benchmark::State& state) {
     const core::Engine engine = settled_bed(12987, 1);
-    for (auto _ : state) benchmark::DoNotOptimize(measure::sample_state(engine.particles(), 0.0));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(
+            measure::sample_state(engine.particles(), engine.params().channel, 0.0));
     state.SetItemsProcessed(state.iterations() * 12987);
 }
 BENCHMARK(BM_TimeseriesSample)->Unit(benchmark::kMicrosecond);

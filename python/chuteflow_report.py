@@ -34,7 +34,7 @@ import chuteflow_data as cd  # noqa: E402
 import rheology as rh  # noqa: E402
 
 REGIME_COLOURS = {"U": "tab:gray", "R": "tab:blue", "S": "tab:purple", "C": "tab:red",
-                  "A": "tab:orange", "B": "tab:green", "G": "tab:cyan"}
+                  "A": "tab:orange", "B": "tab:green", "G": "tab:cyan", "rest": "black"}
 
 # The paper's velocity law V_L / H^(1/4) = A sin(theta) + B (Brodu et al. 2015, Fig. 7b).
 PAPER_VELOCITY_LAW = (122.0, -37.0)

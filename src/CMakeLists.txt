@@ -31,7 +31,7 @@ add_library(chuteflow_analysis
   analysis/summary.cpp
 )
 target_include_directories(chuteflow_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(chuteflow_analysis PRIVATE GSL::gsl)
+target_link_libraries(chuteflow_analysis PRIVATE GSL::gsl fmt::fmt)
 
 add_library(chuteflow_measure
   measure/field_accumulator.cpp

@@ -69,7 +69,8 @@ const fs::path& reference() {
 }
 
 void expect_same_results(const fs::path& dir) {
-    for (const char* f : {"timeseries.csv", "fields.csv", "profile.csv", "summary.json"})
+    for (const char* f :
+         {"timeseries.csv", "fields.csv", "profile.csv", "base_profile.csv", "summary.json"})
         EXPECT_EQ(slurp(dir / f), slurp(reference() / f)) << f;
 }
 
@@ -320,7 +321,8 @@ TEST(Checkpoint, AStopMidIntervalResumesExactly) {
     EXPECT_LT(c->timeseries_partial.steps, 100000u);
     const Result resumed = shell(run_cmd(dir, slow));
     ASSERT_EQ(resumed.status, 0) << resumed.output;
-    for (const char* f : {"timeseries.csv", "fields.csv", "profile.csv", "summary.json"})
+    for (const char* f :
+         {"timeseries.csv", "fields.csv", "profile.csv", "base_profile.csv", "summary.json"})
         EXPECT_EQ(slurp(dir / f), slurp(ref / f)) << f;
 
     // Its cost is its two segments': the first up to the checkpoint, the second from there to

@@ -120,8 +120,8 @@ TEST(Measurements, RunWritesFieldsProfileAndSummaryThatAnalyzeReproduces) {
         {"geometry.length=8", "geometry.width=12", "flow.angle_deg=30", "flow.mass_holdup=3",
          "run.duration=3", "output.field_window=2", "run.threads=2"}));
     app::run_simulation(run, {dir.string(), false, nullptr, false});
-    for (const char* f :
-         {"config.toml", "timeseries.csv", "fields.csv", "profile.csv", "summary.json"})
+    for (const char* f : {"config.toml", "timeseries.csv", "fields.csv", "profile.csv",
+                          "base_profile.csv", "summary.json"})
         EXPECT_TRUE(fs::exists(dir / f)) << f;
     const auto fields = io::read_csv_columns((dir / "fields.csv").string());
     for (const char* c : {"y", "z", "nu", "vx", "vy", "vz", "T"}) EXPECT_TRUE(fields.count(c)) << c;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 using namespace chuteflow::sweep;
@@ -16,12 +17,12 @@ namespace {
 // coarse grid needs): U below a boundary rising with H, then rolls (R, superposed S at large
 // H), supported flows above 30 deg (C, asymmetric A at large H and angle), gas at small H and
 // large angle.
-char regime(double angle, double holdup) {
-    if (angle < 14.0 + 0.4 * holdup) return 'U';
-    if (angle < 30.0) return holdup >= 12 ? 'S' : 'R';
-    if (holdup < 3 && angle >= 44) return 'G';
-    if (holdup >= 10 && angle >= 38) return 'A';
-    return 'C';
+std::string regime(double angle, double holdup) {
+    if (angle < 14.0 + 0.4 * holdup) return "U";
+    if (angle < 30.0) return holdup >= 12 ? "S" : "R";
+    if (holdup < 3 && angle >= 44) return "G";
+    if (holdup >= 10 && angle >= 38) return "A";
+    return "C";
 }
 
 const std::vector<double> kHoldups = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 14, 16, 18, 20};
@@ -86,22 +87,22 @@ TEST(Refinement, FindsTheBoundariesToTwoDegreesWithUnderFortyPercentOfTheGrid) {
 TEST(Refinement, WaitsForLabelsAndAddsNothingWithinTheResolution) {
     const RefinementTarget target{2.0, 20.0, {4, 6, 8}};
     // Unknown labels: nothing to bisect yet.
-    EXPECT_TRUE(refinement({{20, 4, 'U'}, {28, 4, 0}}, target).empty());
+    EXPECT_TRUE(refinement({{20, 4, "U"}, {28, 4, ""}}, target).empty());
     // Differing neighbours 2 deg apart: found already.
-    EXPECT_TRUE(refinement({{20, 4, 'U'}, {22, 4, 'R'}}, target).empty());
+    EXPECT_TRUE(refinement({{20, 4, "U"}, {22, 4, "R"}}, target).empty());
     // 8 deg apart: the midpoint; 6 apart: the grid angle nearest the middle (from 20 by 2).
-    EXPECT_EQ(refinement({{20, 4, 'U'}, {28, 4, 'R'}}, target),
+    EXPECT_EQ(refinement({{20, 4, "U"}, {28, 4, "R"}}, target),
               (std::vector<std::pair<double, double>>{{24, 4}}));
-    const auto six = refinement({{20, 4, 'U'}, {26, 4, 'R'}}, target);
+    const auto six = refinement({{20, 4, "U"}, {26, 4, "R"}}, target);
     ASSERT_EQ(six.size(), 1u);
     EXPECT_TRUE(six[0].first == 22 || six[0].first == 24) << six[0].first;
     // Along H at one angle: the listed holdup between them (6), with the new row's
     // neighbours in angle where both rows around it have points (each row one regime).
     auto column = refinement(
-        {{24, 4, 'R'}, {24, 8, 'S'}, {20, 4, 'R'}, {20, 8, 'S'}, {28, 4, 'R'}, {28, 8, 'S'}},
+        {{24, 4, "R"}, {24, 8, "S"}, {20, 4, "R"}, {20, 8, "S"}, {28, 4, "R"}, {28, 8, "S"}},
         target);
     std::sort(column.begin(), column.end());
     EXPECT_EQ(column, (std::vector<std::pair<double, double>>{{20, 6}, {24, 6}, {28, 6}}));
     // Holdups 4 and 6 differ but none is listed between them: found already.
-    EXPECT_TRUE(refinement({{24, 4, 'R'}, {24, 6, 'S'}}, target).empty());
+    EXPECT_TRUE(refinement({{24, 4, "R"}, {24, 6, "S"}}, target).empty());
 }

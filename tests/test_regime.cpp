@@ -82,12 +82,27 @@ double wall_layering(double, double z) {
     return 0.5 + 0.25 * std::exp(-z / 0.6) * std::cos(2 * kPi * (z - 0.45) / 0.9);
 }
 
+// The maps' streamwise velocity sheared across the height (v_x = 2 + 2 z), as a flow over a
+// base is; make_maps gives a uniform 10 (a block sliding rigidly).
+analysis::FieldMaps sheared(analysis::FieldMaps m) {
+    for (std::size_t iz = 0; iz < m.nz; ++iz)
+        for (std::size_t iy = 0; iy < m.ny; ++iy) m.bins.vx[iz * m.ny + iy] = 2.0 + 2.0 * m.z(iz);
+    return m;
+}
+
 analysis::Regime classify(const analysis::FieldMaps& m, std::vector<double> com_y = {},
                           double mean_vx = 10.0, std::vector<double> energy = {}) {
     static std::vector<double> kept, kept_energy;
     kept = std::move(com_y);
     kept_energy = std::move(energy);
-    return analysis::classify_regime({&m, kW, mean_vx, kept, kept_energy, 0.5});
+    analysis::RegimeInputs in;
+    in.maps = &m;
+    in.width = kW;
+    in.mean_vx = mean_vx;
+    in.com_y = kept;
+    in.kinetic_energy = kept_energy;
+    in.sample_interval = 0.5;
+    return analysis::classify_regime(in);
 }
 
 } // namespace
@@ -95,7 +110,7 @@ analysis::Regime classify(const analysis::FieldMaps& m, std::vector<double> com_
 TEST(Regime, StillSlabIsUnidirectional) {
     const auto m = make_maps(slab, rolls(1, 0.001)); // u_s = 0.0006: noise-level circulation
     const auto r = classify(m);
-    EXPECT_EQ(r.label, 'U');
+    EXPECT_EQ(r.label, "U");
     EXPECT_FALSE(r.features.secondary_flow);
     EXPECT_FALSE(r.features.core_lifted);
     EXPECT_EQ(r.features.basal_layers, 1); // one peak at most: no ordered stack
@@ -106,7 +121,7 @@ TEST(Regime, OneRowOfRollsIsR) {
     // u_s = 2 * 0.8 / 3.3 = 0.48 sqrt(gD).
     const auto m = make_maps(slab, rolls(1, 0.8));
     const auto r = classify(m);
-    EXPECT_EQ(r.label, 'R');
+    EXPECT_EQ(r.label, "R");
     EXPECT_NEAR(r.features.secondary_speed, 2 * 0.8 / 3.3, 0.05);
     EXPECT_EQ(r.features.rolls, 2);
     EXPECT_EQ(r.features.roll_rows, 1);
@@ -117,14 +132,14 @@ TEST(Regime, WeakRollsBelowTheFractionOfTheMeanFlowAreNotRolls) {
     // row of rolls under a mean flow of 10).
     const auto m = make_maps(slab, rolls(1, 0.1));
     EXPECT_GT(classify(m, {}, 40.0).features.secondary_speed, analysis::kRollMinSpeed);
-    EXPECT_EQ(classify(m, {}, 40.0).label, 'U');
-    EXPECT_EQ(classify(m, {}, 10.0).label, 'R');
+    EXPECT_EQ(classify(m, {}, 40.0).label, "U");
+    EXPECT_EQ(classify(m, {}, 10.0).label, "R");
 }
 
 TEST(Regime, StackedRowsOfRollsAreS) {
     const auto m = make_maps(slab, rolls(2, 0.8));
     const auto r = classify(m);
-    EXPECT_EQ(r.label, 'S');
+    EXPECT_EQ(r.label, "S");
     EXPECT_EQ(r.features.rolls, 4);
     EXPECT_EQ(r.features.roll_rows, 2);
 }
@@ -132,7 +147,7 @@ TEST(Regime, StackedRowsOfRollsAreS) {
 TEST(Regime, LiftedCoreBetweenGasLayersIsC) {
     const auto m = make_maps(core(0.0));
     const auto r = classify(m, std::vector<double>(100, kW / 2));
-    EXPECT_EQ(r.label, 'C');
+    EXPECT_EQ(r.label, "C");
     EXPECT_TRUE(r.features.core_lifted);
     EXPECT_TRUE(r.features.core_off_walls);
     EXPECT_NEAR(r.features.core_nu, 0.6, 1e-9);
@@ -146,15 +161,78 @@ TEST(Regime, CoreRestingOnTheBaseIsNotC) {
     const auto m = make_maps([](double y, double z) { return z < 2.0 ? 0.6 : core(0.0)(y, z); });
     const auto r = classify(m);
     EXPECT_FALSE(r.features.core_lifted);
-    EXPECT_EQ(r.label, 'U');
+    EXPECT_EQ(r.label, "U");
 }
 
 TEST(Regime, ShiftedCoreIsA) {
     const auto m = make_maps(core(4.0));
     const auto r = classify(m, std::vector<double>(100, kW / 2 + 4.0));
-    EXPECT_EQ(r.label, 'A');
+    EXPECT_EQ(r.label, "A");
     EXPECT_NEAR(r.features.com_y_offset, 4.0, 1e-9);
     EXPECT_GT(r.features.mirror_asymmetry, analysis::kMirrorAsymmetry);
+}
+
+TEST(Regime, TheCoresOwnSwingMakesAWhereTheDilutedCentreOfMassDoesNot) {
+    // The core swings by +-3 D (std 2.1 D > 0.03 W = 1.2 D), period 100; the gas around it
+    // dilutes the whole mass's swing to +-0.6 D (std 0.42 D), below the bound.
+    const auto m = make_maps(core(0.0));
+    std::vector<double> com_y, core_y;
+    for (int k = 0; k < 1000; ++k) {
+        core_y.push_back(kW / 2 + 3.0 * std::sin(2 * kPi * k * 0.5 / 100.0));
+        com_y.push_back(kW / 2 + 0.6 * std::sin(2 * kPi * k * 0.5 / 100.0));
+    }
+    analysis::RegimeInputs in;
+    in.maps = &m;
+    in.width = kW;
+    in.mean_vx = 10.0;
+    in.com_y = com_y;
+    in.sample_interval = 0.5;
+    const auto untracked = analysis::classify_regime(in);
+    EXPECT_EQ(untracked.label, "C");
+    EXPECT_FALSE(untracked.features.core_tracked);
+    // ... but flagged: the centre of mass swings coherently (5 periods in the window).
+    EXPECT_TRUE(untracked.ambiguous);
+    EXPECT_NE(untracked.note.find("swings (period 100"), std::string::npos) << untracked.note;
+    in.core_y = core_y;
+    const auto r = analysis::classify_regime(in);
+    EXPECT_EQ(r.label, "A");
+    EXPECT_TRUE(r.features.core_tracked);
+    EXPECT_NEAR(r.features.core_y_std, 3.0 / std::sqrt(2.0), 0.05);
+    EXPECT_NEAR(r.features.core_swing.period, 100.0, 1.0);
+    EXPECT_GT(r.features.core_swing.coherence, 0.9);
+    // The paper: the average over whole cycles is symmetric.
+    EXPECT_TRUE(r.features.average_symmetric);
+}
+
+TEST(Regime, APeriodicRunsSidewaysDriftIsNoRoll) {
+    // A still slab sliding sideways as a whole at 0.5 sqrt(gD) (periodic y): psi of the raw
+    // v_y would grow with height everywhere, one big "roll".
+    auto m = make_maps(slab);
+    m.periodic_y = true;
+    for (std::size_t k = 0; k < m.bins.vy.size(); ++k) m.bins.vy[k] = 0.5;
+    const auto r = classify(m);
+    EXPECT_NEAR(r.features.drift_vy, 0.5, 1e-12);
+    EXPECT_EQ(r.features.rolls, 0);
+    EXPECT_EQ(r.label, "U");
+    // Rolls on top of the drift are still found.
+    auto rolling = make_maps(slab, rolls(1, 0.5));
+    for (std::size_t k = 0; k < rolling.bins.vy.size(); ++k)
+        if (rolling.bins.nu[k] > 0) rolling.bins.vy[k] += 0.5;
+    EXPECT_EQ(classify(rolling).label, "R");
+}
+
+TEST(Regime, ALiftedCoreBesideAnotherDenseRegionIsNotC) {
+    // core(0) with a dense patch (nu 0.5) on the base at one wall: two dense regions.
+    const auto m = make_maps([](double y, double z) {
+        if (y < 3.0 && z < 1.5) return 0.5;
+        return core(0.0)(y, z);
+    });
+    const auto r = classify(m);
+    EXPECT_TRUE(r.features.core_lifted);
+    EXPECT_TRUE(r.features.core_off_walls);
+    EXPECT_EQ(r.features.dense_regions, 2);
+    EXPECT_NE(r.label, "C");
+    EXPECT_NE(r.note.find("among 2 dense regions"), std::string::npos) << r.note;
 }
 
 TEST(Regime, LaterallyOscillatingCoreIsA) {
@@ -163,28 +241,77 @@ TEST(Regime, LaterallyOscillatingCoreIsA) {
     std::vector<double> com_y;
     for (int k = 0; k < 1000; ++k) com_y.push_back(kW / 2 + 3.0 * std::sin(0.05 * k));
     const auto r = classify(m, com_y);
-    EXPECT_EQ(r.label, 'A');
+    EXPECT_EQ(r.label, "A");
     EXPECT_NEAR(r.features.com_y_std, 3.0 / std::sqrt(2.0), 0.1);
 }
 
 TEST(Regime, OrderedBaseUnderRollsIsB) {
-    const auto m = make_maps(layered, [](double y, double z) {
+    const auto m = sheared(make_maps(layered, [](double y, double z) {
         return z > 3.2 && z < 6.0
                    ? 0.5 * std::sin(2 * kPi * y / kW) * std::sin(kPi * (z - 3.2) / 2.8)
                    : 0.0;
-    });
+    }));
     const auto r = classify(m);
-    EXPECT_EQ(r.label, 'B');
-    EXPECT_GE(r.features.basal_layers, 4);
+    EXPECT_EQ(r.label, "B");
+    // Five layers (peaks 0.9 D apart from 0.45, the fifth cut at 4.1); v_x = 2 + 2 z from the
+    // first one's peak bin (z = 0.375) to the fifth's (3.875): 2.75 -> 9.75.
+    EXPECT_EQ(r.features.basal_layers, 5);
+    EXPECT_NEAR(r.features.layer_shear, 7.0 / 9.75, 1e-9);
+    EXPECT_TRUE(r.features.layers_sheared);
     EXPECT_GT(r.features.rolls, 0);
     EXPECT_FALSE(r.ambiguous);
 }
 
 TEST(Regime, OrderedBaseWithoutRollsIsAmbiguousB) {
-    const auto r = classify(make_maps(layered));
-    EXPECT_EQ(r.label, 'B');
+    const auto r = classify(sheared(make_maps(layered)));
+    EXPECT_EQ(r.label, "B");
     EXPECT_TRUE(r.ambiguous);
     EXPECT_NE(r.note.find("without rolls"), std::string::npos);
+}
+
+TEST(Regime, OrderedLayersThatAreNotShearedAreNotB) {
+    // The same layers moving as one block (v_x 10 throughout): the paper's B layers are
+    // sheared.
+    const auto r = classify(make_maps(layered));
+    EXPECT_GE(r.features.basal_layers, 4);
+    EXPECT_NEAR(r.features.layer_shear, 0.0, 1e-12);
+    EXPECT_FALSE(r.features.layers_sheared);
+    EXPECT_EQ(r.label, "U");
+    EXPECT_NE(r.note.find("not sheared"), std::string::npos) << r.note;
+}
+
+TEST(Regime, ABedAtRestIsRestNotB) {
+    // Sheared layers in the map, but the time series says nothing moved over the window.
+    const auto m = sheared(make_maps(layered));
+    analysis::RegimeInputs in;
+    in.maps = &m;
+    in.width = kW;
+    in.at_rest = true;
+    const auto r = analysis::classify_regime(in);
+    EXPECT_EQ(r.label, "rest");
+    EXPECT_FALSE(r.ambiguous);
+}
+
+TEST(Regime, TheFineBasalProfileResolvesLayersUnderCoarseMaps) {
+    // Maps of 1 D cannot show layers; the run's basal profile of 0.1 D can.
+    const auto coarse = make_maps(layered, nullptr, 1.0);
+    analysis::Profile base;
+    base.bin = 0.1;
+    for (int k = 0; k < 120; ++k) {
+        const double z = (k + 0.5) * base.bin;
+        base.bins.nu.push_back(layered(kW / 2, z));
+        base.bins.vx.push_back(2.0 + 2.0 * z);
+    }
+    analysis::RegimeInputs in;
+    in.maps = &coarse;
+    in.width = kW;
+    in.mean_vx = 10.0;
+    EXPECT_FALSE(analysis::classify_regime(in).features.layering_resolved);
+    in.base_profile = &base;
+    const auto r = analysis::classify_regime(in);
+    EXPECT_TRUE(r.features.layering_resolved);
+    EXPECT_GE(r.features.basal_layers, 4);
+    EXPECT_EQ(r.label, "B");
 }
 
 TEST(Regime, LayeringThatDiesOutIsNotAnOrderedBase) {
@@ -192,7 +319,7 @@ TEST(Regime, LayeringThatDiesOutIsNotAnOrderedBase) {
     EXPECT_TRUE(r.features.layering_resolved);
     EXPECT_LT(r.features.basal_layers, analysis::kOrderedLayers);
     EXPECT_GE(r.features.basal_layers, 1);
-    EXPECT_EQ(r.label, 'U');
+    EXPECT_EQ(r.label, "U");
 }
 
 TEST(Regime, LatticeScaleColumnsAreNotAnAsymmetry) {
@@ -208,12 +335,12 @@ TEST(Regime, LatticeScaleColumnsAreNotAnAsymmetry) {
 TEST(Regime, CoarseBinsCannotResolveLayers) {
     const auto r = classify(make_maps(layered, nullptr, 1.0));
     EXPECT_FALSE(r.features.layering_resolved);
-    EXPECT_EQ(r.label, 'U');
+    EXPECT_EQ(r.label, "U");
 }
 
 TEST(Regime, AsymmetryWithoutCoreIsFlaggedAmbiguous) {
     const auto r = classify(make_maps(slab), std::vector<double>(100, kW / 2 + 3.0));
-    EXPECT_EQ(r.label, 'U');
+    EXPECT_EQ(r.label, "U");
     EXPECT_TRUE(r.features.asymmetric);
     EXPECT_TRUE(r.ambiguous);
 }
@@ -227,7 +354,7 @@ TEST(Regime, GasWithoutADenseRegionIsG) {
     // gradual transition to granular gas at large angles).
     const auto m = make_maps([](double, double z) { return 0.2 * std::exp(-z / 6.0); });
     const auto r = classify(m);
-    EXPECT_EQ(r.label, 'G');
+    EXPECT_EQ(r.label, "G");
     EXPECT_FALSE(r.features.dense_region);
     EXPECT_EQ(r.features.dense_regions, 0);
 }
@@ -243,7 +370,7 @@ TEST(Regime, LiftedCoreTouchingAWallIsNotSupported) {
     const auto r = classify(m);
     EXPECT_TRUE(r.features.core_lifted);
     EXPECT_FALSE(r.features.core_off_walls);
-    EXPECT_EQ(r.label, 'U');
+    EXPECT_EQ(r.label, "U");
     EXPECT_TRUE(r.ambiguous);
     EXPECT_NE(r.note.find("touches a side wall"), std::string::npos) << r.note;
 }
@@ -261,7 +388,7 @@ TEST(Regime, TheCoreIsTheConnectedRegionHoldingTheMaximum) {
     const auto r = classify(m);
     EXPECT_LT(r.features.core_y, 8.0);
     EXPECT_EQ(r.features.dense_regions, 2);
-    EXPECT_EQ(r.label, 'U');
+    EXPECT_EQ(r.label, "U");
 }
 
 TEST(Oscillation, PeriodAndAmplitudeOfASineAndNoneForNoise) {
@@ -291,7 +418,7 @@ TEST(Regime, OscillatingEnergyOfASymmetricCoreIsFlagged) {
     for (int k = 0; k < 400; ++k)
         energy.push_back(1e5 * (1.0 + 0.1 * std::sin(2 * kPi * k / 60.0)));
     const auto r = classify(m, com_y, 10.0, energy);
-    EXPECT_EQ(r.label, 'C');
+    EXPECT_EQ(r.label, "C");
     EXPECT_TRUE(r.features.energy_oscillates);
     EXPECT_NEAR(r.features.energy.period, 30.0, 0.5); // 60 samples of 0.5
     EXPECT_TRUE(r.ambiguous);
@@ -320,6 +447,11 @@ TEST(Regime, DocsStateTheClassifiersThresholds) {
         {"kEnergyOscillation", analysis::kEnergyOscillation},
         {"kOscillationCoherence", analysis::kOscillationCoherence},
         {"kDenseCore", analysis::kDenseCore},
+        {"kGasFraction", analysis::kGasFraction},
+        {"kLayerShear", analysis::kLayerShear},
+        {"kDenseSmoothing", analysis::kDenseSmoothing},
+        {"kCoreColumn", analysis::kCoreColumn},
+        {"kColumnSmoothing", analysis::kColumnSmoothing},
     };
     std::ifstream in(std::string(CHUTEFLOW_SOURCE_DIR) + "/docs/regimes.md");
     ASSERT_TRUE(in) << "docs/regimes.md";

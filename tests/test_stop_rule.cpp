@@ -69,7 +69,7 @@ WindowEvidence evidence_within_targets() {
     e.mu_w = known(0.40, 0.002);
     e.wall_weight_ratio = known(-0.008, 0.0003);
     e.com_z = known(12.0, 0.05);
-    e.first_half = e.second_half = 'C';
+    e.first_half = e.second_half = "C";
     e.vx_first_half = 29.9;
     e.vx_second_half = 30.1;
     return e;
@@ -141,7 +141,7 @@ TEST(StopRule, AWindowIsKnownWhenEveryTargetIsMetAndBothHalvesAgree) {
     EXPECT_EQ(ok.unmet, "");
 
     WindowEvidence e = evidence_within_targets();
-    e.second_half = 'A';
+    e.second_half = "A";
     EXPECT_EQ(judge_window(e).unmet, "regime_halves");
     e = evidence_within_targets();
     e.vx_second_half = 30.35; // the halves 0.45 apart, more than 1 % of 30: still creeping
@@ -170,7 +170,7 @@ TEST(StopRule, AWindowIsKnownWhenEveryTargetIsMetAndBothHalvesAgree) {
 TEST(StopRule, AWindowAtRestIsKnownWhateverElseItSays) {
     WindowEvidence e = evidence_within_targets();
     e.wall_weight_ratio.error = NAN;
-    e.second_half = 'B';
+    e.second_half = "B";
     e.at_rest = true;
     const WindowVerdict v = judge_window(e);
     EXPECT_TRUE(v.known);
@@ -224,7 +224,7 @@ TEST(StopRule, TheWindowDoublesUntilKnownAndTheCapEndsIt) {
     EXPECT_DOUBLE_EQ(state.window_end(), t_s + 4 * kFirstHalfWindow);
     judge(state, judge_window(evidence_within_targets()));
     EXPECT_EQ(state.reason, StopReason::saturated);
-    EXPECT_EQ(state.first_half, 'C');
+    EXPECT_EQ(state.first_half, "C");
     StopState capped;
     capped.averaging = true;
     reach_cap(capped);
@@ -242,14 +242,14 @@ TEST(StopRecord, RoundTripsEveryFieldAndRefusesABadOne) {
     s.remaining = 0.0123456789012345;
     s.tolerance = 0.15;
     s.unmet = "";
-    s.first_half = 'C';
-    s.second_half = 'C';
+    s.first_half = "C";
+    s.second_half = "C";
     s.least_window = 606;
     EXPECT_EQ(io::parse_stop_record(io::stop_record_toml(s), "stop.toml"), s);
-    StopState fresh; // NaNs and '?' labels
+    StopState fresh; // NaNs and "?" labels
     const StopState back = io::parse_stop_record(io::stop_record_toml(fresh), "stop.toml");
     EXPECT_TRUE(std::isnan(back.saturated_at));
-    EXPECT_EQ(back.first_half, '?');
+    EXPECT_EQ(back.first_half, "?");
     EXPECT_EQ(back.reason, StopReason::none);
     std::string bad = io::stop_record_toml(s);
     bad.replace(bad.find("\"saturated\""), 11, "\"sideways\"");
@@ -312,13 +312,14 @@ TEST(KnownStop, ARunStopsAtItsVerdictAndResumesAndAnalyzesToTheSameFiles) {
           " 2>/dev/null || echo 0)\" -lt 1302 ]; do sleep 0.002; done; kill -9 $pid; wait $pid)");
     EXPECT_FALSE(fs::exists(cut / "performance.json"));
     ASSERT_EQ(shell(rest_bed_cmd(cut)).status, 0);
-    for (const char* f : {"timeseries.csv", "fields.csv", "profile.csv", "stop.toml"})
+    for (const char* f :
+         {"timeseries.csv", "fields.csv", "profile.csv", "base_profile.csv", "stop.toml"})
         EXPECT_EQ(slurp(cut / f), slurp(ref / f)) << f;
 
     // analyze of a copy (without checkpoints) writes the same summary.
     fs::create_directories(copy);
-    for (const char* f :
-         {"config.toml", "timeseries.csv", "fields.csv", "profile.csv", "stop.toml"})
+    for (const char* f : {"config.toml", "timeseries.csv", "fields.csv", "profile.csv",
+                          "base_profile.csv", "stop.toml"})
         fs::copy_file(ref / f, copy / f);
     ASSERT_EQ(shell(std::string(CHUTEFLOW_BINARY) + " analyze " + copy.string()).status, 0);
     EXPECT_EQ(slurp(copy / "summary.json"), summary);
@@ -335,8 +336,8 @@ TEST(KnownStop, TheRulesStateAndHalvesRoundTripInACheckpoint) {
     k.state.remaining = 0.02; // set: NaN fields would never compare equal
     k.state.tolerance = 0.15;
     k.state.unmet = "mu_w, regime_halves";
-    k.state.first_half = 'R';
-    k.state.second_half = 'U';
+    k.state.first_half = "R";
+    k.state.second_half = "U";
     k.first_half.samples = 7;
     k.first_half.grid.resize(3);
     k.first_half.grid.mass = {1.0, 2.0, 3.5};

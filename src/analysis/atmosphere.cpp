@@ -22,7 +22,8 @@ ProfileStructure analyse_profile(std::span<const double> z, std::span<const doub
     // The basal layer: from the second bin (the first is cut by the base) up to the core.
     s.basal_nu_min = nu[peak];
     for (std::size_t k = 1; k < peak; ++k) s.basal_nu_min = std::min(s.basal_nu_min, nu[k]);
-    s.dense_core = s.core_nu_max >= kDenseCore && peak > 1 && s.basal_nu_min < 0.5 * s.core_nu_max;
+    s.dense_core =
+        s.core_nu_max >= kDenseCore && peak > 1 && s.basal_nu_min < kGasFraction * s.core_nu_max;
     if (!s.dense_core) return s;
 
     std::vector<double> xs, ys;

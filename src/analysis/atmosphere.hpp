@@ -4,14 +4,16 @@
 // supported flows).
 //
 // The core is the profile's maximum; a dense core "exists" when that maximum is at least
-// kDenseCore and sits above a basal layer whose minimum is below half of it (a core lifted
-// over a gas). H_C is the least-squares slope of ln nu over the bins above the core where
+// kDenseCore and sits above a basal layer whose minimum is below kGasFraction of it (a core
+// lifted over a gas). H_C is the least-squares slope of ln nu over the bins above the core where
 // kAtmosphereFloor <= nu <= nu_max / 2 (at least 3 bins).
 #include <span>
 
 namespace chuteflow::analysis {
 
 inline constexpr double kDenseCore = 0.3;
+// Gas, against a dense core: nu below this fraction of the core's (under it, at the walls).
+inline constexpr double kGasFraction = 0.5;
 inline constexpr double kAtmosphereFloor = 1e-4;
 
 struct ProfileStructure {

@@ -49,6 +49,9 @@ Oscillation measure_oscillation(std::span<const double> x, double interval) {
     if (ac[best] <= 0.0) return o; // no return of the correlation: noise
     o.period = static_cast<double>(best) * interval;
     o.coherence = ac[best];
+    double sum = 0.0;
+    for (std::size_t j = 1; j < best; ++j) sum += ac[j] * ac[j];
+    o.coherence_error = std::sqrt((1.0 + 2.0 * sum) / nd);
     return o;
 }
 

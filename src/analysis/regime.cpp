@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 #include <stdexcept>
 #include <vector>
 
@@ -11,20 +12,30 @@ namespace chuteflow::analysis {
 
 namespace {
 
-// psi at the top of each bin: int_0^{z} nu v_y dz'.
-std::vector<double> stream_function(const FieldMaps& m) {
+// The map's mean lateral velocity, mass-weighted: a drift of the whole mass (a periodic-y
+// run's sideways slide, a core moving across in the window) that no roll is.
+double mean_lateral_velocity(const FieldMaps& m) {
+    double mass = 0.0, flux = 0.0;
+    for (std::size_t k = 0; k < m.bins.nu.size(); ++k) {
+        mass += m.bins.nu[k];
+        flux += m.bins.nu[k] * m.bins.vy[k];
+    }
+    return mass > 0.0 ? flux / mass : 0.0;
+}
+
+// psi at the top of each bin: int_0^{z} nu (v_y - drift) dz'.
+std::vector<double> stream_function(const FieldMaps& m, double drift) {
     std::vector<double> psi(m.ny * m.nz);
     for (std::size_t iy = 0; iy < m.ny; ++iy) {
         double sum = 0.0;
         for (std::size_t iz = 0; iz < m.nz; ++iz) {
             const std::size_t k = iz * m.ny + iy;
-            sum += m.bins.nu[k] * m.bins.vy[k] * m.bin_z;
+            sum += m.bins.nu[k] * (m.bins.vy[k] - drift) * m.bin_z;
             psi[k] = sum;
         }
     }
     return psi;
 }
-
 // A connected region (4-neighbour bins) of a mask on the map, with its bounding box.
 struct Region {
     std::vector<std::size_t> bins;
@@ -94,7 +105,8 @@ int count_rows(std::vector<Roll> rolls) {
 }
 
 void secondary_flow(const FieldMaps& m, double mean_vx, RegimeFeatures& f) {
-    std::vector<double> psi = stream_function(m);
+    f.drift_vy = mean_lateral_velocity(m);
+    std::vector<double> psi = stream_function(m, f.drift_vy);
     // Only the flow's body counts: in the dilute atmosphere the few grains' velocities are
     // noise, and psi there (the flux integrated through the body below) is no circulation.
     for (std::size_t k = 0; k < psi.size(); ++k)
@@ -143,43 +155,31 @@ std::vector<double> running_mean(const std::vector<double>& v, std::size_t width
     return out;
 }
 
-void dense_core(const FieldMaps& m, RegimeFeatures& f) {
-    // nu averaged over 3x3 bins, so that one noisy bin does not decide.
+// nu averaged over kDenseSmoothing x kDenseSmoothing bins, so that one noisy bin does not
+// decide.
+std::vector<double> smoothed(const FieldMaps& m) {
+    constexpr long half = kDenseSmoothing / 2;
     std::vector<double> smooth(m.ny * m.nz, 0.0);
-    std::size_t densest = 0;
     for (std::size_t iz = 0; iz < m.nz; ++iz)
         for (std::size_t iy = 0; iy < m.ny; ++iy) {
             double s = 0.0;
-            for (long dz = -1; dz <= 1; ++dz)
-                for (long dy = -1; dy <= 1; ++dy)
+            for (long dz = -half; dz <= half; ++dz)
+                for (long dy = -half; dy <= half; ++dy)
                     s += at(m, static_cast<long>(iy) + dy, static_cast<long>(iz) + dz);
-            const std::size_t k = iz * m.ny + iy;
-            smooth[k] = s / 9.0;
-            if (smooth[k] > smooth[densest]) densest = k;
+            smooth[iz * m.ny + iy] = s / static_cast<double>(kDenseSmoothing * kDenseSmoothing);
         }
-    const double best = smooth[densest];
-    f.dense_region = best >= kDenseCore;
-    std::vector<char> dense(smooth.size());
-    for (std::size_t k = 0; k < smooth.size(); ++k) dense[k] = smooth[k] >= kDenseCore;
-    f.dense_regions = static_cast<int>(connected_regions(dense, m).size());
-    // The core: the connected region within 10 % of the maximum that holds the maximum (not
-    // the centroid of several dense zones), its centroid in y.
-    std::vector<char> top(smooth.size());
-    for (std::size_t k = 0; k < smooth.size(); ++k) top[k] = smooth[k] >= 0.9 * best;
-    double sum_y = 0.0;
-    int count_y = 0;
-    for (const Region& r : connected_regions(top, m)) {
-        if (std::find(r.bins.begin(), r.bins.end(), densest) == r.bins.end()) continue;
-        for (std::size_t k : r.bins) {
-            sum_y += m.y(k % m.ny);
-            ++count_y;
-        }
-    }
-    f.core_y = count_y && best > 0 ? sum_y / count_y : 0.5 * m.y(m.ny - 1);
+    return smooth;
+}
+
+void dense_core(const FieldMaps& m, RegimeFeatures& f) {
+    const DenseCore core = find_dense_core(m);
+    f.dense_region = core.found;
+    f.dense_regions = core.regions;
+    f.core_y = core.found ? core.y : 0.5 * static_cast<double>(m.ny) * m.bin_y;
     const auto by = static_cast<std::size_t>(
         std::clamp(std::lround(f.core_y / m.bin_y - 0.5), 0L, static_cast<long>(m.ny) - 1));
-    // The column through the core, 2 D wide: is the core lifted over a dilute layer?
-    const long half = static_cast<long>(bins_within(1.0, m.bin_y));
+    // The column through the core: is the core lifted over a dilute layer?
+    const long half = static_cast<long>(bins_within(0.5 * kCoreColumn, m.bin_y));
     std::vector<double> z(m.nz), nu(m.nz, 0.0);
     for (std::size_t iz = 0; iz < m.nz; ++iz) {
         z[iz] = m.z(iz);
@@ -192,9 +192,8 @@ void dense_core(const FieldMaps& m, RegimeFeatures& f) {
         }
         nu[iz] /= std::max(count, 1);
     }
-    // Smoothed over 1 D: the core and the basal gas are features of the flow's scale, not of
-    // the layering at a flat base (whose troughs would otherwise pass for a dilute layer).
-    const ProfileStructure p = analyse_profile(z, running_mean(nu, bins_within(1.0, m.bin_z)));
+    const ProfileStructure p =
+        analyse_profile(z, running_mean(nu, bins_within(kColumnSmoothing, m.bin_z)));
     f.core_nu = p.core_nu_max;
     f.core_z = p.core_z;
     f.basal_nu = p.basal_nu_min;
@@ -211,23 +210,40 @@ void dense_core(const FieldMaps& m, RegimeFeatures& f) {
     }
     // Gas at both walls: the denser side decides.
     f.wall_nu = std::max(left, right) / std::max(count, 1);
-    f.core_off_walls = f.wall_nu < 0.5 * f.core_nu;
+    f.core_off_walls = f.wall_nu < kGasFraction * f.core_nu;
+}
+
+double mean_of(std::span<const double> x) {
+    double sum = 0.0;
+    for (double v : x) sum += v;
+    return x.empty() ? 0.0 : sum / static_cast<double>(x.size());
+}
+
+double std_of(std::span<const double> x) {
+    const double mean = mean_of(x);
+    double var = 0.0;
+    for (double v : x) var += (v - mean) * (v - mean);
+    return x.empty() ? 0.0 : std::sqrt(var / static_cast<double>(x.size()));
 }
 
 void asymmetry(const FieldMaps& m, const RegimeInputs& in, RegimeFeatures& f) {
     if (!in.com_y.empty()) {
-        double mean = 0.0;
-        for (double v : in.com_y) mean += v;
-        mean /= static_cast<double>(in.com_y.size());
-        double var = 0.0;
-        for (double v : in.com_y) var += (v - mean) * (v - mean);
-        f.com_y_offset = mean - 0.5 * in.width;
-        f.com_y_std = std::sqrt(var / static_cast<double>(in.com_y.size()));
+        f.com_y_offset = mean_of(in.com_y) - 0.5 * in.width;
+        f.com_y_std = std_of(in.com_y);
     }
     f.lateral = measure_oscillation(in.com_y, in.sample_interval);
     f.energy = measure_oscillation(in.kinetic_energy, in.sample_interval);
     f.energy_oscillates =
-        f.energy.relative >= kEnergyOscillation && f.energy.coherence >= kOscillationCoherence;
+        f.energy.relative >= kEnergyOscillation && f.energy.returns(kOscillationCoherence);
+    // The core's own lateral position (the whole mass's, which the gas dilutes, where the run
+    // did not record it).
+    f.core_tracked = !in.core_y.empty();
+    const std::span<const double> core_y = f.core_tracked ? in.core_y : in.com_y;
+    if (!core_y.empty()) {
+        f.core_offset = mean_of(core_y) - 0.5 * in.width;
+        f.core_y_std = std_of(core_y);
+    }
+    f.core_swing = f.core_tracked ? measure_oscillation(core_y, in.sample_interval) : f.lateral;
     // The lateral mass distribution (column holdups), smoothed over kAsymmetryScale: the
     // core's position, not the lattice-scale columns of an ordered packing.
     std::vector<double> column(m.ny, 0.0);
@@ -241,39 +257,97 @@ void asymmetry(const FieldMaps& m, const RegimeInputs& in, RegimeFeatures& f) {
         total += 2.0 * column[iy];
     }
     f.mirror_asymmetry = total > 0 ? diff / total : 0.0;
+    f.average_symmetric = f.mirror_asymmetry < kMirrorAsymmetry;
     const double bound = kAsymmetryOffset * in.width;
-    f.asymmetric = std::abs(f.com_y_offset) >= bound || f.com_y_std >= bound ||
-                   f.mirror_asymmetry >= kMirrorAsymmetry;
+    f.asymmetric =
+        std::abs(f.core_offset) >= bound || f.core_y_std >= bound || !f.average_symmetric;
 }
 
-void basal_layers(const FieldMaps& m, RegimeFeatures& f) {
-    f.layering_resolved = m.bin_z <= kMaxLayerBin;
-    if (!f.layering_resolved) return;
-    const std::size_t skip = std::min(bins_within(kWallGasWidth, m.bin_y), m.ny / 4);
-    std::vector<double> nu(m.nz, 0.0);
-    for (std::size_t iz = 0; iz < m.nz; ++iz) {
-        for (std::size_t iy = skip; iy < m.ny - skip; ++iy)
-            nu[iz] += at(m, static_cast<long>(iy), static_cast<long>(iz));
-        nu[iz] /= static_cast<double>(m.ny - 2 * skip);
+// The width-averaged basal profile, nu and v_x by height, from the run's fine profile or,
+// without one, from the map's rows (kWallGasWidth at each wall left out); empty when neither
+// resolves layers.
+struct BasalProfile {
+    std::vector<double> nu, vx;
+};
+
+BasalProfile basal_profile(const FieldMaps& m, const Profile* fine) {
+    BasalProfile b;
+    if (fine && fine->bin > 0 && fine->bin <= kMaxLayerBin) {
+        b.nu = fine->bins.nu;
+        b.vx = fine->bins.vx;
+        return b;
     }
+    if (m.bin_z > kMaxLayerBin) return b;
+    const std::size_t skip = std::min(bins_within(kWallGasWidth, m.bin_y), m.ny / 4);
+    b.nu.assign(m.nz, 0.0);
+    b.vx.assign(m.nz, 0.0);
+    for (std::size_t iz = 0; iz < m.nz; ++iz) {
+        for (std::size_t iy = skip; iy < m.ny - skip; ++iy) {
+            const std::size_t k = iz * m.ny + iy;
+            b.nu[iz] += m.bins.nu[k];
+            b.vx[iz] += m.bins.nu[k] * m.bins.vx[k];
+        }
+        b.vx[iz] = b.nu[iz] > 0.0 ? b.vx[iz] / b.nu[iz] : 0.0;
+        b.nu[iz] /= static_cast<double>(m.ny - 2 * skip);
+    }
+    return b;
+}
+
+void basal_layers(const FieldMaps& m, const Profile* fine, RegimeFeatures& f) {
+    const BasalProfile b = basal_profile(m, fine);
+    f.layering_resolved = !b.nu.empty();
+    if (!f.layering_resolved) return;
+    const std::vector<double>& nu = b.nu;
     // Walk up from the base: peak, trough, peak, ... counting peaks that stand out.
-    std::size_t k = 0;
+    std::size_t k = 0, first_peak = 0, last_peak = 0;
     int layers = 0;
-    bool first = true;
     while (k + 1 < nu.size()) {
         while (k + 1 < nu.size() && nu[k + 1] >= nu[k]) ++k; // climb to a peak
+        const std::size_t peak_at = k;
         const double peak = nu[k];
         while (k + 1 < nu.size() && nu[k + 1] <= nu[k]) ++k; // descend to a trough
         const double trough = nu[k];
-        if (first && peak < kDenseCore) break;
-        first = false;
+        if (layers == 0 && peak < kDenseCore) break;
         if (peak <= 0.0 || (peak - trough) < kLayerContrast * peak) break;
+        if (layers == 0) first_peak = peak_at;
+        last_peak = peak_at;
         ++layers;
     }
     f.basal_layers = layers;
+    if (layers < 2) return;
+    // Sheared: v_x of the top counted layer against the first's.
+    const double top = b.vx[last_peak];
+    f.layer_shear = top != 0.0 ? std::abs(top - b.vx[first_peak]) / std::abs(top) : 0.0;
+    f.layers_sheared = f.layer_shear >= kLayerShear;
 }
 
 } // namespace
+
+DenseCore find_dense_core(const FieldMaps& m) {
+    DenseCore core;
+    if (m.ny == 0 || m.nz == 0) return core;
+    const std::vector<double> smooth = smoothed(m);
+    const auto densest =
+        static_cast<std::size_t>(std::max_element(smooth.begin(), smooth.end()) - smooth.begin());
+    core.nu_max = smooth[densest];
+    core.found = core.nu_max >= kDenseCore;
+    std::vector<char> dense(smooth.size());
+    for (std::size_t k = 0; k < smooth.size(); ++k) dense[k] = smooth[k] >= kDenseCore;
+    const std::vector<Region> regions = connected_regions(dense, m);
+    core.regions = static_cast<int>(regions.size());
+    for (const Region& r : regions) {
+        if (std::find(r.bins.begin(), r.bins.end(), densest) == r.bins.end()) continue;
+        double w = 0.0, wy = 0.0, wz = 0.0;
+        for (std::size_t k : r.bins) {
+            w += smooth[k];
+            wy += smooth[k] * m.y(k % m.ny);
+            wz += smooth[k] * m.z(k / m.ny);
+        }
+        core.y = wy / w;
+        core.z = wz / w;
+    }
+    return core;
+}
 
 Regime classify_regime(const RegimeInputs& in) {
     if (!in.maps || in.maps->ny == 0 || in.maps->nz == 0)
@@ -284,31 +358,47 @@ Regime classify_regime(const RegimeInputs& in) {
     secondary_flow(m, in.mean_vx, f);
     dense_core(m, f);
     asymmetry(m, in, f);
-    basal_layers(m, f);
+    basal_layers(m, in.base_profile, f);
 
     const bool ordered = f.basal_layers >= kOrderedLayers;
-    // Supported: a dense core lifted over basal gas, with gas between it and both walls.
-    const bool supported = f.core_lifted && f.core_off_walls;
+    // Supported: one dense core, lifted over basal gas, with gas between it and both walls.
+    const bool supported = f.core_lifted && f.core_off_walls && f.dense_regions == 1;
+    const bool swings = f.core_swing.returns(kOscillationCoherence);
     std::vector<std::string> conflicts;
-    if (!f.dense_region) {
-        r.label = 'G';
+    const char* label = "U";
+    if (in.at_rest) {
+        label = "rest";
+    } else if (!f.dense_region) {
+        label = "G";
     } else if (supported) {
-        r.label = f.asymmetric ? 'A' : 'C';
+        label = f.asymmetric ? "A" : "C";
         if (ordered) conflicts.push_back("an ordered base under a dense core");
-        if (f.energy_oscillates && !f.asymmetric)
-            conflicts.push_back("the kinetic energy oscillates without a lateral asymmetry");
+        if (!f.asymmetric && swings)
+            conflicts.push_back(fmt::format(
+                "{} swings (period {:.0f}, coherence {:.2f} +- {:.2f}) by less than the "
+                "asymmetry bound",
+                f.core_tracked ? "the core" : "the centre of mass (the core not recorded)",
+                f.core_swing.period, f.core_swing.coherence, f.core_swing.coherence_error));
     } else {
-        if (f.core_lifted) conflicts.push_back("a lifted dense core touches a side wall");
-        if (ordered) {
-            r.label = 'B';
+        if (f.core_lifted && !f.core_off_walls)
+            conflicts.push_back("a lifted dense core touches a side wall");
+        if (f.core_lifted && f.core_off_walls)
+            conflicts.push_back(
+                fmt::format("a lifted core among {} dense regions", f.dense_regions));
+        if (ordered && f.layers_sheared) {
+            label = "B";
             if (f.rolls == 0) conflicts.push_back("an ordered base without rolls");
-        } else if (f.rolls > 0) {
-            r.label = f.roll_rows >= 2 ? 'S' : 'R';
         } else {
-            r.label = 'U';
+            if (ordered) conflicts.push_back("an ordered base that is not sheared");
+            label = f.rolls == 0 ? "U" : f.roll_rows >= 2 ? "S" : "R";
         }
     }
-    if (f.asymmetric && !supported && f.dense_region)
+    r.label = std::string(label);
+    // The paper's transition bands: an energy that oscillates in a flow that does not swing.
+    if (r.label != "rest" && r.label != "A" && f.energy_oscillates)
+        conflicts.push_back(fmt::format(
+            "the kinetic energy oscillates (period {:.0f}): a transition", f.energy.period));
+    if (f.asymmetric && !supported && f.dense_region && !in.at_rest)
         conflicts.push_back("asymmetric without a supported core");
     r.ambiguous = !conflicts.empty();
     for (std::size_t i = 0; i < conflicts.size(); ++i) r.note += (i ? "; " : "") + conflicts[i];

@@ -75,7 +75,7 @@ struct WindowEvidence {
     double window = 0; // its length
     Estimate vx_mean, mu_b, mu_w, wall_weight_ratio, com_z;
     const Regime* whole = nullptr;
-    char first_half = '?', second_half = '?';
+    std::string first_half = "?", second_half = "?";
     // The halves' mean velocities: the window's answer must not depend on the half (a slow
     // creep the single-exponential fit missed shows here).
     double vx_first_half = 0, vx_second_half = 0;
@@ -89,8 +89,8 @@ struct WindowVerdict {
     bool known = false;
     std::string unmet;       // what is not yet known, comma-separated (empty when known)
     double least_window = 0; // the window the oscillations ask for (0: none)
-    char first_half = '?', second_half = '?'; // the halves' labels judged
-    bool at_rest = false;                     // the window was at rest: stop as rest
+    std::string first_half = "?", second_half = "?"; // the halves' labels judged
+    bool at_rest = false;                            // the window was at rest: stop as rest
 };
 
 WindowVerdict judge_window(const WindowEvidence& e);
@@ -108,7 +108,7 @@ struct StopState {
     double remaining = std::numeric_limits<double>::quiet_NaN(); // at saturation
     double tolerance = std::numeric_limits<double>::quiet_NaN();
     std::string unmet; // the last verdict's
-    char first_half = '?', second_half = '?';
+    std::string first_half = "?", second_half = "?";
     double least_window = 0;
 
     bool done() const { return reason != StopReason::none; }

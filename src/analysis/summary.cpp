@@ -76,9 +76,20 @@ Summary summarize(const SummaryInputs& in) {
     // The rows' spacing (the sample interval).
     const double interval =
         t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 0.0;
-    if (in.maps && in.maps->ny > 0 && in.maps->nz > 0)
-        s.regime = classify_regime(
-            {in.maps, in.width, s.vx_mean.value, win("com_y"), win("kinetic_energy"), interval});
+    if (in.maps && in.maps->ny > 0 && in.maps->nz > 0) {
+        RegimeInputs r;
+        r.maps = in.maps;
+        r.width = in.width;
+        r.mean_vx = s.vx_mean.value;
+        r.com_y = win("com_y");
+        r.kinetic_energy = win("kinetic_energy");
+        r.sample_interval = interval;
+        // The dense core's own position, where the run recorded it.
+        if (ts.count("core_y")) r.core_y = win("core_y");
+        r.base_profile = in.base_profile;
+        r.at_rest = at_rest_through(series.first(end), first);
+        s.regime = classify_regime(r);
+    }
     return s;
 }
 

@@ -36,6 +36,9 @@ struct SummaryInputs {
     std::optional<std::pair<std::vector<double>, std::vector<double>>> profile;
     // The (y, z) maps, when they were written: the regime is classified from them.
     const FieldMaps* maps = nullptr;
+    // The basal profile in fine bins (base_profile.csv), when it was written: the ordered
+    // layers are sought in it.
+    const Profile* base_profile = nullptr;
     double width = 0;
 };
 

@@ -32,6 +32,9 @@ core::Vec3 get_vec3(io::BinaryReader& r) {
 // are read past (see decode_checkpoint: usable only if they hold no sample) and written from the
 // trace.
 constexpr std::uint32_t kStressVersion = 9;
+// Version 11 wrote the stop rule's half labels as strings ("rest"; one character before) and
+// added the basal profile's sums (measure::FieldAccumulator::State::base).
+constexpr std::uint32_t kLabelVersion = 11;
 
 void put(io::BinaryWriter& w, const measure::BinSums& s, std::uint32_t version) {
     for (const auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz}) w.vector(*v);
@@ -78,6 +81,10 @@ void put(io::BinaryWriter& w, const measure::FieldAccumulator::State& f, std::ui
     w.vector(block_moments(f.centre_block, version));
     if (version >= kStressVersion)
         for (const auto& v : f.walls) w.vector(v);
+    if (version >= kLabelVersion) {
+        w.value<std::uint64_t>(f.base_samples);
+        for (const auto* v : {&f.base.volume, &f.base.mass, &f.base.px}) w.vector(*v);
+    }
 }
 // An older build's sums hold no stress: kept only when empty (`usable` is cleared otherwise).
 measure::FieldAccumulator::State get_field_state(io::BinaryReader& r, std::uint32_t version,
@@ -92,6 +99,10 @@ measure::FieldAccumulator::State get_field_state(io::BinaryReader& r, std::uint3
     f.centre_block.m = r.vector<double>();
     if (version >= kStressVersion)
         for (auto& v : f.walls) v = r.vector<double>();
+    if (version >= kLabelVersion) { // older: no basal profile (base_samples 0)
+        f.base_samples = r.value<std::uint64_t>();
+        for (auto* v : {&f.base.volume, &f.base.mass, &f.base.px}) *v = r.vector<double>();
+    }
     if (version < kStressVersion) {
         usable = usable && f.samples == 0;
         f = {};
@@ -99,16 +110,20 @@ measure::FieldAccumulator::State get_field_state(io::BinaryReader& r, std::uint3
     return f;
 }
 
-void put(io::BinaryWriter& w, const analysis::StopState& s) {
+void put(io::BinaryWriter& w, const analysis::StopState& s, std::uint32_t version) {
     w.value<std::uint8_t>(s.averaging ? 1 : 0);
     w.value<std::uint8_t>(s.at_rest ? 1 : 0);
     w.value<std::uint8_t>(static_cast<std::uint8_t>(s.reason));
     for (double v : {s.saturated_at, s.half, s.remaining, s.tolerance, s.least_window}) w.value(v);
     w.vector(std::vector<char>(s.unmet.begin(), s.unmet.end()));
-    w.value(s.first_half);
-    w.value(s.second_half);
+    for (const std::string* l : {&s.first_half, &s.second_half}) {
+        if (version < kLabelVersion)
+            w.value(l->size() == 1 ? (*l)[0] : '?');
+        else
+            w.vector(std::vector<char>(l->begin(), l->end()));
+    }
 }
-analysis::StopState get_stop_state(io::BinaryReader& r) {
+analysis::StopState get_stop_state(io::BinaryReader& r, std::uint32_t version) {
     analysis::StopState s;
     s.averaging = r.value<std::uint8_t>() != 0;
     s.at_rest = r.value<std::uint8_t>() != 0;
@@ -120,8 +135,14 @@ analysis::StopState get_stop_state(io::BinaryReader& r) {
         *v = r.value<double>();
     const auto unmet = r.vector<char>();
     s.unmet.assign(unmet.begin(), unmet.end());
-    s.first_half = r.value<char>();
-    s.second_half = r.value<char>();
+    for (std::string* l : {&s.first_half, &s.second_half}) {
+        if (version < kLabelVersion) {
+            *l = std::string(1, r.value<char>());
+        } else {
+            const auto text = r.vector<char>();
+            l->assign(text.begin(), text.end());
+        }
+    }
     return s;
 }
 
@@ -200,7 +221,7 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
     if (version >= 7) {
         w.value<std::uint8_t>(c.known_stop ? 1 : 0);
         if (c.known_stop) {
-            put(w, c.known_stop->state);
+            put(w, c.known_stop->state, version);
             put(w, c.known_stop->first_half, version);
             put(w, c.known_stop->second_half, version);
         }
@@ -279,7 +300,7 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         }
         if (version >= 7 && r.value<std::uint8_t>() != 0) {
             KnownStop::Saved k;
-            k.state = get_stop_state(r);
+            k.state = get_stop_state(r, version);
             k.first_half = get_field_state(r, version, c.fields_usable);
             k.second_half = get_field_state(r, version, c.fields_usable);
             c.known_stop = std::move(k);

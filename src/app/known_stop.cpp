@@ -41,19 +41,23 @@ void KnownStop::start_second_half() {
 analysis::WindowVerdict KnownStop::verdict(const analysis::Columns& ts) const {
     const SummaryWindow whole = between(state_.saturated_at, std::nullopt);
     const analysis::FieldMaps maps = fields_.maps();
-    const analysis::Summary s = summarize_run(run_, ts, std::nullopt, &maps, whole);
+    const analysis::Profile base = fields_.base_profile();
+    const analysis::Summary s = summarize_run(run_, ts, std::nullopt, &maps, &base, whole);
     measure::FieldAccumulator first(run_.params.channel, run_.config.output.field_bin,
                                     run_.params.threads, run_.temperature_block_samples);
     first.restore(first_half_);
-    const analysis::FieldMaps first_maps = first.maps(), second_maps = second_half_.maps();
-    const auto half = [&](const analysis::FieldMaps& m, SummaryWindow w) {
-        return summarize_run(run_, ts, std::nullopt, &m, w);
+    const auto half = [&](const measure::FieldAccumulator& f, SummaryWindow w) {
+        const analysis::FieldMaps m = f.maps();
+        const analysis::Profile b = f.base_profile();
+        return summarize_run(run_, ts, std::nullopt, &m, &b, w);
     };
     const analysis::Summary first_summary =
-        half(first_maps, between(state_.saturated_at, state_.midpoint()));
+        half(first, between(state_.saturated_at, state_.midpoint()));
     const analysis::Summary second_summary =
-        half(second_maps, between(state_.midpoint(), std::nullopt));
-    const auto label = [](const analysis::Summary& h) { return h.regime ? h.regime->label : '?'; };
+        half(second_half_, between(state_.midpoint(), std::nullopt));
+    const auto label = [](const analysis::Summary& h) {
+        return h.regime ? h.regime->label : std::string("?");
+    };
     analysis::WindowEvidence e;
     e.window = state_.window_end() - state_.saturated_at;
     e.vx_mean = s.vx_mean;

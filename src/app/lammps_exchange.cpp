@@ -10,6 +10,7 @@
 #include "io/lammps_output.hpp"
 #include "io/run_files.hpp"
 #include "measure/field_accumulator.hpp"
+#include "measure/timeseries_observer.hpp"
 
 #include <fmt/format.h>
 
@@ -170,7 +171,7 @@ LammpsImported import_lammps(const std::string& lammps_dir, const std::string& r
         std::max<std::size_t>(
             1, static_cast<std::size_t>(
                    std::llround(c.output.temperature_window / (static_cast<double>(every) * dt)))));
-    std::map<std::uint64_t, double> median;
+    std::map<std::uint64_t, double> median, core_y;
     std::optional<core::Particles> last;
     LammpsImported r;
     if (fs::exists(from / io::kLammpsDump))
@@ -182,6 +183,7 @@ LammpsImported import_lammps(const std::string& lammps_dir, const std::string& r
                         (from / io::kLammpsDump).string(), s.grains.size(), s.step, grains));
                 fields.add_sample(s.grains);
                 median[s.step] = analysis::weighted_median(s.grains.z, s.grains.mass);
+                core_y[s.step] = measure::sample_state(s.grains, run.params.channel, 0.0).core_y;
                 last = s.grains;
                 ++r.snapshots;
             });
@@ -209,8 +211,12 @@ LammpsImported import_lammps(const std::string& lammps_dir, const std::string& r
             right = {-f[6], -f[7], -f[8]};
         }
         const core::Vec3 w = left + right;
+        // The core's position is known at the dumps: the latest one's holds until the next
+        // (com_y before the first).
+        const auto dump = core_y.upper_bound(step);
+        const double core = dump == core_y.begin() ? s[3] : std::prev(dump)->second;
         rows.push_back({static_cast<double>(step) * dt, s[0], s[1], s[2], z50, s[3], base.x, base.y,
-                        base.z, w.x, w.y, w.z, right.y - left.y});
+                        base.z, w.x, w.y, w.z, right.y - left.y, core});
     }
     if (rows.empty())
         throw std::runtime_error(lammps_dir + ": the LAMMPS run wrote no whole sample yet");
@@ -230,7 +236,7 @@ LammpsImported import_lammps(const std::string& lammps_dir, const std::string& r
         ts.flush();
     }
     if (r.snapshots > 0) {
-        write_fields(run_dir, fields.maps(), fields.profile(), fields.wall_profile());
+        write_fields(run_dir, fields);
         measure::FieldAccumulator now(run.params.channel, c.output.field_bin, 1);
         now.add_sample(*last);
         io::write_file_atomically((to / kFinalMapFile).string(), io::fields_csv(now.maps()));

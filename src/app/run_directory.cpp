@@ -61,11 +61,15 @@ bool run_finished(const std::string& dir, const io::Config& requested) {
            continuation_difference(stored, requested).empty();
 }
 
-void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
-                  const analysis::Profile& profile, const analysis::WallProfile& walls) {
+void write_fields(const std::string& dir, const measure::FieldAccumulator& fields) {
+    const analysis::FieldMaps maps = fields.maps();
+    const analysis::WallProfile walls = fields.wall_profile();
     io::write_file_atomically((fs::path(dir) / kFieldsFile).string(), io::fields_csv(maps));
     io::write_fields_hdf5((fs::path(dir) / kFieldsHdf5File).string(), maps);
-    io::write_file_atomically((fs::path(dir) / kProfileFile).string(), io::profile_csv(profile));
+    io::write_file_atomically((fs::path(dir) / kProfileFile).string(),
+                              io::profile_csv(fields.profile()));
+    io::write_file_atomically((fs::path(dir) / kBaseProfileFile).string(),
+                              io::base_profile_csv(fields.base_profile()));
     if (!walls.fx.empty())
         io::write_file_atomically((fs::path(dir) / kWallProfileFile).string(),
                                   io::wall_profile_csv(walls));
@@ -73,7 +77,8 @@ void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
 
 analysis::Summary summarize_run(const PreparedRun& run, const analysis::Columns& timeseries,
                                 const std::optional<analysis::Profile>& profile,
-                                const analysis::FieldMaps* maps, SummaryWindow window) {
+                                const analysis::FieldMaps* maps,
+                                const analysis::Profile* base_profile, SummaryWindow window) {
     analysis::SummaryInputs in;
     in.grains = run.particles.size();
     in.mass_holdup = run.mass_holdup;
@@ -91,6 +96,7 @@ analysis::Summary summarize_run(const PreparedRun& run, const analysis::Columns&
         in.profile = std::make_pair(z, profile->bins.nu);
     }
     in.maps = maps;
+    in.base_profile = base_profile;
     in.width = run.params.channel.width;
     return analysis::summarize(in);
 }
@@ -150,9 +156,15 @@ analysis::Summary summarize_run_directory(const std::string& dir) {
     std::optional<analysis::FieldMaps> maps;
     if (fs::exists(d / kFieldsFile))
         maps = io::field_maps_from_columns(io::read_csv_columns((d / kFieldsFile).string()));
+    std::optional<analysis::Profile> base;
+    if (fs::exists(d / kBaseProfileFile)) {
+        const std::string file = (d / kBaseProfileFile).string();
+        base = io::base_profile_from_columns(io::read_csv_columns(file), file);
+    }
     SummaryWindow window;
     window.record = io::load_stop_record(dir);
-    return summarize_run(run, ts, profile, maps ? &*maps : nullptr, window);
+    return summarize_run(run, ts, profile, maps ? &*maps : nullptr, base ? &*base : nullptr,
+                         window);
 }
 
 analysis::Summary analyze_run_directory(const std::string& dir) {

@@ -4,6 +4,7 @@
 #include "analysis/fields.hpp"
 #include "analysis/summary.hpp"
 #include "app/prepared_run.hpp"
+#include "measure/field_accumulator.hpp"
 
 #include <optional>
 #include <string>
@@ -16,11 +17,12 @@ inline constexpr const char* kTimeseriesFile = "timeseries.csv";
 inline constexpr const char* kFieldsFile = "fields.csv";
 inline constexpr const char* kFieldsHdf5File = "fields.h5";
 inline constexpr const char* kWallProfileFile = "wall_profile.csv";
+inline constexpr const char* kBaseProfileFile = "base_profile.csv";
 
 // timeseries.csv's columns (DESIGN.md), in order.
 inline const std::vector<std::string> kTimeseriesColumns = {
-    "t",       "vx_mean", "kinetic_energy", "com_z",    "median_z", "com_y",   "base_fx",
-    "base_fy", "base_fz", "walls_fx",       "walls_fy", "walls_fz", "walls_fn"};
+    "t",       "vx_mean", "kinetic_energy", "com_z",    "median_z", "com_y",    "base_fx",
+    "base_fy", "base_fz", "walls_fx",       "walls_fy", "walls_fz", "walls_fn", "core_y"};
 inline constexpr const char* kProfileFile = "profile.csv";
 // The x-averaged maps of the run's last sample alone (fields.csv's columns): the paper's
 // single-time panels (Fig. 5, right).
@@ -38,10 +40,9 @@ std::string continuation_difference(io::Config stored, const io::Config& request
 // performance.json is written last; run.threads and output.checkpoint_interval aside).
 bool run_finished(const std::string& dir, const io::Config& requested);
 
-// Writes fields.csv, fields.h5, profile.csv and (if it has rows) wall_profile.csv
-// (atomically).
-void write_fields(const std::string& dir, const analysis::FieldMaps& maps,
-                  const analysis::Profile& profile, const analysis::WallProfile& walls);
+// Writes fields.csv, fields.h5, profile.csv, base_profile.csv and (if it has rows)
+// wall_profile.csv of the accumulated window (atomically).
+void write_fields(const std::string& dir, const measure::FieldAccumulator& fields);
 
 // Where a summary averages: by default the last output.field_window; with run.stop_when_known
 // the window its rule chose (from the record's saturated_at), or explicit bounds (a half).
@@ -50,11 +51,12 @@ struct SummaryWindow {
     std::optional<analysis::StopState> record; // stop.toml, copied into the summary
 };
 
-// The summary from the time series, the centre profile and the (y, z) maps (the last two
-// when they exist; the regime needs the maps).
+// The summary from the time series, the centre profile, the (y, z) maps and the basal
+// profile (the last three when they exist; the regime needs the maps).
 analysis::Summary summarize_run(const PreparedRun& run, const analysis::Columns& timeseries,
                                 const std::optional<analysis::Profile>& profile,
-                                const analysis::FieldMaps* maps, SummaryWindow window = {});
+                                const analysis::FieldMaps* maps,
+                                const analysis::Profile* base_profile, SummaryWindow window = {});
 
 // Writes summary.json atomically.
 void write_summary(const std::string& dir, const analysis::Summary& summary);

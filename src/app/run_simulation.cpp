@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <span>
 #include <vector>
@@ -49,9 +50,9 @@ double process_cpu_s() {
 
 std::vector<double> row_values(const measure::TimeseriesRow& r) {
     const core::Vec3 walls = r.boundary.walls();
-    return {r.t,     r.vx_mean,         r.kinetic_energy,         r.com_z,           r.median_z,
-            r.com_y, r.boundary.base.x, r.boundary.base.y,        r.boundary.base.z, walls.x,
-            walls.y, walls.z,           r.boundary.walls_normal()};
+    return {r.t,     r.vx_mean,         r.kinetic_energy,          r.com_z,           r.median_z,
+            r.com_y, r.boundary.base.x, r.boundary.base.y,         r.boundary.base.z, walls.x,
+            walls.y, walls.z,           r.boundary.walls_normal(), r.core_y};
 }
 
 // A resume is checked against the checkpoint's own physics, whatever config.toml says (it
@@ -74,6 +75,24 @@ void check_checkpoint_physics(const RunCheckpoint& c, const PreparedRun& run,
                                           dir, diff));
 }
 
+// A resumed run appends to its time series: refused (before anything is written) when the
+// file's columns are not this build's (a run begun by an older build, before core_y).
+void check_timeseries_columns(const std::string& dir) {
+    std::ifstream in(fs::path(dir) / kTimeseriesFile);
+    std::string header;
+    std::getline(in, header);
+    std::string expected;
+    for (const std::string& c : kTimeseriesColumns) {
+        if (!expected.empty()) expected += ',';
+        expected += c;
+    }
+    if (header != expected)
+        throw io::ConfigError(fmt::format(
+            "--out {}: its {} has other columns than this build writes ({}); finish it with the "
+            "build that began it, or pass --fresh",
+            dir, kTimeseriesFile, header));
+}
+
 // Opens the run directory: a fresh start, or the checkpoint to continue from.
 std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOptions& o,
                                             std::string& notice) {
@@ -82,7 +101,7 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
         kConfigFile,     kTimeseriesFile,         kFieldsFile,        kFieldsHdf5File,
         kProfileFile,    kFinalMapFile,           kSummaryFile,       kPerformanceFile,
         kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile, io::kStopRecordFile,
-        io::kFramesFile, kWallProfileFile};
+        io::kFramesFile, kWallProfileFile,        kBaseProfileFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {
         const std::string diff =
             continuation_difference(io::load_config((dir / kConfigFile).string()), run.config);
@@ -94,6 +113,7 @@ std::optional<RunCheckpoint> open_directory(const PreparedRun& run, const RunOpt
         std::optional<RunCheckpoint> c = load_latest_checkpoint(o.out_dir, notice);
         if (c) {
             check_checkpoint_physics(*c, run, o.out_dir);
+            check_timeseries_columns(o.out_dir);
             return c;
         }
         notice += "no checkpoint yet: starting again from t = 0\n";
@@ -237,7 +257,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     }
 
     TimeseriesSink sink((d / kTimeseriesFile).string(), resume.has_value());
-    measure::TimeseriesObserver timeseries(run.sample_every,
+    measure::TimeseriesObserver timeseries(run.params.channel, run.sample_every,
                                            [&](const measure::TimeseriesRow& r) { sink(r); });
     if (resume)
         timeseries.restore(resume->timeseries_partial);
@@ -314,7 +334,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
     std::optional<FrameSeries> frames;
     if (run.frame_every) frames.emplace(dir, resume ? engine.time() : -1.0);
     auto checkpoint = [&] {
-        write_fields(dir, fields.maps(), fields.profile(), fields.wall_profile());
+        write_fields(dir, fields);
         io::write_file_atomically((d / kFinalMapFile).string(), io::fields_csv(sample_maps()));
         if (frames) frames->write();
         RunCheckpoint ck{.engine = engine.state(),
@@ -401,7 +421,7 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
             checkpoint();
             last_checkpoint = last_flush = step;
         } else if (step - last_flush >= flush_every && fields.samples() > 0) {
-            write_fields(dir, fields.maps(), fields.profile(), fields.wall_profile());
+            write_fields(dir, fields);
             last_flush = step;
         }
     }
@@ -414,16 +434,17 @@ RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writ
                                static_cast<double>(engine.particles().size()) / result.elapsed_s;
     if (result.interrupted) return result;
     checkpoint(); // the final state: a later, longer run continues from here
-    std::optional<analysis::Profile> profile;
+    std::optional<analysis::Profile> profile, base;
     std::optional<analysis::FieldMaps> maps;
     if (fields.samples() > 0) {
         profile = fields.profile();
         maps = fields.maps();
+        base = fields.base_profile();
     }
     SummaryWindow window;
     if (known) window.record = known->state();
-    write_summary(dir,
-                  summarize_run(run, sink.columns(), profile, maps ? &*maps : nullptr, window));
+    write_summary(dir, summarize_run(run, sink.columns(), profile, maps ? &*maps : nullptr,
+                                     base ? &*base : nullptr, window));
     io::write_file_atomically((d / kPerformanceFile).string(),
                               performance_json(run, engine, result, segments_so_far()));
     return result;

@@ -88,6 +88,30 @@ std::string wall_profile_csv(const analysis::WallProfile& w) {
     return out;
 }
 
+std::string base_profile_csv(const analysis::Profile& p) {
+    std::string out = "z,nu,vx\n";
+    for (std::size_t iz = 0; iz < p.bins.nu.size(); ++iz)
+        out += fmt::format("{},{},{}\n", (iz + 0.5) * p.bin, p.bins.nu[iz], p.bins.vx[iz]);
+    return out;
+}
+
+analysis::Profile base_profile_from_columns(const analysis::Columns& c, const std::string& source) {
+    const auto column = [&](const char* name) -> const std::vector<double>& {
+        const auto it = c.find(name);
+        if (it == c.end()) throw std::runtime_error(source + ": no column '" + name + "'");
+        return it->second;
+    };
+    const auto& z = column("z");
+    analysis::Profile p;
+    p.bins.nu = column("nu");
+    p.bins.vx = column("vx");
+    if (z.size() < 2 || p.bins.nu.size() != z.size() || p.bins.vx.size() != z.size() ||
+        !(z[1] > z[0]))
+        throw std::runtime_error(source + ": not a basal profile (rows of increasing z)");
+    p.bin = z[1] - z[0];
+    return p;
+}
+
 void provenance_json(JsonObject& j, const std::optional<Provenance>& p) {
     for (const auto& [key, field] : {std::pair{"chuteflow_version", &Provenance::version},
                                      {"chuteflow_commit", &Provenance::commit},
@@ -129,7 +153,7 @@ std::string summary_json(const analysis::Summary& s, const std::optional<Provena
     j.boolean("steady_at_rest", s.steady_at_rest);
     if (s.regime) {
         const analysis::RegimeFeatures& f = s.regime->features;
-        j.string("regime", std::string(1, s.regime->label));
+        j.string("regime", s.regime->label);
         j.boolean("regime_ambiguous", s.regime->ambiguous);
         j.string("regime_note", s.regime->note);
         j.number("regime_secondary_speed", f.secondary_speed);
@@ -143,6 +167,14 @@ std::string summary_json(const analysis::Summary& s, const std::optional<Provena
         j.number("regime_basal_nu", f.basal_nu);
         j.boolean("regime_asymmetric", f.asymmetric);
         j.number("regime_com_y_std", f.com_y_std);
+        j.boolean("regime_core_tracked", f.core_tracked);
+        j.number("regime_core_offset", f.core_offset);
+        j.number("regime_core_y_std", f.core_y_std);
+        j.number("regime_core_swing_period", f.core_swing.period);
+        j.number("regime_core_swing_coherence", f.core_swing.coherence);
+        j.number("regime_core_swing_coherence_err", f.core_swing.coherence_error);
+        j.boolean("regime_average_symmetric", f.average_symmetric);
+        j.number("regime_drift_vy", f.drift_vy);
         j.number("regime_mirror_asymmetry", f.mirror_asymmetry);
         j.boolean("regime_dense_region", f.dense_region);
         j.integer("regime_dense_regions", static_cast<std::size_t>(f.dense_regions));
@@ -155,6 +187,8 @@ std::string summary_json(const analysis::Summary& s, const std::optional<Provena
         j.number("regime_com_y_coherence", f.lateral.coherence);
         j.integer("regime_basal_layers", static_cast<std::size_t>(f.basal_layers));
         j.boolean("regime_layering_resolved", f.layering_resolved);
+        j.number("regime_layer_shear", f.layer_shear);
+        j.boolean("regime_layers_sheared", f.layers_sheared);
     } else {
         j.null("regime"); // no field maps (a run shorter than its first sample)
     }
@@ -167,8 +201,8 @@ std::string summary_json(const analysis::Summary& s, const std::optional<Provena
         j.number("stop_remaining_transient", r.remaining);
         j.number("stop_transient_tolerance", r.tolerance);
         j.string("stop_unmet", r.unmet);
-        j.string("stop_first_half_regime", std::string(1, r.first_half));
-        j.string("stop_second_half_regime", std::string(1, r.second_half));
+        j.string("stop_first_half_regime", r.first_half);
+        j.string("stop_second_half_regime", r.second_half);
         j.number("stop_least_window", r.least_window);
     }
     j.number("window_start", s.window_start);

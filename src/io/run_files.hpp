@@ -18,6 +18,10 @@ analysis::FieldMaps field_maps_from_columns(const analysis::Columns& columns);
 std::string profile_csv(const analysis::Profile& profile);
 // wall_profile.csv: z, walls_fx, walls_fz, walls_normal (see analysis::WallProfile).
 std::string wall_profile_csv(const analysis::WallProfile& walls);
+// base_profile.csv: the basal profile in fine bins (z, nu, vx), for the ordered layers.
+std::string base_profile_csv(const analysis::Profile& base);
+// And back (bin, nu, vx); throws std::runtime_error naming `source` on a malformed table.
+analysis::Profile base_profile_from_columns(const analysis::Columns& c, const std::string& source);
 // The run's provenance (the build that ran it; none for a run written before config.toml
 // recorded it) ends the summary: chuteflow_version, chuteflow_commit, build_compiler,
 // build_flags, build_isa (null without one), as in performance.json.

@@ -16,8 +16,8 @@ namespace {
 std::string number(double v) {
     return std::isnan(v) ? "nan" : fmt::format("{:.17g}", v);
 }
-std::string label(char c) {
-    return fmt::format("\"{}\"", c);
+std::string label(const std::string& l) {
+    return fmt::format("\"{}\"", l);
 }
 } // namespace
 
@@ -78,10 +78,8 @@ analysis::StopState parse_stop_record(const std::string& text, const std::string
     s.tolerance = num("transient_tolerance");
     s.unmet = str("unmet");
     const std::string a = str("first_half_regime"), b = str("second_half_regime");
-    if (a.size() != 1 || b.size() != 1)
-        throw std::runtime_error(fmt::format("{}: a half's regime is one letter", source));
-    s.first_half = a[0];
-    s.second_half = b[0];
+    s.first_half = a;
+    s.second_half = b;
     s.least_window = num("least_window");
     return s;
 }

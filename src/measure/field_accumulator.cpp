@@ -1,5 +1,6 @@
 #include "measure/field_accumulator.hpp"
 
+#include "analysis/regime.hpp"
 #include "measure/coarse_graining.hpp"
 
 #include <omp.h>
@@ -181,6 +182,39 @@ FieldAccumulator::FieldAccumulator(const core::Channel& channel, double bin, int
     thread_grid_block_.resize(threads_);
     thread_centre_block_.resize(threads_);
     thread_cuts_.resize(threads_);
+    base_.resize(static_cast<std::size_t>(std::lround(kBaseProfileHeight / kBaseProfileBin)));
+}
+
+double FieldAccumulator::base_band_lo() const {
+    return channel_.periodic_y ? 0.0 : std::min(analysis::kWallGasWidth, 0.25 * channel_.width);
+}
+double FieldAccumulator::base_band_hi() const {
+    return channel_.width - base_band_lo();
+}
+
+// One pass (few grains lie this low): each grain's exact share of the band and of each bin.
+void FieldAccumulator::add_to_base_profile(const core::Particles& p) {
+    const std::size_t nb = base_.size();
+    const double lo = base_band_lo(), hi = base_band_hi();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double r = p.radius[i];
+        if (!(p.z[i] - r < kBaseProfileHeight)) continue;
+        const double in_band = channel_.periodic_y ? 1.0 : sphere_slab_fraction(p.y[i], r, lo, hi);
+        if (in_band <= 0.0) continue;
+        const double m = p.mass[i], vol = m * std::numbers::pi / 6.0;
+        // Two bins of room above the top: the part of a grain beyond it is dropped, not piled
+        // into the top bin.
+        for_each_slab_share(p.z[i], r, kBaseProfileBin,
+                            nb + 2 * static_cast<std::size_t>(1.0 / kBaseProfileBin), false,
+                            [&](std::size_t iz, double fz) {
+                                if (iz >= nb) return;
+                                const double f = fz * in_band;
+                                base_.volume[iz] += f * vol;
+                                base_.mass[iz] += f * m;
+                                base_.px[iz] += f * m * p.vx[i];
+                            });
+    }
+    ++base_samples_;
 }
 
 void FieldAccumulator::add_sample(const core::Particles& p,
@@ -252,6 +286,7 @@ void FieldAccumulator::add_sample(const core::Particles& p,
         add_contacts(p, *contacts, nz);
         ++contact_samples_;
     }
+    add_to_base_profile(p);
     for (int t = 0; t < threads_; ++t) {
         grid_.add(thread_grid_[t]);
         centre_.add(thread_centre_[t]);
@@ -341,12 +376,25 @@ void FieldAccumulator::reset() {
     grid_block_ = {};
     centre_block_ = {};
     walls_ = {};
-    samples_ = contact_samples_ = block_seen_ = 0;
+    samples_ = contact_samples_ = block_seen_ = base_samples_ = 0;
+    const std::size_t nb = base_.size();
+    base_ = {};
+    base_.resize(nb);
 }
 
 FieldAccumulator::State FieldAccumulator::state() const {
-    return {samples_,    contact_samples_, grid_,         centre_,
-            block_seen_, grid_block_,      centre_block_, walls_};
+    State s;
+    s.samples = samples_;
+    s.contact_samples = contact_samples_;
+    s.grid = grid_;
+    s.centre = centre_;
+    s.block_samples_seen = block_seen_;
+    s.grid_block = grid_block_;
+    s.centre_block = centre_block_;
+    s.walls = walls_;
+    s.base_samples = base_samples_;
+    s.base = base_;
+    return s;
 }
 
 void FieldAccumulator::restore(State s) {
@@ -357,8 +405,18 @@ void FieldAccumulator::restore(State s) {
         s.centre_block.m.size() % BlockMoments::kPerBin != 0 ||
         s.block_samples_seen >= block_samples_ || s.contact_samples > s.samples ||
         s.walls[1].size() != s.walls[0].size() || s.walls[2].size() != s.walls[0].size() ||
-        s.walls[0].size() > s.centre.size())
+        s.walls[0].size() > s.centre.size() || s.base_samples > s.samples)
         throw std::invalid_argument("field sums do not fit the grid");
+    const std::size_t nb = base_.size();
+    if (s.base_samples == 0) { // a checkpoint without the basal profile: it starts now
+        s.base = {};
+        s.base.resize(nb);
+    } else if (s.base.volume.size() != nb || s.base.mass.size() != nb || s.base.px.size() != nb) {
+        throw std::invalid_argument("basal profile sums do not fit its bins");
+    }
+    s.base.resize(nb); // the arrays it does not keep
+    base_samples_ = s.base_samples;
+    base_ = std::move(s.base);
     samples_ = s.samples;
     contact_samples_ = s.contact_samples;
     grid_ = std::move(s.grid);
@@ -430,6 +488,24 @@ Profile FieldAccumulator::profile() const {
     pr.bins = average(
         centre_, centre_block_, pr.band_hi - pr.band_lo,
         std::vector<double>(centre_.size(), channel_.length * (pr.band_hi - pr.band_lo) * bin_z_));
+    return pr;
+}
+
+Profile FieldAccumulator::base_profile() const {
+    Profile pr;
+    pr.bin = kBaseProfileBin;
+    pr.band_lo = base_band_lo();
+    pr.band_hi = base_band_hi();
+    const std::size_t nb = base_.size();
+    pr.bins.nu.assign(nb, 0.0);
+    pr.bins.vx.assign(nb, 0.0);
+    if (base_samples_ == 0) return pr;
+    const double volume = channel_.length * (pr.band_hi - pr.band_lo) * kBaseProfileBin *
+                          static_cast<double>(base_samples_);
+    for (std::size_t k = 0; k < nb; ++k) {
+        pr.bins.nu[k] = base_.volume[k] / volume;
+        if (base_.mass[k] > 0.0) pr.bins.vx[k] = base_.px[k] / base_.mass[k];
+    }
     return pr;
 }
 

@@ -77,6 +77,12 @@ public:
     // z = 1518), low enough that the grid stays bounded (68 x 10^4 bins of 1 D, ~170 MB of
     // sums, only if grains go that high).
     static constexpr double kMaxHeight = 1.0e4;
+    // The basal profile (base_profile.csv: the regime classifier's ordered layers): bins of
+    // kBaseProfileBin from the base to kBaseProfileHeight, over the width less
+    // analysis::kWallGasWidth at each side wall (the whole width when y is periodic), fine
+    // enough to resolve layers ~0.8-1 D apart whatever the maps' bin.
+    static constexpr double kBaseProfileBin = 0.1;     // D
+    static constexpr double kBaseProfileHeight = 12.0; // D
 
     // y bins tile the width: bin_y = W / round(W / bin); z bins are `bin` high from z = 0.
     // Temperature blocks hold `block_samples` samples (at least 1).
@@ -96,6 +102,10 @@ public:
         std::size_t block_samples_seen = 0; // samples in the open block
         BlockMoments grid_block, centre_block;
         WallSums walls;
+        // The basal profile's volume, mass and px (its other arrays unused), over base_samples
+        // samples (fewer than `samples` when a checkpoint of an older build was resumed).
+        std::size_t base_samples = 0;
+        BinSums base;
     };
     State state() const;
     // Throws std::invalid_argument if the state does not fit this grid.
@@ -105,6 +115,7 @@ public:
     // sample came with its contacts.
     FieldMaps maps() const;
     Profile profile() const;
+    Profile base_profile() const;     // nu and v_x only
     WallProfile wall_profile() const; // empty unless every sample had its contacts
 
 private:
@@ -119,7 +130,11 @@ private:
     // One sample's contacts into the threads' sums (nz rows of bins).
     void add_contacts(const core::Particles& p, const std::vector<core::ContactForce>& contacts,
                       std::size_t nz);
-    std::size_t samples_ = 0, contact_samples_ = 0, block_seen_ = 0;
+    std::size_t samples_ = 0, contact_samples_ = 0, block_seen_ = 0, base_samples_ = 0;
+    BinSums base_;
+    void add_to_base_profile(const core::Particles& p);
+    double base_band_lo() const;
+    double base_band_hi() const;
     BinSums grid_, centre_;
     BlockMoments grid_block_, centre_block_;
     WallSums walls_;

@@ -1,5 +1,6 @@
 #pragma once
 // Samples the bulk state every `sample_every` steps: the rows of timeseries.csv.
+#include "core/channel.hpp"
 #include "core/observer.hpp"
 #include "core/particles.hpp"
 
@@ -15,18 +16,24 @@ struct TimeseriesRow {
     double com_z = 0;          // centre-of-mass height
     double median_z = 0;       // mass-weighted median height
     double com_y = 0;          // lateral centre of mass (asymmetric cores)
+    // The lateral position of the dense core at t (analysis::find_dense_core on this instant's
+    // x-averaged volume fraction in bins of kCoreMapBin), or com_y when no bin is dense: the
+    // core's swing, which the gas dilutes in com_y.
+    double core_y = 0;
     // Forces of the grains on the base and on both side walls, averaged over the interval
     // that ends at t (instantaneous at t = 0).
     core::BoundaryForces boundary;
 };
 
+inline constexpr double kCoreMapBin = 1.0; // D
+
 // The instantaneous part of a row (everything but the boundary forces).
-TimeseriesRow sample_state(const core::Particles& p, double t);
+TimeseriesRow sample_state(const core::Particles& p, const core::Channel& channel, double t);
 
 class TimeseriesObserver : public core::Observer {
 public:
     using Sink = std::function<void(const TimeseriesRow&)>;
-    TimeseriesObserver(std::uint64_t sample_every, Sink sink);
+    TimeseriesObserver(const core::Channel& channel, std::uint64_t sample_every, Sink sink);
 
     // Emits the row of the state shown (used at t = 0, with its instantaneous forces).
     void sample_now(const core::StepView& view);
@@ -43,6 +50,7 @@ public:
     void restore(const Partial& p) { partial_ = p; }
 
 private:
+    core::Channel channel_;
     std::uint64_t every_;
     Sink sink_;
     Partial partial_;

@@ -20,7 +20,7 @@ std::string num(double v) {
 }
 
 bool supported(const analysis::Summary& s) {
-    return s.regime && (s.regime->label == 'C' || s.regime->label == 'A');
+    return s.regime && (s.regime->label == "C" || s.regime->label == "A");
 }
 
 io::JsonObject fit_json(const std::string& model, const analysis::LeastSquaresFit& fit,
@@ -101,7 +101,7 @@ std::string phase_diagram_csv(const SweepTables& t) {
     // different regimes (1), the same (0); empty without both.
     const auto label = [](const PointRow& r) {
         return r.summary && r.summary->regime && r.status == "finished" ? r.summary->regime->label
-                                                                        : '\0';
+                                                                        : std::string();
     };
     const auto hysteretic = [&](const PointRow& r) -> std::string {
         for (const PointRow& o : t.rows) {
@@ -109,7 +109,7 @@ std::string phase_diagram_csv(const SweepTables& t) {
                 o.point->angle_deg != r.point->angle_deg ||
                 o.point->mass_holdup != r.point->mass_holdup)
                 continue;
-            if (!label(r) || !label(o)) return "";
+            if (label(r).empty() || label(o).empty()) return "";
             return label(r) != label(o) ? "1" : "0";
         }
         return "";
@@ -122,7 +122,7 @@ std::string phase_diagram_csv(const SweepTables& t) {
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", s.grains,
                 num(s.if_saturation_seen(s.fit.v_limit)), num(s.if_saturation_seen(s.fit.tau)),
                 num(s.mu_b.value), num(s.mu_w.value), num(s.com_z.value), num(s.median_z.value),
-                num(s.wall_weight_ratio.value), s.regime ? std::string(1, s.regime->label) : "",
+                num(s.wall_weight_ratio.value), s.regime ? s.regime->label : "",
                 s.steady.steady ? 1 : 0, num(s.if_saturation_seen(s.fit.v_limit_err)),
                 num(s.if_saturation_seen(s.fit.tau_err)), num(s.mu_b.error), num(s.mu_w.error),
                 num(s.com_z.error), num(s.median_z.error), num(s.wall_weight_ratio.error),

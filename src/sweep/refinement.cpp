@@ -58,7 +58,7 @@ std::vector<std::pair<double, double>> refinement(const std::vector<LabelledPoin
                   [](auto* a, auto* b) { return a->angle_deg < b->angle_deg; });
         for (std::size_t k = 1; k < row.size(); ++k) {
             const LabelledPoint &a = *row[k - 1], &b = *row[k];
-            if (!a.label || !b.label || a.label == b.label) continue;
+            if (a.label.empty() || b.label.empty() || a.label == b.label) continue;
             const double m = middle_angle(a.angle_deg, b.angle_deg, target);
             if (!std::isnan(m)) add(m, holdup);
         }
@@ -68,7 +68,7 @@ std::vector<std::pair<double, double>> refinement(const std::vector<LabelledPoin
                   [](auto* a, auto* b) { return a->mass_holdup < b->mass_holdup; });
         for (std::size_t k = 1; k < column.size(); ++k) {
             const LabelledPoint &a = *column[k - 1], &b = *column[k];
-            if (!a.label || !b.label || a.label == b.label) continue;
+            if (a.label.empty() || b.label.empty() || a.label == b.label) continue;
             const double h = middle_holdup(a.mass_holdup, b.mass_holdup, target);
             if (std::isnan(h)) continue;
             add(angle, h);

@@ -7,6 +7,7 @@
 // the middle, strictly between). A point added at a new holdup row brings that row's
 // neighbours in angle with it where they already exist in the rows either side, so that the
 // row can be bisected in turn. Pure: the labels come from the caller.
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -14,7 +15,7 @@ namespace chuteflow::sweep {
 
 struct LabelledPoint {
     double angle_deg = 0, mass_holdup = 0;
-    char label = 0; // the regime; 0: not known yet (the point has not finished)
+    std::string label; // the regime; empty: not known yet (the point has not finished)
 };
 
 struct RefinementTarget {

@@ -61,9 +61,9 @@ std::vector<std::pair<double, double>> next_refinement(const SweepPlan& plan,
     std::vector<LabelledPoint> points;
     for (const PointRow& r : t.rows) {
         if (r.point->descending != only_down) continue;
-        const char label = r.status == "finished" && r.summary && r.summary->regime
-                               ? r.summary->regime->label
-                               : '\0';
+        const std::string label = r.status == "finished" && r.summary && r.summary->regime
+                                      ? r.summary->regime->label
+                                      : std::string();
         points.push_back({r.point->angle_deg, r.point->mass_holdup, label});
     }
     const double origin =
