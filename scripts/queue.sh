@@ -21,6 +21,7 @@ QUEUE=(
   "reduced_refine|examples/reduced_refine_sweep.toml|1|15" # refinement on the reduced sweep
   "stress_points|examples/stress_sweep.toml|1|19"          # docs/rheology.md's (26, 4)
   "vl_sensitivity|scripts/vl_sensitivity.sh|1|10"          # docs/validation.md's V_L offset
+  "regime_search|scripts/regime_search.sh|1|15"            # A, S, B and (18, 5) at random
 )
 
 running() { [ -f "runs/$1.pid" ] && kill -0 "$(cat "runs/$1.pid")" 2>/dev/null; }
