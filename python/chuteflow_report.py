@@ -118,6 +118,21 @@ def run_figures(d, out):
     ax.set_ylabel("kinetic energy  [mgD]")
     save(fig, out, "kinetic_energy.png", figures)
 
+    # The lateral position: the dense core's own (core_y, where the run recorded it) and the
+    # whole mass's, which the gas dilutes (docs/regimes.md, asymmetry).
+    fig, ax = plt.subplots(figsize=(6, 4))
+    if "core_y" in ts:
+        ax.plot(t, ts["core_y"], lw=1, label="core_y (the dense core)")
+    ax.plot(t, ts["com_y"], lw=1, label="com_y (the whole mass)")
+    ax.axvspan(summary["window_start"], summary["window_end"], color="tab:green", alpha=0.1)
+    ax.set_xlabel("t  [√(D/g)]")
+    ax.set_ylabel("y  [D]")
+    if summary.get("regime_core_swing_period"):
+        ax.set_title(f"swing over the window: period {summary['regime_core_swing_period']:g}, "
+                     f"coherence {summary['regime_core_swing_coherence']:.2f}", fontsize=9)
+    ax.legend(fontsize=8)
+    save(fig, out, "lateral_position.png", figures)
+
     length, samples = run_length(d), max(1, summary.get("window_samples") or 1)
     ys, zs, g = grid(fields)
     bin_y, bin_z = ys[1] - ys[0] if len(ys) > 1 else 2 * ys[0], 2 * zs[0]
