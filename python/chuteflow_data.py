@@ -6,6 +6,7 @@
     run.summary["regime"], run.timeseries["vx_mean"], run.fields["T"]   # T[iz, iy]
     run.fields["s_xz"], run.fields["mu_eff"], run.walls["walls_fz"]     # stress, rheology
     run.fields.y, run.fields.z                                           # bin centres (D)
+    run.timeseries["core_y"], run.base["nu"]             # the core's position, basal layers
     sweep = cd.load_sweep("runs/reduced_sweep")
     sweep.table["V_L"], sweep.scaling["velocity_alpha_quarter"]["A"]
     for snap in cd.load_snapshots("runs/default"):                      # output.snapshot_interval
@@ -27,7 +28,7 @@ import numpy as np
 
 UNITS = {
     "t": "sqrt(D/g)", "vx_mean": "sqrt(gD)", "kinetic_energy": "mgD", "com_z": "D",
-    "median_z": "D", "com_y": "D", "base_fx": "mg", "base_fy": "mg", "base_fz": "mg",
+    "median_z": "D", "com_y": "D", "core_y": "D", "base_fx": "mg", "base_fy": "mg", "base_fz": "mg",
     "walls_fx": "mg", "walls_fy": "mg", "walls_fz": "mg", "walls_fn": "mg", "y": "D", "z": "D",
     "nu": "1", "vx": "sqrt(gD)", "vy": "sqrt(gD)", "vz": "sqrt(gD)", "T": "gD",
     "pressure": "mg/D^2", "shear_stress": "mg/D^2", "mu_eff": "1", "shear_rate": "sqrt(g/D)",
@@ -104,6 +105,7 @@ class Run:
     final: Maps | None  # the maps of the last sample (fields_final.csv), when written
     performance: dict | None
     walls: dict | None = None  # wall_profile.csv (the side walls' load by height), when written
+    base: dict | None = None   # base_profile.csv (z, nu, vx in 0.1 D bins), when written
 
 
 def load_run(path):
@@ -111,12 +113,14 @@ def load_run(path):
     final = d / "fields_final.csv"
     perf = d / "performance.json"
     walls = d / "wall_profile.csv"
+    base = d / "base_profile.csv"
     return Run(d, json.loads(need(d / "summary.json").read_text()),
                read_columns(d / "timeseries.csv"), read_columns(d / "profile.csv"),
                grid(read_columns(d / "fields.csv")),
                grid(read_columns(final)) if final.exists() else None,
                json.loads(perf.read_text()) if perf.exists() else None,
-               read_columns(walls) if walls.exists() else None)
+               read_columns(walls) if walls.exists() else None,
+               read_columns(base) if base.exists() else None)
 
 
 @dataclass

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The project's queue of long background runs: any session starts or resumes them, and
 # stops them with a checkpoint before it ends. An entry is a sweep file (run by `chuteflow
-# sweep` with its workers) or a script of single runs (run as `script runs/<name>`, which
-# resumes and passes SIGTERM on). Each entry runs in runs/<name>/ (progress in
+# sweep` with its workers) or a list of single points (a .points file, run one after another
+# by scripts/run_points.sh, which resumes and passes SIGTERM on). Each entry runs in
+# runs/<name>/ (progress in
 # runs/<name>.log) from its own copy of the binary (runs/<name>-bin/chuteflow, made at its
 # first start), so that rebuilding the project does not change a sweep under way; delete the
 # copy to move an entry to a new build (a point stopped inside its averaging window by a build
@@ -15,13 +16,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# name | sweep file or script | workers (sweeps) | nice
+# name | sweep file or .points list | workers (sweeps) | nice
 QUEUE=(
   "bands|examples/bands_sweep.toml|2|10"                  # the phase diagram's first bands
   "reduced_refine|examples/reduced_refine_sweep.toml|1|15" # refinement on the reduced sweep
   "stress_points|examples/stress_sweep.toml|1|19"          # docs/rheology.md's (26, 4)
-  "vl_sensitivity|scripts/vl_sensitivity.sh|1|10"          # docs/validation.md's V_L offset
-  "regime_search|scripts/regime_search.sh|1|15"            # A, S, B and (18, 5) at random
+  "vl_sensitivity|examples/vl_sensitivity.points|1|10"     # docs/validation.md's V_L offset
+  "regime_search|examples/regime_search.points|1|15"       # A, S, B and (18, 5) at random
 )
 
 running() { [ -f "runs/$1.pid" ] && kill -0 "$(cat "runs/$1.pid")" 2>/dev/null; }
@@ -46,9 +47,9 @@ for entry in "${QUEUE[@]}"; do
             [ -x build/src/chuteflow ] || bash scripts/build.sh
             cp build/src/chuteflow "runs/$name-bin/"
         fi
-        if [[ $sweep == *.sh ]]; then
-            CHUTEFLOW="runs/$name-bin/chuteflow" nohup nice -n "$niceness" bash "$sweep" \
-                "runs/$name" >> "runs/$name.log" 2>&1 &
+        if [[ $sweep == *.points ]]; then
+            CHUTEFLOW="runs/$name-bin/chuteflow" nohup nice -n "$niceness" \
+                bash scripts/run_points.sh "$sweep" "runs/$name" >> "runs/$name.log" 2>&1 &
         else
             nohup nice -n "$niceness" "runs/$name-bin/chuteflow" sweep "$sweep" \
                 --out "runs/$name" --jobs "$jobs" >> "runs/$name.log" 2>&1 &
