@@ -23,6 +23,7 @@ QUEUE=(
   "stress_points|examples/stress_sweep.toml|1|19"          # docs/rheology.md's (26, 4)
   "vl_sensitivity|examples/vl_sensitivity.points|1|10"     # docs/validation.md's V_L offset
   "regime_search|examples/regime_search.points|1|15"       # A, S, B and (18, 5) at random
+  "continuation_check|examples/continuation_check.points|1|12" # chained vs lattice starts
 )
 
 running() { [ -f "runs/$1.pid" ] && kill -0 "$(cat "runs/$1.pid")" 2>/dev/null; }
