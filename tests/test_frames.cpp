@@ -73,9 +73,10 @@ TEST(Frames, AResumedRunWritesTheSameFrames) {
     fs::remove_all(whole);
     fs::remove_all(cut);
     ASSERT_EQ(shell(run_cmd(whole)).status, 0);
-    // Killed (-9) after the checkpoint at 2.5 (inside the window), then resumed.
+    // Killed (-9) inside the window (t >= 2.3: past the checkpoint at 2.0, with 0.7 of the run
+    // left, room for a poller on a loaded machine), then resumed.
     shell(std::string("(") + run_cmd(cut) + " & pid=$!; while [ \"$(wc -l < " +
-          (cut / "timeseries.csv").string() + " 2>/dev/null || echo 0)\" -lt 29 ]; do sleep " +
+          (cut / "timeseries.csv").string() + " 2>/dev/null || echo 0)\" -lt 25 ]; do sleep " +
           "0.005; done; kill -9 $pid; wait $pid)");
     EXPECT_FALSE(fs::exists(cut / "performance.json"));
     ASSERT_EQ(shell(run_cmd(cut)).status, 0);

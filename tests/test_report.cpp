@@ -54,11 +54,11 @@ TEST(Report, RunFiguresAreImagesInOneHtml) {
     // The run's figures, then the rheology's (its fields carry the stress); kinetic_theory.png
     // needs gas bins, which this dense little run has too few grains in.
     for (const char* f :
-         {"velocity.png", "kinetic_energy.png", "profiles.png", "maps.png", "secondary_flow.png",
-          "rheology_maps.png", "mu_of_I.png", "stress_balance.png"})
+         {"velocity.png", "kinetic_energy.png", "lateral_position.png", "profiles.png", "maps.png",
+          "secondary_flow.png", "rheology_maps.png", "mu_of_I.png", "stress_balance.png"})
         expect_png(dir / "report" / f);
     const std::string html = slurp(dir / "report" / "report.html");
-    EXPECT_EQ(count(html, "src='data:image/png;base64,"), 8);
+    EXPECT_EQ(count(html, "src='data:image/png;base64,"), 9);
     // The same files from a notebook: chuteflow_data loads them into NumPy arrays.
     const std::string loaded =
         shell("/usr/bin/python3 -c \"import sys; sys.path.insert(0, '" +
