@@ -56,7 +56,8 @@ struct KickArrays {
 
 Engine::Engine(const EngineParams& params, Particles initial)
     : params_(params), p_(std::move(initial)),
-      laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)) {
+      laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)),
+      planes_(channel_planes(params.channel)) {
     if (params_.threads < 1) throw std::invalid_argument("threads must be at least 1");
     if (!(params_.dt > 0.0)) throw std::invalid_argument("dt must be positive");
     if (!(params_.skin >= 0.0))
@@ -101,7 +102,6 @@ double Engine::widest_skin() const {
 }
 
 void Engine::check_positions() const {
-    const auto& ch = params_.channel;
     for (std::size_t i = 0; i < p_.size(); ++i) {
         const bool finite = std::isfinite(p_.x[i]) && std::isfinite(p_.y[i]) &&
                             std::isfinite(p_.z[i]) && std::isfinite(p_.vx[i]) &&
@@ -110,14 +110,12 @@ void Engine::check_positions() const {
             throw SimulationFault("grain " + std::to_string(p_.id[i]) +
                                   " has a non-finite position or velocity: the integration "
                                   "blew up (time step too long for the contacts)");
-        if (p_.z[i] < 0.0)
-            throw SimulationFault(describe_grain(p_, i) +
-                                  " passed through the base: contacts are under-resolved "
-                                  "(too soft, or the time step too long)");
-        if (!ch.periodic_y && (p_.y[i] < 0.0 || p_.y[i] > ch.width))
-            throw SimulationFault(describe_grain(p_, i) +
-                                  " passed through a side wall: contacts are under-resolved "
-                                  "(too soft, or the time step too long)");
+        for (const PlaneWall& plane : planes_)
+            if (plane.distance(p_.x[i], p_.y[i], p_.z[i]) < 0.0)
+                throw SimulationFault(
+                    describe_grain(p_, i) + " passed through " +
+                    (plane.body == Body::base ? "the base" : "a side wall") +
+                    ": contacts are under-resolved (too soft, or the time step too long)");
     }
 }
 
@@ -169,13 +167,13 @@ void Engine::balance_threads() {
     const std::size_t n = p_.size();
     const int threads = params_.threads;
     constexpr double kGrainCost = 2.0, kPairCost = 1.0, kContactCost = 3.0, kWallCost = 3.0;
-    const double width = params_.channel.width;
-    const bool side_walls = !params_.channel.periodic_y;
     work_.assign(n + 1, 0.0);
     const auto& partners = list_.partners();
     for (std::size_t i = 0; i < n; ++i) {
         const double r = p_.radius[i];
-        const bool wall = p_.z[i] < r || (side_walls && (p_.y[i] < r || width - p_.y[i] < r));
+        bool wall = false;
+        for (const PlaneWall& plane : planes_)
+            wall = wall || plane.distance(p_.x[i], p_.y[i], p_.z[i]) < r;
         double w = kGrainCost + (wall ? kWallCost : 0.0);
         for (std::uint32_t k = list_.row_begin(i); k < list_.row_end(i); ++k) {
             const std::uint32_t j = partners[k];
@@ -409,10 +407,10 @@ EngineState Engine::state() const {
 Engine::Engine(const EngineParams& params, EngineState s)
     : params_(params), p_(std::move(s.particles)),
       laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)),
-      wall_shear_(std::move(s.wall_shear)), x0_(std::move(s.x0)), y0_(std::move(s.y0)),
-      z0_(std::move(s.z0)), list_skin_(s.list_skin), built_at_(s.built_at),
-      mean_displacement_(s.mean_displacement), boundary_(s.boundary), max_overlap_(s.max_overlap),
-      step_(s.step), rebuilds_(s.rebuilds) {
+      planes_(channel_planes(params.channel)), wall_shear_(std::move(s.wall_shear)),
+      x0_(std::move(s.x0)), y0_(std::move(s.y0)), z0_(std::move(s.z0)), list_skin_(s.list_skin),
+      built_at_(s.built_at), mean_displacement_(s.mean_displacement), boundary_(s.boundary),
+      max_overlap_(s.max_overlap), step_(s.step), rebuilds_(s.rebuilds) {
     const std::size_t n = p_.size();
     const auto sized = [n](std::size_t size) { return size == n; };
     bool ok = n > 0 && list_skin_ >= 0.0 && built_at_ <= step_ && s.row_start.size() == n + 1 &&
@@ -768,9 +766,13 @@ void Engine::add_contact_loads(const Law& wall_law, std::size_t first, std::size
 // Whether grain i touches a wall or a glued base grain, or still holds the history of such
 // a contact.
 inline bool Engine::near_walls(std::size_t i) const {
-    const double r = p_.radius[i], y = p_.y[i];
-    return p_.z[i] < r + base_top_ || wall_shear_.touching[i] != 0 ||
-           (!params_.channel.periodic_y && (y < r || params_.channel.width - y < r));
+    if (wall_shear_.touching[i] != 0) return true;
+    const double r = p_.radius[i];
+    for (const PlaneWall& plane : planes_) // the base's reach includes its glued grains
+        if (plane.distance(p_.x[i], p_.y[i], p_.z[i]) <
+            r + (plane.body == Body::base ? base_top_ : 0.0))
+            return true;
+    return false;
 }
 
 // The glued grains' lookup and the wall slots they need (nothing for a flat base).
@@ -790,16 +792,15 @@ inline void Engine::wall_contacts(const Law& law, std::size_t i, ThreadLoads& l,
                                   Vec3& torque, double& max_overlap) {
     const Particles& p = p_;
     const double r = p.radius[i];
-    const double distance[WallShear::kWalls] = {p.z[i], p.y[i], params_.channel.width - p.y[i]};
-    static constexpr Vec3 kNormal[WallShear::kWalls] = {{0, 0, 1}, {0, 1, 0}, {0, -1, 0}};
-    const int walls = params_.channel.periodic_y ? 1 : WallShear::kWalls;
     std::uint8_t& touching = wall_shear_.touching[i];
-    for (int w = 0; w < walls; ++w) {
+    for (std::size_t w = 0; w < planes_.count; ++w) { // the plane's history slot: w
+        const PlaneWall& plane = planes_.plane[w];
+        const double distance = plane.distance(p.x[i], p.y[i], p.z[i]);
         const std::uint8_t bit = static_cast<std::uint8_t>(1u << w);
         double& shx = wall_shear_.x[w][i];
         double& shy = wall_shear_.y[w][i];
         double& shz = wall_shear_.z[w][i];
-        if (distance[w] >= r) {
+        if (distance >= r) {
             if (touching & bit) {
                 shx = shy = shz = 0.0; // contact open: history forgotten
                 touching &= static_cast<std::uint8_t>(~bit);
@@ -808,7 +809,7 @@ inline void Engine::wall_contacts(const Law& law, std::size_t i, ThreadLoads& l,
         }
         Vec3 shear{shx, shy, shz};
         const ContactLoad c =
-            plane_load(law, kNormal[w], distance[w], r, {p.vx[i], p.vy[i], p.vz[i]},
+            plane_load(law, plane.normal, distance, r, {p.vx[i], p.vy[i], p.vz[i]},
                        {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], shear);
         shx = shear.x;
         shy = shear.y;
@@ -816,13 +817,11 @@ inline void Engine::wall_contacts(const Law& law, std::size_t i, ThreadLoads& l,
         touching |= bit;
         force += c.force;
         torque += r * c.torque_per_radius;
-        Vec3& on_boundary = w == 0 ? l.boundary.base : w == 1 ? l.boundary.left : l.boundary.right;
-        on_boundary += -c.force;
+        l.boundary.on(plane.body) += -c.force;
         if (record_contacts_) // to the contact point on the wall's plane
-            l.contacts.push_back({static_cast<std::uint32_t>(i),
-                                  ContactForce::kBase + static_cast<std::uint32_t>(w), c.force,
-                                  -distance[w] * kNormal[w]});
-        max_overlap = std::max(max_overlap, (r - distance[w]) / (2.0 * r));
+            l.contacts.push_back({static_cast<std::uint32_t>(i), ContactForce::of(plane.body),
+                                  c.force, -distance * plane.normal});
+        max_overlap = std::max(max_overlap, (r - distance) / (2.0 * r));
     }
     if (slots_ > WallShear::kWalls) base_grain_contacts(law, i, l, force, torque, max_overlap);
 }

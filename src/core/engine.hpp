@@ -9,6 +9,7 @@
 #include "core/neighbor_list.hpp"
 #include "core/observer.hpp"
 #include "core/particles.hpp"
+#include "core/plane_wall.hpp"
 #include "core/skin_choice.hpp"
 #include "core/vec3.hpp"
 
@@ -228,6 +229,7 @@ private:
     ContactLaws laws_; // chosen once (params' materials); the loops visit it per chunk
     CellGrid grid_;
     NeighborList list_;
+    ChannelPlanes planes_; // the flat boundaries (their history slots: 0, 1, ...)
     WallShear wall_shear_;
     BaseLookup base_lookup_;        // the glued grains by cell (bumpy base only)
     int slots_ = WallShear::kWalls; // wall slots in use: kSlots with a bumpy base

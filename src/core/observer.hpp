@@ -9,11 +9,16 @@
 
 namespace chuteflow::core {
 
+// The bodies besides the grains that take the grains' reactions: the base (its plane and any
+// glued grains), the side wall at y = 0 and the one at y = W.
+enum class Body : std::uint8_t { base, left_wall, right_wall };
+
 // Forces exerted by the grains on the base and on each side wall (mg).
 struct BoundaryForces {
     Vec3 base;
     Vec3 left;  // the wall at y = 0
     Vec3 right; // the wall at y = W
+    Vec3& on(Body b) { return b == Body::base ? base : b == Body::left_wall ? left : right; }
     Vec3 walls() const { return left + right; }
     // Normal load the grains put on the side walls (> 0 when they press on them).
     double walls_normal() const { return right.y - left.y; }
@@ -35,6 +40,7 @@ inline BoundaryForces operator*(double s, const BoundaryForces& f) {
 struct ContactForce {
     static constexpr std::uint32_t kBase = UINT32_MAX - 2, kLeftWall = UINT32_MAX - 1,
                                    kRightWall = UINT32_MAX;
+    static constexpr std::uint32_t of(Body b) { return kBase + static_cast<std::uint32_t>(b); }
     std::uint32_t i, j;
     Vec3 force, branch;
     bool on_boundary() const { return j >= kBase; }

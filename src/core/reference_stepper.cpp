@@ -85,25 +85,24 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
             add(j, -c.force, rj * c.torque_per_radius);
         }
     }
-    // The base and the side walls.
+    // The base and the side walls (the engine's planes, in its slot order).
     boundary_ = {};
-    static constexpr Vec3 kNormal[3] = {{0, 0, 1}, {0, 1, 0}, {0, -1, 0}};
-    const int walls = params_.channel.periodic_y ? 1 : 3;
+    const ChannelPlanes planes = channel_planes(params_.channel);
     for (std::size_t i = 0; i < n; ++i) {
         const double r = p.radius[i];
-        const double distance[3] = {p.z[i], p.y[i], params_.channel.width - p.y[i]};
-        for (int w = 0; w < walls; ++w) {
-            if (distance[w] >= r) continue;
+        for (int w = 0; w < static_cast<int>(planes.count); ++w) {
+            const PlaneWall& plane = planes.plane[static_cast<std::size_t>(w)];
+            const double distance = plane.distance(p.x[i], p.y[i], p.z[i]);
+            if (distance >= r) continue;
             const auto key = std::make_pair(p.id[i], w);
             Vec3& history = wall_pairs[key];
             if (const auto old = wall_history_.find(key); old != wall_history_.end())
                 history = old->second;
             const ContactLoad c =
-                plane_load(laws.wall, kNormal[w], distance[w], r, {p.vx[i], p.vy[i], p.vz[i]},
+                plane_load(laws.wall, plane.normal, distance, r, {p.vx[i], p.vy[i], p.vz[i]},
                            {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
             add(i, c.force, r * c.torque_per_radius);
-            Vec3& on = w == 0 ? boundary_.base : w == 1 ? boundary_.left : boundary_.right;
-            on += -c.force;
+            boundary_.on(plane.body) += -c.force;
         }
     }
     // The glued grains of a bumpy base (every one tested), with the wall law.
