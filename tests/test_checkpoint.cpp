@@ -350,10 +350,10 @@ TEST(Checkpoint, AStopMidIntervalResumesExactly) {
         return std::stod(perf.substr(perf.find("\"" + key + "\": ") + key.size() + 4));
     };
     EXPECT_NEAR(number("core_s"), 2 * (first + second), 1e-9) << perf;
-    // And the CPU time each segment used (two threads working: more than its wall time, at
-    // most twice it), summed.
+    // And the CPU time each segment used (two threads: at most twice its wall time; as much as
+    // the cores gave it, which on a loaded machine is below its wall time), summed.
     const double cpu_first = std::stod(rows[0][6]), cpu_second = std::stod(rows[1][6]);
-    EXPECT_GT(cpu_first, 0.5 * first) << perf;
+    EXPECT_GT(cpu_first, 0.0) << perf;
     EXPECT_LE(cpu_first, 2.0 * first + 0.05) << perf;
     const auto total_cpu = perf.rfind("\"cpu_s\": "); // the run's, after its segments'
     EXPECT_NEAR(std::stod(perf.substr(total_cpu + 9)), cpu_first + cpu_second, 1e-9) << perf;

@@ -766,13 +766,8 @@ void Engine::add_contact_loads(const Law& wall_law, std::size_t first, std::size
 // Whether grain i touches a wall or a glued base grain, or still holds the history of such
 // a contact.
 inline bool Engine::near_walls(std::size_t i) const {
-    if (wall_shear_.touching[i] != 0) return true;
-    const double r = p_.radius[i];
-    for (const PlaneWall& plane : planes_) // the base's reach includes its glued grains
-        if (plane.distance(p_.x[i], p_.y[i], p_.z[i]) <
-            r + (plane.body == Body::base ? base_top_ : 0.0))
-            return true;
-    return false;
+    return wall_shear_.touching[i] != 0 ||
+           !planes_.clear_of_all(p_.y[i], p_.z[i], p_.radius[i], base_top_);
 }
 
 // The glued grains' lookup and the wall slots they need (nothing for a flat base).

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 
 namespace chuteflow::core {
 
@@ -31,14 +32,29 @@ struct ChannelPlanes {
     std::size_t count = 0;
     const PlaneWall* begin() const { return plane.data(); }
     const PlaneWall* end() const { return plane.data() + count; }
+
+    // The cheap test the step loop runs on every grain before the exact one (distance < r):
+    // the slab lo <= y, z and y <= hi inside which a grain of radius r + reach_z (reach_z: a
+    // bed's glued grains above the base plane) touches no plane. It is wider than exact by a
+    // rounding margin, so a grain it keeps out touches none for certain. Planes of the
+    // channel only (normals along y or z); x is periodic.
+    double y_lo = -std::numeric_limits<double>::infinity(), z_lo = y_lo;
+    double y_hi = std::numeric_limits<double>::infinity();
+    bool clear_of_all(double y, double z, double r, double reach_z) const {
+        return z >= z_lo + (r + reach_z) && y >= y_lo + r && y <= y_hi - r;
+    }
 };
 
 inline ChannelPlanes channel_planes(const Channel& c) {
     ChannelPlanes p;
+    const double margin = 1e-9 * (1.0 + c.width); // far above the rounding of W - y
     p.plane[p.count++] = {{0.0, 0.0, 1.0}, 0.0, Body::base};
+    p.z_lo = margin;
     if (!c.periodic_y) {
         p.plane[p.count++] = {{0.0, 1.0, 0.0}, 0.0, Body::left_wall};
         p.plane[p.count++] = {{0.0, -1.0, 0.0}, -c.width, Body::right_wall};
+        p.y_lo = margin;
+        p.y_hi = c.width - margin;
     }
     return p;
 }
