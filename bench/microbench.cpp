@@ -22,7 +22,7 @@ core::EngineParams channel_params(double length, double width, int threads) {
     core::EngineParams p;
     p.channel = {length, width, false};
     p.grain_contact = {2e5, 2.0 / 7.0, 0.972, 0.33, 0.0};
-    p.wall_contact = {2e5, 2.0 / 7.0, 0.8, 0.596, 0.0};
+    p.boundary_contact = {2e5, 2.0 / 7.0, 0.8, 0.596, 0.0};
     const double t = 35.0 * std::numbers::pi / 180.0;
     p.gravity = {std::sin(t), 0.0, -std::cos(t)};
     p.dt = 1e-4;

@@ -16,9 +16,9 @@ inline core::EngineParams paper_params() {
     core::EngineParams p;
     p.channel = {20.0, 20.0, false};
     p.grain_contact = material(0.972, 0.33);
-    p.wall_contact = material(0.8, 0.596);
+    p.boundary_contact = material(0.8, 0.596);
     p.gravity = {0.0, 0.0, 0.0};
-    p.dt = core::shortest_contact_time(p.grain_contact, p.wall_contact, 1.0, 0.5) /
+    p.dt = core::shortest_contact_time(p.grain_contact, p.boundary_contact, 1.0, 0.5) /
            core::kAutoStepsPerContact;
     p.threads = 1;
     return p;

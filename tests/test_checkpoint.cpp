@@ -435,7 +435,7 @@ TEST(CheckpointFormat, OlderVersionsReadWithTheirMissingPartsEmpty) {
         EXPECT_EQ(c.timeseries_bytes, 77u) << version;
         EXPECT_EQ(c.engine.particles.x, small_checkpoint().engine.particles.x) << version;
         EXPECT_EQ(c.timeseries_partial.steps, version >= 3 ? 321u : 0u) << version;
-        for (const auto& b : c.engine.wall_shear.base_grain) EXPECT_TRUE(b.empty());
+        for (const auto& b : c.engine.boundary_history.base_grain) EXPECT_TRUE(b.empty());
     }
     std::string bytes = chuteflow::app::encode_checkpoint(small_checkpoint());
     std::string later = bytes.substr(0, bytes.size() - 8);

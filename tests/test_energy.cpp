@@ -27,7 +27,7 @@ double total_energy(const core::Engine& engine) {
         const double r = p.radius[i];
         const double wall_gap[3] = {p.z[i], p.y[i], prm.channel.width - p.y[i]};
         for (double h : wall_gap)
-            if (h < r) e += 0.5 * prm.wall_contact.stiffness * (r - h) * (r - h);
+            if (h < r) e += 0.5 * prm.boundary_contact.stiffness * (r - h) * (r - h);
         for (std::size_t j = i + 1; j < p.size(); ++j) {
             double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
             const double dz = p.z[i] - p.z[j];
@@ -44,7 +44,7 @@ TEST(Energy, ElasticFrictionlessGasConservesTotalEnergy) {
     auto params = paper_params();
     params.channel = {8.0, 8.0, false};
     params.grain_contact = material(1.0, 0.0);
-    params.wall_contact = material(1.0, 0.0);
+    params.boundary_contact = material(1.0, 0.0);
     params.gravity = {0, 0, -1};
     params.dt = core::LinearSpringDashpot::contact_time(2e5, 1.0, 0.5) / 50;
     setup::PackingSpec spec{params.channel, 300, 1.0, 0.0, 4.0, 7};
@@ -72,7 +72,7 @@ TEST(Energy, DissipativeGasLosesEnergyInProportionToOneMinusESquared) {
         auto params = paper_params();
         params.channel = {8.0, 8.0, false};
         params.grain_contact = material(e, 0.0);
-        params.wall_contact = material(1.0, 0.0);
+        params.boundary_contact = material(1.0, 0.0);
         params.gravity = {0, 0, 0};
         params.dt = core::LinearSpringDashpot::contact_time(2e5, e, 0.5) / 50;
         setup::PackingSpec spec{params.channel, 300, 1.0, 0.0, 4.0, 7};

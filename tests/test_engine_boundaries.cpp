@@ -87,7 +87,7 @@ TEST(Walls, FastGrainsDoNotPenetrateBaseOrSideWalls) {
 
 TEST(Faults, OverlapPastTheBoundStopsTheRunWithAMessage) {
     auto params = paper_params();
-    params.grain_contact.stiffness = params.wall_contact.stiffness = 500.0; // far too soft
+    params.grain_contact.stiffness = params.boundary_contact.stiffness = 500.0; // far too soft
     core::Particles p;
     p.add(10.0, 10.0, 0.6, 0, 0, -20.0, 0, 0, 0, 1.0);
     core::Engine engine(params, p);

@@ -36,8 +36,8 @@ core::ContactMaterial hertz(double e, double mu) {
 core::EngineParams hertz_params(double e_grain = 0.972, double e_wall = 0.8) {
     core::EngineParams p = paper_params();
     p.grain_contact = hertz(e_grain, 0.33);
-    p.wall_contact = hertz(e_wall, 0.596);
-    p.dt = core::shortest_contact_time(p.grain_contact, p.wall_contact, 1.0, 0.5) /
+    p.boundary_contact = hertz(e_wall, 0.596);
+    p.dt = core::shortest_contact_time(p.grain_contact, p.boundary_contact, 1.0, 0.5) /
            core::kAutoStepsPerContact;
     return p;
 }

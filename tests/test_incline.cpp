@@ -25,11 +25,11 @@ struct Motion {
 Motion roll_down(double angle_deg, double wall_friction, double duration) {
     auto params = paper_params();
     params.channel.periodic_y = true;
-    params.wall_contact.friction = wall_friction;
+    params.boundary_contact.friction = wall_friction;
     params.gravity = incline_gravity(angle_deg);
     const double cos_t = -params.gravity.z;
     core::Particles p;
-    p.add(1.0, 5.0, 0.5 - cos_t / params.wall_contact.stiffness, 0, 0, 0, 0, 0, 0, 1.0);
+    p.add(1.0, 5.0, 0.5 - cos_t / params.boundary_contact.stiffness, 0, 0, 0, 0, 0, 0, 1.0);
     core::Engine engine(params, p);
     engine.advance(static_cast<std::uint64_t>(std::llround(duration / params.dt)));
     return {engine.particles().vx[0], engine.particles().wy[0]};

@@ -34,12 +34,12 @@ core::EngineParams params_for(core::ContactModel model, bool bumpy, int threads)
     p.threads = threads;
     if (bumpy) p.base = setup::random_monolayer(p.channel, 1.0, 2);
     if (model == core::ContactModel::hertz) {
-        for (core::ContactMaterial* m : {&p.grain_contact, &p.wall_contact}) {
+        for (core::ContactMaterial* m : {&p.grain_contact, &p.boundary_contact}) {
             m->model = core::ContactModel::hertz;
             m->youngs_modulus = 1e7;
             m->poisson_ratio = 0.3;
         }
-        p.dt = core::shortest_contact_time(p.grain_contact, p.wall_contact, 0.9 * 0.9 * 0.9, 0.45) /
+        p.dt = core::shortest_contact_time(p.grain_contact, p.boundary_contact, 0.9 * 0.9 * 0.9, 0.45) /
                core::kAutoStepsPerContact;
     }
     return p;

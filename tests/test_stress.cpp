@@ -38,7 +38,7 @@ Pile pile(bool periodic_y, bool bumpy, std::uint64_t seed) {
     pl.params = chuteflow::testing::paper_params();
     // Dissipative contacts, so that the pile is soon a pile (lasting contacts, walls pressed).
     pl.params.grain_contact = chuteflow::testing::material(0.3, 0.5);
-    pl.params.wall_contact = chuteflow::testing::material(0.3, 0.6);
+    pl.params.boundary_contact = chuteflow::testing::material(0.3, 0.6);
     pl.params.channel = {7.0, 6.0, periodic_y};
     pl.params.gravity = chuteflow::testing::incline_gravity(25.0);
     if (bumpy) pl.params.base = setup::random_monolayer(pl.params.channel, 1.0, seed);

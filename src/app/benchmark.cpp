@@ -29,7 +29,7 @@ core::EngineParams protocol_params(double width, int threads, double skin) {
     core::EngineParams p;
     p.channel = {20.0, width, false};
     p.grain_contact = {2e5, 2.0 / 7.0, 0.97, 0.33, 0.0};
-    p.wall_contact = {2e5, 2.0 / 7.0, 0.97, 0.596, 0.0};
+    p.boundary_contact = {2e5, 2.0 / 7.0, 0.97, 0.596, 0.0};
     p.dt = 1e-4;
     p.skin = skin;
     p.threads = threads;

@@ -161,15 +161,15 @@ void for_each_engine_array(State& e, F&& f, std::uint32_t version = kCheckpointV
         f(*a);
     f(p.id);
     // Version 4 added the bumpy base's slots (empty arrays for a flat base).
-    const int slots = version >= 4 ? core::WallShear::kSlots : core::WallShear::kWalls;
+    const int slots = version >= 4 ? core::BoundaryHistory::kSlots : core::BoundaryHistory::kPlanes;
     for (int k = 0; k < slots; ++k) {
-        f(e.wall_shear.x[k]);
-        f(e.wall_shear.y[k]);
-        f(e.wall_shear.z[k]);
+        f(e.boundary_history.x[k]);
+        f(e.boundary_history.y[k]);
+        f(e.boundary_history.z[k]);
     }
     if (version >= 4)
-        for (auto& b : e.wall_shear.base_grain) f(b);
-    f(e.wall_shear.touching);
+        for (auto& b : e.boundary_history.base_grain) f(b);
+    f(e.boundary_history.touching);
     for (auto* a : {&e.row_start, &e.partner}) f(*a);
     for (auto* a : {&e.shear_x, &e.shear_y, &e.shear_z, &e.x0, &e.y0, &e.z0}) f(*a);
 }

@@ -103,7 +103,7 @@ PreparedRun prepare_run(const io::Config& config) {
         return m;
     };
     p.grain_contact = material(c.contact.restitution, c.contact.friction);
-    p.wall_contact = material(c.wall.restitution, c.wall.friction);
+    p.boundary_contact = material(c.wall.restitution, c.wall.friction);
     const double theta = c.flow.angle_deg * std::numbers::pi / 180.0;
     p.gravity = {std::sin(theta), 0.0, -std::cos(theta)};
     p.skin = c.run.skin;
@@ -111,7 +111,7 @@ PreparedRun prepare_run(const io::Config& config) {
     const double lightest = *std::min_element(r.particles.mass.begin(), r.particles.mass.end());
     const double smallest = *std::min_element(r.particles.radius.begin(), r.particles.radius.end());
     r.contact_time =
-        core::shortest_contact_time(p.grain_contact, p.wall_contact, lightest, smallest);
+        core::shortest_contact_time(p.grain_contact, p.boundary_contact, lightest, smallest);
     if (c.run.dt == 0.0) {
         c.run.dt = core::automatic_time_step(r.contact_time, c.output.sample_interval);
     } else if (!core::resolves_contact(c.run.dt, r.contact_time)) {

@@ -4,18 +4,18 @@
 
 namespace chuteflow::core {
 
-ContactLaws make_contact_laws(const ContactMaterial& grain, const ContactMaterial& wall,
+ContactLaws make_contact_laws(const ContactMaterial& grain, const ContactMaterial& boundary,
                               double dt) {
-    if (grain.model != wall.model)
-        throw std::invalid_argument("grain and wall contacts must use the same contact law");
+    if (grain.model != boundary.model)
+        throw std::invalid_argument("grain and boundary contacts must use the same contact law");
     switch (grain.model) {
     case ContactModel::hertz:
-        return LawPair<HertzMindlin>{HertzMindlin(grain, dt), HertzMindlin(wall, dt)};
+        return LawPair<HertzMindlin>{HertzMindlin(grain, dt), HertzMindlin(boundary, dt)};
     case ContactModel::linear:
         break;
     }
     return LawPair<LinearSpringDashpot>{LinearSpringDashpot(grain, dt),
-                                        LinearSpringDashpot(wall, dt)};
+                                        LinearSpringDashpot(boundary, dt)};
 }
 
 } // namespace chuteflow::core

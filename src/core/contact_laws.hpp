@@ -1,6 +1,6 @@
 #pragma once
 // The contact laws a run can choose ([contact] law), each a value type behind the interface
-// of core/contact_law.hpp. A run holds one pair (grain-grain, grain-wall) of the same law;
+// of core/contact_law.hpp. A run holds one pair (grain-grain, grain-boundary) of the same law;
 // the loops visit the pair once per chunk of rows and run templated on its type.
 #include "core/contact_law.hpp"
 #include "core/hertz_mindlin.hpp"
@@ -12,13 +12,14 @@ namespace chuteflow::core {
 
 template <class Law>
 struct LawPair {
-    Law grain; // grain-grain
-    Law wall;  // grain-base, grain-side wall (and glued base grains)
+    Law grain;    // grain-grain
+    Law boundary; // grain-base, grain-side wall and glued base grains (the [wall] material)
 };
 
 using ContactLaws = std::variant<LawPair<LinearSpringDashpot>, LawPair<HertzMindlin>>;
 
 // The pair for the two materials (which must name the same model).
-ContactLaws make_contact_laws(const ContactMaterial& grain, const ContactMaterial& wall, double dt);
+ContactLaws make_contact_laws(const ContactMaterial& grain, const ContactMaterial& boundary,
+                              double dt);
 
 } // namespace chuteflow::core

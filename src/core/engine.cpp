@@ -56,7 +56,7 @@ struct KickArrays {
 
 Engine::Engine(const EngineParams& params, Particles initial)
     : params_(params), p_(std::move(initial)),
-      laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)),
+      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)),
       planes_(channel_planes(params.channel)) {
     if (params_.threads < 1) throw std::invalid_argument("threads must be at least 1");
     if (!(params_.dt > 0.0)) throw std::invalid_argument("dt must be positive");
@@ -80,13 +80,13 @@ Engine::Engine(const EngineParams& params, Particles initial)
     set_up_base();
     const std::size_t n = p_.size();
     for (int w = 0; w < slots_; ++w) {
-        wall_shear_.x[w].assign(n, 0.0);
-        wall_shear_.y[w].assign(n, 0.0);
-        wall_shear_.z[w].assign(n, 0.0);
+        boundary_history_.x[w].assign(n, 0.0);
+        boundary_history_.y[w].assign(n, 0.0);
+        boundary_history_.z[w].assign(n, 0.0);
     }
-    if (slots_ > WallShear::kWalls)
-        for (auto& b : wall_shear_.base_grain) b.assign(n, 0);
-    wall_shear_.touching.assign(n, 0);
+    if (slots_ > BoundaryHistory::kPlanes)
+        for (auto& b : boundary_history_.base_grain) b.assign(n, 0);
+    boundary_history_.touching.assign(n, 0);
     loads_.resize(params_.threads);
     displacement_parts_.resize(params_.threads);
     rebuild();
@@ -137,16 +137,16 @@ void Engine::rebuild() {
     p_.permute(order);
     GrainVector<double> scratch;
     for (int w = 0; w < slots_; ++w) {
-        apply_order(wall_shear_.x[w], order, scratch);
-        apply_order(wall_shear_.y[w], order, scratch);
-        apply_order(wall_shear_.z[w], order, scratch);
+        apply_order(boundary_history_.x[w], order, scratch);
+        apply_order(boundary_history_.y[w], order, scratch);
+        apply_order(boundary_history_.z[w], order, scratch);
     }
-    if (slots_ > WallShear::kWalls) {
+    if (slots_ > BoundaryHistory::kPlanes) {
         GrainVector<std::uint32_t> scratch_index;
-        for (auto& b : wall_shear_.base_grain) apply_order(b, order, scratch_index);
+        for (auto& b : boundary_history_.base_grain) apply_order(b, order, scratch_index);
     }
     GrainVector<std::uint8_t> scratch_bits;
-    apply_order(wall_shear_.touching, order, scratch_bits);
+    apply_order(boundary_history_.touching, order, scratch_bits);
     list_.rebuild(p_, grid_, params_.channel, list_skin_, order, params_.threads);
     x0_ = p_.x;
     y0_ = p_.y;
@@ -388,7 +388,7 @@ EngineState Engine::state() const {
     s.list_skin = list_skin_;
     s.built_at = built_at_;
     s.particles = p_;
-    s.wall_shear = wall_shear_;
+    s.boundary_history = boundary_history_;
     s.row_start = list_.row_starts();
     s.partner = list_.partners();
     s.shear_x = list_.shear_x_values();
@@ -406,8 +406,8 @@ EngineState Engine::state() const {
 
 Engine::Engine(const EngineParams& params, EngineState s)
     : params_(params), p_(std::move(s.particles)),
-      laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)),
-      planes_(channel_planes(params.channel)), wall_shear_(std::move(s.wall_shear)),
+      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)),
+      planes_(channel_planes(params.channel)), boundary_history_(std::move(s.boundary_history)),
       x0_(std::move(s.x0)), y0_(std::move(s.y0)), z0_(std::move(s.z0)), list_skin_(s.list_skin),
       built_at_(s.built_at), mean_displacement_(s.mean_displacement), boundary_(s.boundary),
       max_overlap_(s.max_overlap), step_(s.step), rebuilds_(s.rebuilds) {
@@ -415,7 +415,7 @@ Engine::Engine(const EngineParams& params, EngineState s)
     const auto sized = [n](std::size_t size) { return size == n; };
     bool ok = n > 0 && list_skin_ >= 0.0 && built_at_ <= step_ && s.row_start.size() == n + 1 &&
               sized(x0_.size()) && sized(y0_.size()) && sized(z0_.size()) &&
-              sized(wall_shear_.touching.size()) && s.partner.size() == s.shear_x.size() &&
+              sized(boundary_history_.touching.size()) && s.partner.size() == s.shear_x.size() &&
               s.partner.size() == s.shear_y.size() && s.partner.size() == s.shear_z.size() &&
               s.row_start.back() == s.partner.size();
     max_radius_ = n > 0 ? *std::max_element(p_.radius.begin(), p_.radius.end()) : 0.0;
@@ -428,10 +428,10 @@ Engine::Engine(const EngineParams& params, EngineState s)
     ok = ok && list_skin_ <= widest_skin();
     set_up_base();
     for (int w = 0; w < slots_; ++w)
-        ok = ok && sized(wall_shear_.x[w].size()) && sized(wall_shear_.y[w].size()) &&
-             sized(wall_shear_.z[w].size());
-    if (slots_ > WallShear::kWalls)
-        for (const auto& b : wall_shear_.base_grain) {
+        ok = ok && sized(boundary_history_.x[w].size()) && sized(boundary_history_.y[w].size()) &&
+             sized(boundary_history_.z[w].size());
+    if (slots_ > BoundaryHistory::kPlanes)
+        for (const auto& b : boundary_history_.base_grain) {
             ok = ok && sized(b.size());
             for (std::uint32_t g : b) ok = ok && g < params_.base.x.size();
         }
@@ -551,11 +551,11 @@ void Engine::gather_forces() {
 }
 
 void Engine::check_overlap(double max_overlap, std::uint64_t step) const {
-    if (max_overlap > params_.max_overlap_fraction) {
+    if (max_overlap > params_.overlap_limit) {
         std::ostringstream s;
         s << "an overlap reached " << max_overlap
           << " of a grain diameter at t = " << static_cast<double>(step) * params_.dt << " (bound "
-          << params_.max_overlap_fraction
+          << params_.overlap_limit
           << "): contacts are too soft for these impacts, or the time step too long";
         throw SimulationFault(s.str());
     }
@@ -609,7 +609,7 @@ void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size
     ContactBatch& batch = l.batch;
     gather_contacts(first, last, batch);
     l.max_overlap = std::max(l.max_overlap, batch.evaluate(laws.grain));
-    add_contact_loads(laws.wall, first, last, end, l);
+    add_contact_loads(laws.boundary, first, last, end, l);
 }
 
 // Pass 1 of the rows [first, last): the touching pairs' states into the batch (row by row,
@@ -681,7 +681,7 @@ void Engine::gather_contacts(std::size_t first, std::size_t last, ContactBatch& 
 // once its row is done, a half list's later rows never reaching it), the histories stored.
 // The loads on grains below `end` go to the particles, those past it to `l`'s interface.
 template <class Law>
-void Engine::add_contact_loads(const Law& wall_law, std::size_t first, std::size_t last,
+void Engine::add_contact_loads(const Law& boundary_law, std::size_t first, std::size_t last,
                                std::size_t end, ThreadLoads& l) {
     const ContactBatch& batch = l.batch;
     using B = ContactBatch;
@@ -745,14 +745,14 @@ void Engine::add_contact_loads(const Law& wall_law, std::size_t first, std::size
             else
                 react(lfx, lfy, lfz, ltx, lty, ltz, j - end);
         }
-        const bool walls = near_walls(i);
-        if (!touched && !walls) continue; // the grain's loads stay as they are
+        const bool boundaries = near_boundaries(i);
+        if (!touched && !boundaries) continue; // the grain's loads stay as they are
         Vec3 force{fx[i], fy[i], fz[i]}, torque{tx[i], ty[i], tz[i]};
         if (touched) {
             force += fi;
             torque += ti;
         }
-        if (walls) wall_contacts(wall_law, i, l, force, torque, max_overlap);
+        if (boundaries) boundary_contacts(boundary_law, i, l, force, torque, max_overlap);
         fx[i] = force.x;
         fy[i] = force.y;
         fz[i] = force.z;
@@ -763,10 +763,10 @@ void Engine::add_contact_loads(const Law& wall_law, std::size_t first, std::size
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
 
-// Whether grain i touches a wall or a glued base grain, or still holds the history of such
-// a contact.
-inline bool Engine::near_walls(std::size_t i) const {
-    return wall_shear_.touching[i] != 0 ||
+// Whether grain i may touch a boundary (a plane or a glued base grain), or still holds the
+// history of such a contact.
+inline bool Engine::near_boundaries(std::size_t i) const {
+    return boundary_history_.touching[i] != 0 ||
            !planes_.clear_of_all(p_.y[i], p_.z[i], p_.radius[i], base_top_);
 }
 
@@ -776,25 +776,26 @@ void Engine::set_up_base() {
     if (base.empty()) return;
     if (!(base.radius > 0.0) || base.x.size() != base.y.size() || base.x.size() >= UINT32_MAX)
         throw std::invalid_argument("inconsistent bumpy base");
-    slots_ = WallShear::kSlots;
+    slots_ = BoundaryHistory::kSlots;
     base_top_ = 2.0 * base.radius;
     base_lookup_ = BaseLookup(params_.channel, base, max_radius_ + base.radius);
 }
 
-// Base and side-wall contacts of grain i, added to its loads in wall order.
+// Grain i's contacts with the boundaries (the planes in slot order, then the glued grains),
+// added to its loads.
 template <class Law>
-inline void Engine::wall_contacts(const Law& law, std::size_t i, ThreadLoads& l, Vec3& force,
-                                  Vec3& torque, double& max_overlap) {
+inline void Engine::boundary_contacts(const Law& law, std::size_t i, ThreadLoads& l, Vec3& force,
+                                      Vec3& torque, double& max_overlap) {
     const Particles& p = p_;
     const double r = p.radius[i];
-    std::uint8_t& touching = wall_shear_.touching[i];
+    std::uint8_t& touching = boundary_history_.touching[i];
     for (std::size_t w = 0; w < planes_.count; ++w) { // the plane's history slot: w
         const PlaneWall& plane = planes_.plane[w];
         const double distance = plane.distance(p.x[i], p.y[i], p.z[i]);
         const std::uint8_t bit = static_cast<std::uint8_t>(1u << w);
-        double& shx = wall_shear_.x[w][i];
-        double& shy = wall_shear_.y[w][i];
-        double& shz = wall_shear_.z[w][i];
+        double& shx = boundary_history_.x[w][i];
+        double& shy = boundary_history_.y[w][i];
+        double& shz = boundary_history_.z[w][i];
         if (distance >= r) {
             if (touching & bit) {
                 shx = shy = shz = 0.0; // contact open: history forgotten
@@ -818,7 +819,8 @@ inline void Engine::wall_contacts(const Law& law, std::size_t i, ThreadLoads& l,
                                   c.force, -distance * plane.normal});
         max_overlap = std::max(max_overlap, (r - distance) / (2.0 * r));
     }
-    if (slots_ > WallShear::kWalls) base_grain_contacts(law, i, l, force, torque, max_overlap);
+    if (slots_ > BoundaryHistory::kPlanes)
+        base_grain_contacts(law, i, l, force, torque, max_overlap);
 }
 
 // Grain i's contacts with the glued base grains: those its slots hold first (in slot order;
@@ -832,7 +834,7 @@ void Engine::base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& l, 
     const BaseGrains& base = params_.base;
     const double r = p.radius[i], rb = base.radius, reach = r + rb;
     const Vec3 v{p.vx[i], p.vy[i], p.vz[i]}, w{p.wx[i], p.wy[i], p.wz[i]};
-    std::uint8_t& touching = wall_shear_.touching[i];
+    std::uint8_t& touching = boundary_history_.touching[i];
     // The contact with glued grain b, history in slot s (or none): false if it is open.
     const auto contact = [&](std::uint32_t b, int s) {
         const Vec3 sep = glued_separation(params_.channel, base, b, p.x[i], p.y[i], p.z[i]);
@@ -840,14 +842,15 @@ void Engine::base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& l, 
         if (d2 >= reach * reach) return false;
         const double d = std::sqrt(d2);
         Vec3 shear{};
-        const int slot = WallShear::kWalls + s;
+        const int slot = BoundaryHistory::kPlanes + s;
         if (s >= 0)
-            shear = {wall_shear_.x[slot][i], wall_shear_.y[slot][i], wall_shear_.z[slot][i]};
+            shear = {boundary_history_.x[slot][i], boundary_history_.y[slot][i],
+                     boundary_history_.z[slot][i]};
         const ContactLoad c = glued_sphere_load(law, sep, d, r, rb, v, w, p.mass[i], shear);
         if (s >= 0) {
-            wall_shear_.x[slot][i] = shear.x;
-            wall_shear_.y[slot][i] = shear.y;
-            wall_shear_.z[slot][i] = shear.z;
+            boundary_history_.x[slot][i] = shear.x;
+            boundary_history_.y[slot][i] = shear.y;
+            boundary_history_.z[slot][i] = shear.z;
         }
         force += c.force;
         torque += r * c.torque_per_radius;
@@ -858,27 +861,30 @@ void Engine::base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& l, 
         max_overlap = std::max(max_overlap, (reach - d) / (2.0 * std::min(r, rb)));
         return true;
     };
-    const auto bit = [](int s) { return static_cast<std::uint8_t>(1u << (WallShear::kWalls + s)); };
-    for (int s = 0; s < WallShear::kBaseSlots; ++s) {
+    const auto bit = [](int s) {
+        return static_cast<std::uint8_t>(1u << (BoundaryHistory::kPlanes + s));
+    };
+    for (int s = 0; s < BoundaryHistory::kBaseSlots; ++s) {
         if (!(touching & bit(s))) continue;
-        if (!contact(wall_shear_.base_grain[s][i], s)) {
-            const int slot = WallShear::kWalls + s;
-            wall_shear_.x[slot][i] = wall_shear_.y[slot][i] = wall_shear_.z[slot][i] = 0.0;
+        if (!contact(boundary_history_.base_grain[s][i], s)) {
+            const int slot = BoundaryHistory::kPlanes + s;
+            boundary_history_.x[slot][i] = boundary_history_.y[slot][i] =
+                boundary_history_.z[slot][i] = 0.0;
             touching &= static_cast<std::uint8_t>(~bit(s));
         }
     }
     if (p.z[i] >= r + base_top_) return;
     base_lookup_.for_each_candidate(p.x[i], p.y[i], [&](std::uint32_t b) {
         int free = -1;
-        for (int s = 0; s < WallShear::kBaseSlots; ++s) {
+        for (int s = 0; s < BoundaryHistory::kBaseSlots; ++s) {
             if (!(touching & bit(s))) {
                 if (free < 0) free = s;
-            } else if (wall_shear_.base_grain[s][i] == b) {
+            } else if (boundary_history_.base_grain[s][i] == b) {
                 return; // already done, from its slot
             }
         }
         if (contact(b, free) && free >= 0) {
-            wall_shear_.base_grain[free][i] = b;
+            boundary_history_.base_grain[free][i] = b;
             touching |= bit(free);
         }
     });

@@ -6,6 +6,7 @@
 #include "core/channel.hpp"
 #include "core/contact_batch.hpp"
 #include "core/contact_laws.hpp"
+#include "core/engine_params.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/observer.hpp"
 #include "core/particles.hpp"
@@ -22,38 +23,15 @@
 
 namespace chuteflow::core {
 
-struct EngineParams {
-    Channel channel;
-    ContactMaterial grain_contact; // grain-grain
-    ContactMaterial wall_contact;  // grain-base and grain-side wall
-    Vec3 gravity{0.0, 0.0, -1.0};  // (sin theta, 0, -cos theta) for the incline
-    double dt = 1e-4;
-    // Verlet skin (D); the list is rebuilt once a grain moved skin/2 relative to the mean
-    // flow. 0: automatic, chosen at each rebuild from how long the last list lasted
-    // (core/skin_choice.hpp).
-    double skin = 0.1;
-    int threads = 1;
-    // The run is stopped if an overlap exceeds this fraction of the smaller diameter.
-    double max_overlap_fraction = 0.2;
-    // A bumpy base's glued grains (none: the flat base alone). The plane z = 0 stays beneath.
-    BaseGrains base;
-};
-
-// Raised when the state can no longer be trusted (overlap past the bound, NaN, a grain
-// through a wall). The message says what happened and what to change.
-class SimulationFault : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
-
-// Shear history of each grain against each flat wall (base, y = 0, y = W) and, with a bumpy
-// base, against up to kBaseSlots glued base grains at once (slot s holds the contact with
-// glued grain base_grain[s]); a bit per slot tells whether it is in use (most grains touch no
-// wall: they are skipped cheaply). Without a bumpy base the base slots' arrays are empty.
-struct WallShear {
-    static constexpr int kWalls = 3;
+// The contact history (the tangential spring) of each grain against each boundary: the flat
+// planes (slots 0 .. 2: the base, y = 0, y = W; core/plane_wall.hpp) and, with a bumpy base,
+// up to kBaseSlots glued base grains at once (slot s holds the contact with glued grain
+// base_grain[s]); a bit per slot tells whether it is in use (most grains touch no boundary:
+// they are skipped cheaply). Without a bumpy base the base slots' arrays are empty.
+struct BoundaryHistory {
+    static constexpr int kPlanes = static_cast<int>(ChannelPlanes::kMax);
     static constexpr int kBaseSlots = 5; // a grain on equal glued grains touches at most 3-4
-    static constexpr int kSlots = kWalls + kBaseSlots; // one bit each in `touching`
+    static constexpr int kSlots = kPlanes + kBaseSlots; // one bit each in `touching`
     std::array<GrainVector<double>, kSlots> x, y, z;
     std::array<GrainVector<std::uint32_t>, kBaseSlots> base_grain;
     GrainVector<std::uint8_t> touching;
@@ -64,7 +42,7 @@ struct WallShear {
 struct EngineState {
     std::uint64_t step = 0, rebuilds = 0;
     Particles particles;
-    WallShear wall_shear;
+    BoundaryHistory boundary_history;
     GrainVector<std::uint32_t> row_start, partner; // the neighbour list
     GrainVector<double> shear_x, shear_y, shear_z; // its shear histories
     GrainVector<double> x0, y0, z0;                // positions at the last rebuild
@@ -178,14 +156,14 @@ private:
                       std::size_t end, ThreadLoads& l);
     void gather_contacts(std::size_t first, std::size_t last, ContactBatch& batch);
     template <class Law>
-    void add_contact_loads(const Law& wall_law, std::size_t first, std::size_t last,
+    void add_contact_loads(const Law& boundary_law, std::size_t first, std::size_t last,
                            std::size_t end, ThreadLoads& l);
     std::size_t row_reach(std::size_t first, std::size_t last) const;
-    bool near_walls(std::size_t i) const;
+    bool near_boundaries(std::size_t i) const;
     void set_up_base();
     template <class Law>
-    void wall_contacts(const Law& law, std::size_t i, ThreadLoads& loads, Vec3& force, Vec3& torque,
-                       double& max_overlap);
+    void boundary_contacts(const Law& law, std::size_t i, ThreadLoads& loads, Vec3& force,
+                           Vec3& torque, double& max_overlap);
     template <class Law>
     void base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& loads, Vec3& force,
                              Vec3& torque, double& max_overlap);
@@ -212,8 +190,8 @@ private:
     struct Rollback {
         std::array<GrainVector<double>, 9> grain; // x, y, z, v, w
         std::array<GrainVector<double>, 3> shear; // the list's histories
-        std::array<GrainVector<double>, 3 * WallShear::kSlots> wall;
-        std::array<GrainVector<std::uint32_t>, WallShear::kBaseSlots> base_grain;
+        std::array<GrainVector<double>, 3 * BoundaryHistory::kSlots> boundary;
+        std::array<GrainVector<std::uint32_t>, BoundaryHistory::kBaseSlots> base_grain;
         GrainVector<std::uint8_t> touching;
     };
     Rollback rollback_;
@@ -230,10 +208,10 @@ private:
     CellGrid grid_;
     NeighborList list_;
     ChannelPlanes planes_; // the flat boundaries (their history slots: 0, 1, ...)
-    WallShear wall_shear_;
-    BaseLookup base_lookup_;        // the glued grains by cell (bumpy base only)
-    int slots_ = WallShear::kWalls; // wall slots in use: kSlots with a bumpy base
-    double base_top_ = 0.0;         // the glued grains' tops (0: a flat base)
+    BoundaryHistory boundary_history_;
+    BaseLookup base_lookup_;               // the glued grains by cell (bumpy base only)
+    int slots_ = BoundaryHistory::kPlanes; // wall slots in use: kSlots with a bumpy base
+    double base_top_ = 0.0;                // the glued grains' tops (0: a flat base)
     std::vector<ThreadLoads> loads_;
     // Each thread's displacement sum and list test: its chunks' (kChunk grains each, from
     // the block's start), folded in chunk order, then the threads' in thread order, so the

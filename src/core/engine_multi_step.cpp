@@ -69,17 +69,17 @@ void Engine::save_chunk(std::size_t first, std::size_t last) {
     for (int a = 0; a < 3; ++a)
         std::copy(shear[a] + k0, shear[a] + k1, rollback_.shear[a].data() + k0);
     for (std::size_t i = first; i < last; ++i) {
-        const std::uint8_t bits = wall_shear_.touching[i];
+        const std::uint8_t bits = boundary_history_.touching[i];
         rollback_.touching[i] = bits;
         if (bits == 0) continue;
         for (int w = 0; w < slots_; ++w) {
-            rollback_.wall[3 * w][i] = wall_shear_.x[w][i];
-            rollback_.wall[3 * w + 1][i] = wall_shear_.y[w][i];
-            rollback_.wall[3 * w + 2][i] = wall_shear_.z[w][i];
+            rollback_.boundary[3 * w][i] = boundary_history_.x[w][i];
+            rollback_.boundary[3 * w + 1][i] = boundary_history_.y[w][i];
+            rollback_.boundary[3 * w + 2][i] = boundary_history_.z[w][i];
         }
-        if (slots_ > WallShear::kWalls)
-            for (int b = 0; b < WallShear::kBaseSlots; ++b)
-                rollback_.base_grain[b][i] = wall_shear_.base_grain[b][i];
+        if (slots_ > BoundaryHistory::kPlanes)
+            for (int b = 0; b < BoundaryHistory::kBaseSlots; ++b)
+                rollback_.base_grain[b][i] = boundary_history_.base_grain[b][i];
     }
 }
 
@@ -93,17 +93,17 @@ void Engine::roll_back() {
         std::copy(rollback_.shear[a].begin(), rollback_.shear[a].begin() + list_.pairs(), shear[a]);
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint8_t bits = rollback_.touching[i];
-        wall_shear_.touching[i] = bits;
+        boundary_history_.touching[i] = bits;
         for (int w = 0; w < slots_; ++w) {
             const bool set = (bits >> w) & 1u;
-            wall_shear_.x[w][i] = set ? rollback_.wall[3 * w][i] : 0.0;
-            wall_shear_.y[w][i] = set ? rollback_.wall[3 * w + 1][i] : 0.0;
-            wall_shear_.z[w][i] = set ? rollback_.wall[3 * w + 2][i] : 0.0;
+            boundary_history_.x[w][i] = set ? rollback_.boundary[3 * w][i] : 0.0;
+            boundary_history_.y[w][i] = set ? rollback_.boundary[3 * w + 1][i] : 0.0;
+            boundary_history_.z[w][i] = set ? rollback_.boundary[3 * w + 2][i] : 0.0;
         }
         // A free slot's glued-grain index is never read: only those in use are restored.
-        for (int b = 0; b < slots_ - WallShear::kWalls; ++b)
-            if ((bits >> (WallShear::kWalls + b)) & 1u)
-                wall_shear_.base_grain[b][i] = rollback_.base_grain[b][i];
+        for (int b = 0; b < slots_ - BoundaryHistory::kPlanes; ++b)
+            if ((bits >> (BoundaryHistory::kPlanes + b)) & 1u)
+                boundary_history_.base_grain[b][i] = rollback_.base_grain[b][i];
     }
     // A sweep starts on loads reset to gravity (the previous drift did it).
     reset_loads(0);
@@ -113,8 +113,8 @@ int Engine::multi_step(int fronts) {
     const std::size_t n = p_.size(), chunks = reach_.size();
     for (auto& a : rollback_.grain) a.resize(n);
     for (auto& a : rollback_.shear) a.resize(list_.pairs());
-    for (int w = 0; w < 3 * slots_; ++w) rollback_.wall[w].resize(n);
-    if (slots_ > WallShear::kWalls)
+    for (int w = 0; w < 3 * slots_; ++w) rollback_.boundary[w].resize(n);
+    if (slots_ > BoundaryHistory::kPlanes)
         for (auto& a : rollback_.base_grain) a.resize(n);
     rollback_.touching.resize(n);
     const Vec3 per_step = mean_displacement_ - previous_mean_displacement_;
@@ -167,7 +167,7 @@ int Engine::multi_step(int fronts) {
         const bool passed =
             m == 0 ? !f.total.stale : !f.total.stale && (largest + error) * (1 + kRounding) < limit;
         const bool failed = m == 0 ? f.total.stale : (largest - error) > limit * (1 + kRounding);
-        keep = f.loads.max_overlap <= params_.max_overlap_fraction &&
+        keep = f.loads.max_overlap <= params_.overlap_limit &&
                (m + 1 < fronts ? passed && !drifted_far : passed || failed || drifted_far);
         stale = !passed || drifted_far;
         if (keep) good = m + 1;

@@ -1,6 +1,7 @@
 #pragma once
 // What the step loop shows to observers after each step: read-only state and the loads on
 // the boundaries. Observers never reach into the engine.
+#include "core/boundary_forces.hpp"
 #include "core/particles.hpp"
 #include "core/vec3.hpp"
 
@@ -8,30 +9,6 @@
 #include <vector>
 
 namespace chuteflow::core {
-
-// The bodies besides the grains that take the grains' reactions: the base (its plane and any
-// glued grains), the side wall at y = 0 and the one at y = W.
-enum class Body : std::uint8_t { base, left_wall, right_wall };
-
-// Forces exerted by the grains on the base and on each side wall (mg).
-struct BoundaryForces {
-    Vec3 base;
-    Vec3 left;  // the wall at y = 0
-    Vec3 right; // the wall at y = W
-    Vec3& on(Body b) { return b == Body::base ? base : b == Body::left_wall ? left : right; }
-    Vec3 walls() const { return left + right; }
-    // Normal load the grains put on the side walls (> 0 when they press on them).
-    double walls_normal() const { return right.y - left.y; }
-    BoundaryForces& operator+=(const BoundaryForces& o) {
-        base += o.base;
-        left += o.left;
-        right += o.right;
-        return *this;
-    }
-};
-inline BoundaryForces operator*(double s, const BoundaryForces& f) {
-    return {s * f.base, s * f.left, s * f.right};
-}
 
 // One contact of a force evaluation, as the stress needs it: the force on grain i and the
 // branch vector from i's centre to the other grain's centre (minimum-imaged), or, against

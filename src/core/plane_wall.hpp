@@ -2,8 +2,8 @@
 // The flat boundaries of the channel as data: each a plane with the grains on the side its
 // normal points to, and the body its reaction goes to. The engine and the reference stepper
 // loop over the same list (channel_planes), so a wall is added in one place.
+#include "core/boundary_forces.hpp"
 #include "core/channel.hpp"
-#include "core/observer.hpp"
 #include "core/vec3.hpp"
 
 #include <array>

@@ -8,7 +8,7 @@ namespace chuteflow::core {
 
 ReferenceStepper::ReferenceStepper(const EngineParams& params, Particles initial)
     : params_(params), p_(std::move(initial)),
-      laws_(make_contact_laws(params.grain_contact, params.wall_contact, params.dt)) {
+      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)) {
     compute_loads();
 }
 
@@ -99,7 +99,7 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
             if (const auto old = wall_history_.find(key); old != wall_history_.end())
                 history = old->second;
             const ContactLoad c =
-                plane_load(laws.wall, plane.normal, distance, r, {p.vx[i], p.vy[i], p.vz[i]},
+                plane_load(laws.boundary, plane.normal, distance, r, {p.vx[i], p.vy[i], p.vz[i]},
                            {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
             add(i, c.force, r * c.torque_per_radius);
             boundary_.on(plane.body) += -c.force;
@@ -121,9 +121,9 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
             Vec3& history = wall_pairs[key];
             if (const auto old = wall_history_.find(key); old != wall_history_.end())
                 history = old->second;
-            const ContactLoad c =
-                glued_sphere_load(laws.wall, {dx, dy, dz}, d, r, rb, {p.vx[i], p.vy[i], p.vz[i]},
-                                  {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
+            const ContactLoad c = glued_sphere_load(
+                laws.boundary, {dx, dy, dz}, d, r, rb, {p.vx[i], p.vy[i], p.vz[i]},
+                {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
             add(i, c.force, r * c.torque_per_radius);
             boundary_.base += -c.force;
         }

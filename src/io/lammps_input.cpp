@@ -75,8 +75,8 @@ std::string lammps_input(const Config& c, const core::EngineParams& p, const Lam
     s << "pair_style      granular\n";
     s << fmt::format("pair_coeff      1 1 {}\n", hooke(p.grain_contact, 0.5 * m));
     if (glued) {
-        s << fmt::format("pair_coeff      1 2 {}\n", hooke(p.wall_contact, m));
-        s << fmt::format("pair_coeff      2 2 {}\n", hooke(p.wall_contact, m)); // excluded
+        s << fmt::format("pair_coeff      1 2 {}\n", hooke(p.boundary_contact, m));
+        s << fmt::format("pair_coeff      2 2 {}\n", hooke(p.boundary_contact, m)); // excluded
     }
     s << fmt::format("neighbor        {:.6g} bin\n", p.skin > 0 ? p.skin : 0.2);
     s << "neigh_modify    delay 0 every 1 check yes\n";
@@ -86,7 +86,7 @@ std::string lammps_input(const Config& c, const core::EngineParams& p, const Lam
                      std::sin(theta), -std::cos(theta));
     // The base and side walls: the same law against an immovable plane (m_eff = m), each its
     // own fix so that its load can be summed ("contacts": per grain, flag, force, point).
-    const std::string wall = "wall/gran granular " + hooke(p.wall_contact, m);
+    const std::string wall = "wall/gran granular " + hooke(p.boundary_contact, m);
     std::string loads;
     const auto wall_fix = [&](const char* name, const std::string& plane) {
         s << fmt::format("fix             {} grains {} {} contacts\n", name, wall, plane);
