@@ -39,7 +39,8 @@ core::EngineParams params_for(core::ContactModel model, bool bumpy, int threads)
             m->youngs_modulus = 1e7;
             m->poisson_ratio = 0.3;
         }
-        p.dt = core::shortest_contact_time(p.grain_contact, p.boundary_contact, 0.9 * 0.9 * 0.9, 0.45) /
+        p.dt = core::shortest_contact_time(p.grain_contact, p.boundary_contact, 0.9 * 0.9 * 0.9,
+                                           0.45) /
                core::kAutoStepsPerContact;
     }
     return p;
