@@ -1,7 +1,7 @@
 # Dependencies point inward: cli -> sweep -> app -> setup/measure/io -> core, analysis.
 
 add_library(chuteflow_core
-  core/bumpy_base.cpp
+  core/glued_bed.cpp
   core/cell_grid.cpp
   core/contact_laws.cpp
   core/hertz_mindlin.cpp
@@ -40,7 +40,7 @@ add_library(chuteflow_measure
 target_link_libraries(chuteflow_measure PUBLIC chuteflow_core chuteflow_analysis)
 
 add_library(chuteflow_setup
-  setup/bumpy_base.cpp
+  setup/glued_monolayer.cpp
   setup/holdup.cpp
   setup/lattice_packing.cpp
   setup/init_file.cpp
@@ -57,7 +57,7 @@ add_library(chuteflow_io
   io/csv_writer.cpp
   io/fields_hdf5.cpp
   io/json_writer.cpp
-  io/provenance.cpp
+  io/provenance_comment.cpp
   io/run_files.cpp
   io/stop_record.cpp
   io/frame_file.cpp
@@ -88,7 +88,7 @@ add_custom_target(chuteflow_provenance
 
 add_library(chuteflow_app
   app/benchmark.cpp
-  app/provenance.cpp
+  app/build_provenance.cpp
   app/checkpoint.cpp
   app/export_state.cpp
   app/frame_series.cpp

@@ -1,8 +1,8 @@
-// The bumpy base: the glued monolayer (setup/bumpy_base.*) and grains on it (the engine's
+// The bumpy base: the glued monolayer (setup/glued_monolayer.*) and grains on it (the engine's
 // base-grain contacts, checked against the reference stepper in test_reference_stepper.cpp).
 #include "core/engine.hpp"
 #include "fixtures.hpp"
-#include "setup/bumpy_base.hpp"
+#include "setup/glued_monolayer.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,13 @@
 // What the paper measures, through whole runs: boundary frictions, the wall weight ratio,
 // the files of the run directory and `analyze`.
 #include "analysis/steady_state.hpp"
+#include "app/build_provenance.hpp"
 #include "app/prepared_run.hpp"
-#include "app/provenance.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_simulation.hpp"
 #include "io/config.hpp"
 #include "io/csv_reader.hpp"
-#include "io/provenance.hpp"
+#include "io/provenance_comment.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>

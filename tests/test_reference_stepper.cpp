@@ -13,7 +13,7 @@
 #include "core/engine.hpp"
 #include "core/reference_stepper.hpp"
 #include "fixtures.hpp"
-#include "setup/bumpy_base.hpp"
+#include "setup/glued_monolayer.hpp"
 #include "setup/lattice_packing.hpp"
 
 #include <gtest/gtest.h>

@@ -8,7 +8,7 @@
 #include "fixtures.hpp"
 #include "io/run_files.hpp"
 #include "measure/field_accumulator.hpp"
-#include "setup/bumpy_base.hpp"
+#include "setup/glued_monolayer.hpp"
 #include "setup/random.hpp"
 
 #include <gtest/gtest.h>

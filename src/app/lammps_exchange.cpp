@@ -1,8 +1,8 @@
 #include "app/lammps_exchange.hpp"
 
 #include "analysis/statistics.hpp"
+#include "app/build_provenance.hpp"
 #include "app/export_state.hpp"
-#include "app/provenance.hpp"
 #include "app/run_directory.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_writer.hpp"

@@ -1,7 +1,7 @@
 #include "app/prepared_run.hpp"
 
 #include "core/time_step.hpp"
-#include "setup/bumpy_base.hpp"
+#include "setup/glued_monolayer.hpp"
 #include "setup/holdup.hpp"
 #include "setup/init_file.hpp"
 #include "setup/lattice_packing.hpp"

@@ -1,11 +1,11 @@
 #include "app/run_simulation.hpp"
 
 #include "analysis/steady_state.hpp"
+#include "app/build_provenance.hpp"
 #include "app/checkpoint.hpp"
 #include "app/frame_series.hpp"
 #include "app/known_stop.hpp"
 #include "app/progress.hpp"
-#include "app/provenance.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_lock.hpp"
 #include "app/snapshot_series.hpp"

@@ -1,9 +1,9 @@
 // The chuteflow command: argument parsing and dispatch only.
 #include "app/benchmark.hpp"
+#include "app/build_provenance.hpp"
 #include "app/export_state.hpp"
 #include "app/lammps_exchange.hpp"
 #include "app/prepared_run.hpp"
-#include "app/provenance.hpp"
 #include "app/report.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_simulation.hpp"

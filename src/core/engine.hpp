@@ -1,12 +1,12 @@
 #pragma once
 // The step loop: velocity Verlet on translations and rotations, soft-sphere contacts
 // between grains (Verlet list with skin) and with the flat base and side walls.
-#include "core/bumpy_base.hpp"
 #include "core/cell_grid.hpp"
 #include "core/channel.hpp"
 #include "core/contact_batch.hpp"
 #include "core/contact_laws.hpp"
 #include "core/engine_params.hpp"
+#include "core/glued_bed.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/observer.hpp"
 #include "core/particles.hpp"

@@ -2,9 +2,9 @@
 // What an engine runs: the channel, the two contact materials, gravity, the time step and
 // the neighbour list's skin, the thread count, the overlap bound and a bumpy base's glued
 // grains. The engine and the reference stepper take the same parameters.
-#include "core/bumpy_base.hpp"
 #include "core/channel.hpp"
 #include "core/contact_laws.hpp"
+#include "core/glued_bed.hpp"
 #include "core/vec3.hpp"
 
 #include <stdexcept>

@@ -4,7 +4,7 @@
 #include "analysis/fields.hpp"
 #include "analysis/summary.hpp"
 #include "io/json_writer.hpp"
-#include "io/provenance.hpp"
+#include "io/provenance_comment.hpp"
 
 #include <optional>
 #include <string>

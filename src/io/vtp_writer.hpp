@@ -3,8 +3,8 @@
 // cell) per grain with radius, velocity, angular_velocity, id, coordination and glued, the arrays
 // inline in base64 ("binary" format, UInt64 size headers, little-endian); and the .pvd
 // collection that lists a run's snapshots with their times.
-#include "core/bumpy_base.hpp"
 #include "core/channel.hpp"
+#include "core/glued_bed.hpp"
 #include "core/particles.hpp"
 
 #include <cstdint>

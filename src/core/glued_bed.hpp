@@ -12,7 +12,7 @@
 
 namespace chuteflow::core {
 
-// The glued grains, as data (EngineParams carries them; setup/bumpy_base.* makes them).
+// The glued grains, as data (EngineParams carries them; setup/glued_monolayer.* makes them).
 struct BaseGrains {
     std::vector<double> x, y; // centres; z = radius
     double radius = 0.0;

@@ -1,4 +1,4 @@
-#include "app/provenance.hpp"
+#include "app/build_provenance.hpp"
 
 #include "provenance_values.hpp"
 

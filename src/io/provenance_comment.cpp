@@ -1,4 +1,4 @@
-#include "io/provenance.hpp"
+#include "io/provenance_comment.hpp"
 
 #include <fmt/format.h>
 

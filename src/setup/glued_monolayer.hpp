@@ -8,8 +8,8 @@
 // in channels at least ~3 d_b wide (narrower ones cannot hold it: refused), stays disordered
 // (no hexagonal order is imposed), and leaves holes too small for a grain of the base's size
 // to reach the plane beneath (tests/test_bumpy_base.cpp).
-#include "core/bumpy_base.hpp"
 #include "core/channel.hpp"
+#include "core/glued_bed.hpp"
 
 #include <cstdint>
 

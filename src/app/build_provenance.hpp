@@ -1,7 +1,7 @@
 #pragma once
-// This build's provenance (io/provenance.hpp): printed by `chuteflow --version`, written
+// This build's provenance (io/provenance_comment.hpp): printed by `chuteflow --version`, written
 // into performance.json and as a comment in config.toml (which summary.json repeats).
-#include "io/provenance.hpp"
+#include "io/provenance_comment.hpp"
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "setup/bumpy_base.hpp"
+#include "setup/glued_monolayer.hpp"
 
 #include "setup/random.hpp"
 

@@ -1,4 +1,4 @@
-#include "core/bumpy_base.hpp"
+#include "core/glued_bed.hpp"
 
 #include <algorithm>
 #include <cmath>
