@@ -206,7 +206,7 @@ TEST(Atmosphere, ScaleHeightOfAnExponentialAboveALiftedCore) {
         // Basal gas (0.15), a core at 0.55 between z = 4 and 8, then exp(-(z - 8)/6).
         nu.push_back(zz < 4 ? 0.15 : zz < 8 ? 0.55 : 0.55 * std::exp(-(zz - 8) / 6.0));
     }
-    const auto s = analysis::analyse_profile(z, nu);
+    const auto s = analysis::analyze_profile(z, nu);
     EXPECT_TRUE(s.dense_core);
     EXPECT_NEAR(s.core_nu_max, 0.55, 1e-12);
     EXPECT_NEAR(s.basal_nu_min, 0.15, 1e-12);
@@ -219,7 +219,7 @@ TEST(Atmosphere, DenseBedOnTheBaseHasNoLiftedCore) {
         z.push_back(k + 0.5);
         nu.push_back(k < 6 ? 0.58 : 0.58 * std::exp(-(k - 6.0)));
     }
-    const auto s = analysis::analyse_profile(z, nu);
+    const auto s = analysis::analyze_profile(z, nu);
     EXPECT_FALSE(s.dense_core);
     EXPECT_TRUE(std::isnan(s.scale_height));
 }
@@ -249,7 +249,7 @@ TEST(Scaling, RecoversTheScalingLawAndTheCentreOfMassLine) {
     points.push_back(points.front());
     points.back().run_time = 250; // shorter than 3 tau: left out
     points.back().v_limit = 1e3;
-    const auto s = analysis::analyse_scaling(points, 68.0, 0.596);
+    const auto s = analysis::analyze_scaling(points, 68.0, 0.596);
     EXPECT_EQ(s.velocity_points, 20u);
     EXPECT_EQ(s.supported_points, 12u);
     ASSERT_TRUE(s.velocity.converged);
@@ -292,7 +292,7 @@ TEST(Scaling, PointsThatDoNotFlowOrLieBelowTheAngleRangeAreLeftOutWithTheirReaso
     }
     points.push_back(points.back());
     points.back().v_limit = -2.0; // fitted but not flowing
-    const auto s = analysis::analyse_scaling(points, 68.0, 0.596);
+    const auto s = analysis::analyze_scaling(points, 68.0, 0.596);
     EXPECT_EQ(s.velocity_points, 5u);
     EXPECT_EQ(s.velocity_exclusion[0], "angle outside [20, 90] deg");
     EXPECT_EQ(s.velocity_exclusion[3], "");
@@ -301,7 +301,7 @@ TEST(Scaling, PointsThatDoNotFlowOrLieBelowTheAngleRangeAreLeftOutWithTheirReaso
     EXPECT_NEAR(s.velocity_quarter.params[0], 122, 1e-6);
     EXPECT_NEAR(s.velocity_quarter.params[1], -37, 1e-6);
     // A declared range of [10, 90] takes them in, and B moves far from -37.
-    const auto wide = analysis::analyse_scaling(points, 68.0, 0.596, {10.0, 90.0});
+    const auto wide = analysis::analyze_scaling(points, 68.0, 0.596, {10.0, 90.0});
     EXPECT_EQ(wide.velocity_points, 8u);
     EXPECT_GT(std::abs(wide.velocity_quarter.params[1] + 37), 5.0);
 }
@@ -320,7 +320,7 @@ TEST(Scaling, OneHoldupCannotDetermineAlpha) {
             false};
         points.push_back(p);
     }
-    const auto s = analysis::analyse_scaling(points, 68.0, 0.596);
+    const auto s = analysis::analyze_scaling(points, 68.0, 0.596);
     EXPECT_FALSE(s.alpha_determined);
     EXPECT_FALSE(s.velocity.converged);
     ASSERT_TRUE(s.velocity_quarter.converged);

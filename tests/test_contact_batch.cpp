@@ -122,9 +122,9 @@ void expect_lanes_equal_scalar(const Law& law, std::size_t n, Cases& cases) {
                 w, slid, clamped);
 }
 
-ContactMaterial material(ContactModel model) {
+ContactMaterial material(ContactLawKind model) {
     ContactMaterial m{2e5, 2.0 / 7.0, 0.972, 0.33, 0.0};
-    m.model = model;
+    m.law = model;
     m.youngs_modulus = 1e7;
     m.poisson_ratio = 0.3;
     return m;
@@ -133,7 +133,7 @@ ContactMaterial material(ContactModel model) {
 } // namespace
 
 TEST(ContactBatch, LinearLawInLanesIsBitwiseTheScalarLaw) {
-    const LinearSpringDashpot law(material(ContactModel::linear), 1e-4);
+    const LinearSpringDashpot law(material(ContactLawKind::linear), 1e-4);
     Cases cases;
     for (std::size_t n : {1u, 7u, 64u, 203u}) expect_lanes_equal_scalar(law, n, cases);
     // The cases the law branches on were met.
@@ -142,7 +142,7 @@ TEST(ContactBatch, LinearLawInLanesIsBitwiseTheScalarLaw) {
 }
 
 TEST(ContactBatch, HertzLawInLanesIsBitwiseTheScalarLaw) {
-    const HertzMindlin law(material(ContactModel::hertz), 6e-5);
+    const HertzMindlin law(material(ContactLawKind::hertz), 6e-5);
     Cases cases;
     for (std::size_t n : {3u, 64u, 203u}) expect_lanes_equal_scalar(law, n, cases);
     EXPECT_GT(cases.sliding, 10);

@@ -27,7 +27,7 @@ namespace {
 
 core::ContactMaterial hertz(double e, double mu) {
     core::ContactMaterial m{0.0, 0.0, e, mu, 0.0};
-    m.model = core::ContactModel::hertz;
+    m.law = core::ContactLawKind::hertz;
     m.youngs_modulus = 1e7;
     m.poisson_ratio = 0.3;
     return m;

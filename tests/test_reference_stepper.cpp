@@ -27,15 +27,15 @@ using namespace chuteflow::testing;
 
 namespace {
 
-core::EngineParams params_for(core::ContactModel model, bool bumpy, int threads) {
+core::EngineParams params_for(core::ContactLawKind model, bool bumpy, int threads) {
     core::EngineParams p = paper_params();
     p.channel = {8.0, 8.0, false};
     p.gravity = incline_gravity(30.0);
     p.threads = threads;
     if (bumpy) p.base = setup::random_monolayer(p.channel, 1.0, 2);
-    if (model == core::ContactModel::hertz) {
+    if (model == core::ContactLawKind::hertz) {
         for (core::ContactMaterial* m : {&p.grain_contact, &p.boundary_contact}) {
-            m->model = core::ContactModel::hertz;
+            m->law = core::ContactLawKind::hertz;
             m->youngs_modulus = 1e7;
             m->poisson_ratio = 0.3;
         }
@@ -94,14 +94,14 @@ core::Particles stirred(core::Particles p) {
 } // namespace
 
 TEST(ReferenceStepper, TheEngineFollowsTheSpecificationToRounding) {
-    for (const auto model : {core::ContactModel::linear, core::ContactModel::hertz})
+    for (const auto model : {core::ContactLawKind::linear, core::ContactLawKind::hertz})
         for (const bool bumpy : {false, true}) {
             const core::EngineParams params = params_for(model, bumpy, 1);
             const core::Particles start = collapsed(params);
             core::ReferenceStepper reference(params, start);
             for (int s = 0; s < 2000; ++s) reference.step();
             const std::string name =
-                std::string(model == core::ContactModel::hertz ? "hertz" : "linear") +
+                std::string(model == core::ContactLawKind::hertz ? "hertz" : "linear") +
                 (bumpy ? ", bumpy base" : ", flat base");
             for (int threads : {1, 2, 3}) {
                 core::Engine engine(params_for(model, bumpy, threads), start);
@@ -131,7 +131,7 @@ TEST(ReferenceStepper, TheEngineFollowsTheSpecificationToRounding) {
 // shrinks back as the gas cools).
 TEST(ReferenceStepper, AnAutomaticSkinFollowsTheSpecificationToRounding) {
     for (const bool bumpy : {false, true}) {
-        core::EngineParams params = params_for(core::ContactModel::linear, bumpy, 1);
+        core::EngineParams params = params_for(core::ContactLawKind::linear, bumpy, 1);
         const core::Particles start = stirred(collapsed(params));
         core::ReferenceStepper reference(params, start);
         for (int s = 0; s < 2000; ++s) reference.step();
@@ -164,7 +164,7 @@ TEST(ReferenceStepper, AnAutomaticSkinFollowsTheSpecificationToRounding) {
 // engine continued from its state mid-run chooses the same skins and ends bitwise where the
 // uninterrupted one does.
 TEST(ReferenceStepper, AnAutomaticSkinContinuesBitwiseFromTheEnginesState) {
-    core::EngineParams params = params_for(core::ContactModel::linear, false, 1);
+    core::EngineParams params = params_for(core::ContactLawKind::linear, false, 1);
     params.skin = 0.0;
     const core::Particles start = stirred(collapsed(params));
     for (int threads : {1, 2}) {

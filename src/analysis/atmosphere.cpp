@@ -7,7 +7,7 @@
 
 namespace chuteflow::analysis {
 
-ProfileStructure analyse_profile(std::span<const double> z, std::span<const double> nu) {
+ProfileStructure analyze_profile(std::span<const double> z, std::span<const double> nu) {
     ProfileStructure s;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     s.scale_height = s.scale_height_err = nan;

@@ -24,6 +24,6 @@ struct ProfileStructure {
     int atmosphere_bins = 0;
 };
 
-ProfileStructure analyse_profile(std::span<const double> z, std::span<const double> nu);
+ProfileStructure analyze_profile(std::span<const double> z, std::span<const double> nu);
 
 } // namespace chuteflow::analysis

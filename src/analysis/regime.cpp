@@ -193,7 +193,7 @@ void dense_core(const FieldMaps& m, RegimeFeatures& f) {
         nu[iz] /= std::max(count, 1);
     }
     const ProfileStructure p =
-        analyse_profile(z, running_mean(nu, bins_within(kColumnSmoothing, m.bin_z)));
+        analyze_profile(z, running_mean(nu, bins_within(kColumnSmoothing, m.bin_z)));
     f.core_nu = p.core_nu_max;
     f.core_z = p.core_z;
     f.basal_nu = p.basal_nu_min;

@@ -27,7 +27,7 @@ std::string velocity_exclusion(const ScalingPoint& p, const ScalingRange& range)
     return {};
 }
 
-ScalingAnalysis analyse_scaling(const std::vector<ScalingPoint>& points, double width,
+ScalingAnalysis analyze_scaling(const std::vector<ScalingPoint>& points, double width,
                                 double wall_friction, const ScalingRange& range) {
     ScalingAnalysis out;
     out.range = range;

@@ -56,7 +56,7 @@ struct ScalingAnalysis {
 // Why a point does not enter the velocity law (empty when it does).
 std::string velocity_exclusion(const ScalingPoint& p, const ScalingRange& range);
 
-ScalingAnalysis analyse_scaling(const std::vector<ScalingPoint>& points, double width,
+ScalingAnalysis analyze_scaling(const std::vector<ScalingPoint>& points, double width,
                                 double wall_friction, const ScalingRange& range = {});
 
 } // namespace chuteflow::analysis

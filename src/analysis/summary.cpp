@@ -71,7 +71,7 @@ Summary summarize(const SummaryInputs& in) {
                                             [](const auto& m) { return m[0] / m[1]; });
     if (in.profile) {
         s.has_profile = true;
-        s.profile = analyse_profile(in.profile->first, in.profile->second);
+        s.profile = analyze_profile(in.profile->first, in.profile->second);
     }
     // The rows' spacing (the sample interval).
     const double interval =

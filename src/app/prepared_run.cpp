@@ -96,7 +96,7 @@ PreparedRun prepare_run(const io::Config& config) {
                                 c.contact.tangential_stiffness_ratio.value_or(0.0), restitution,
                                 friction, c.contact.tangential_damping_ratio};
         if (c.contact.law == "hertz") {
-            m.model = core::ContactModel::hertz;
+            m.law = core::ContactLawKind::hertz;
             m.youngs_modulus = *c.contact.youngs_modulus;
             m.poisson_ratio = *c.contact.poisson_ratio;
         }

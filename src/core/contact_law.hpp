@@ -42,15 +42,15 @@ struct ContactLoadT {
 };
 using ContactLoad = ContactLoadT<double>;
 
-enum class ContactModel { linear, hertz };
+enum class ContactLawKind { linear, hertz };
 
 struct ContactMaterial {
-    double stiffness;                  // linear: k_n (mg/D)
-    double tangential_stiffness_ratio; // linear: k_t / k_n
-    double restitution;                // e in (0, 1]
-    double friction;                   // Coulomb mu
-    double tangential_damping_ratio;   // g_t / g_n (0: undamped tangential spring)
-    ContactModel model = ContactModel::linear;
+    double stiffness;                            // linear: k_n (mg/D)
+    double tangential_stiffness_ratio;           // linear: k_t / k_n
+    double restitution;                          // e in (0, 1]
+    double friction;                             // Coulomb mu
+    double tangential_damping_ratio;             // g_t / g_n (0: undamped tangential spring)
+    ContactLawKind law = ContactLawKind::linear; // [contact] law
     double youngs_modulus = 0; // hertz: E (mg/D^2), shared by grains, walls and base
     double poisson_ratio = 0;  // hertz: nu
 };

@@ -6,12 +6,12 @@ namespace chuteflow::core {
 
 ContactLaws make_contact_laws(const ContactMaterial& grain, const ContactMaterial& boundary,
                               double dt) {
-    if (grain.model != boundary.model)
+    if (grain.law != boundary.law)
         throw std::invalid_argument("grain and boundary contacts must use the same contact law");
-    switch (grain.model) {
-    case ContactModel::hertz:
+    switch (grain.law) {
+    case ContactLawKind::hertz:
         return LawPair<HertzMindlin>{HertzMindlin(grain, dt), HertzMindlin(boundary, dt)};
-    case ContactModel::linear:
+    case ContactLawKind::linear:
         break;
     }
     return LawPair<LinearSpringDashpot>{LinearSpringDashpot(grain, dt),

@@ -10,7 +10,7 @@ namespace chuteflow::core {
 double shortest_contact_time(const ContactMaterial& grain, const ContactMaterial& wall,
                              double lightest_mass, double smallest_radius) {
     const auto time = [&](const ContactMaterial& m, double m_eff, double r_eff) {
-        if (m.model == ContactModel::hertz)
+        if (m.law == ContactLawKind::hertz)
             return HertzMindlin::contact_time(
                 HertzMindlin::effective_modulus(m.youngs_modulus, m.poisson_ratio), r_eff, m_eff,
                 kHertzImpactSpeed);

@@ -71,7 +71,7 @@ SweepTables collect_sweep(const SweepPlan& plan, const std::string& out_dir,
     }
     const io::Config& base = plan.points.front().config;
     t.scaling =
-        analysis::analyse_scaling(scaling, base.geometry.width, base.wall.friction,
+        analysis::analyze_scaling(scaling, base.geometry.width, base.wall.friction,
                                   {plan.spec.scaling_min_angle, plan.spec.scaling_max_angle});
     return t;
 }

@@ -1,6 +1,6 @@
 #pragma once
 // The sweep's tables: phase_diagram.csv (one row per point, DESIGN.md's columns first, then
-// error bars and the point's status) and scaling.json (analysis::analyse_scaling over the
+// error bars and the point's status) and scaling.json (analysis::analyze_scaling over the
 // points), from the points' run directories: finished, unfinished (their summary so far)
 // or not started (empty values).
 #include "analysis/scaling.hpp"
