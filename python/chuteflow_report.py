@@ -128,8 +128,11 @@ def run_figures(d, out):
     ax.set_xlabel("t  [√(D/g)]")
     ax.set_ylabel("y  [D]")
     if summary.get("regime_core_swing_period"):
+        err = summary.get("regime_core_swing_coherence_err")
         ax.set_title(f"swing over the window: period {summary['regime_core_swing_period']:g}, "
-                     f"coherence {summary['regime_core_swing_coherence']:.2f}", fontsize=9)
+                     f"coherence {summary['regime_core_swing_coherence']:.2f}"
+                     + (f" ± {err:.2f} (a return counts above 2 errors)" if err else ""),
+                     fontsize=9)
     ax.legend(fontsize=8)
     save(fig, out, "lateral_position.png", figures)
 
