@@ -1,6 +1,5 @@
 #include "app/lammps_exchange.hpp"
 
-#include "analysis/statistics.hpp"
 #include "app/build_provenance.hpp"
 #include "app/export_state.hpp"
 #include "app/run_directory.hpp"
@@ -182,8 +181,10 @@ LammpsImported import_lammps(const std::string& lammps_dir, const std::string& r
                         "{}: {} grains at step {}, the export had {}",
                         (from / io::kLammpsDump).string(), s.grains.size(), s.step, grains));
                 fields.add_sample(s.grains);
-                median[s.step] = analysis::weighted_median(s.grains.z, s.grains.mass);
-                core_y[s.step] = measure::sample_state(s.grains, run.params.channel, 0.0).core_y;
+                const measure::TimeseriesRow row =
+                    measure::sample_state(s.grains, run.params.channel, 0.0);
+                median[s.step] = row.median_z;
+                core_y[s.step] = row.core_y;
                 last = s.grains;
                 ++r.snapshots;
             });

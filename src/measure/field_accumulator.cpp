@@ -182,7 +182,8 @@ FieldAccumulator::FieldAccumulator(const core::Channel& channel, double bin, int
     thread_grid_block_.resize(threads_);
     thread_centre_block_.resize(threads_);
     thread_cuts_.resize(threads_);
-    base_.resize(static_cast<std::size_t>(std::lround(kBaseProfileHeight / kBaseProfileBin)));
+    base_bins_ = static_cast<std::size_t>(std::lround(kBaseProfileHeight / kBaseProfileBin));
+    base_.assign(base_bins_);
 }
 
 double FieldAccumulator::base_band_lo() const {
@@ -194,7 +195,7 @@ double FieldAccumulator::base_band_hi() const {
 
 // One pass (few grains lie this low): each grain's exact share of the band and of each bin.
 void FieldAccumulator::add_to_base_profile(const core::Particles& p) {
-    const std::size_t nb = base_.size();
+    const std::size_t nb = base_bins_;
     const double lo = base_band_lo(), hi = base_band_hi();
     for (std::size_t i = 0; i < p.size(); ++i) {
         const double r = p.radius[i];
@@ -377,9 +378,7 @@ void FieldAccumulator::reset() {
     centre_block_ = {};
     walls_ = {};
     samples_ = contact_samples_ = block_seen_ = base_samples_ = 0;
-    const std::size_t nb = base_.size();
-    base_ = {};
-    base_.resize(nb);
+    base_.assign(base_bins_);
 }
 
 FieldAccumulator::State FieldAccumulator::state() const {
@@ -407,14 +406,10 @@ void FieldAccumulator::restore(State s) {
         s.walls[1].size() != s.walls[0].size() || s.walls[2].size() != s.walls[0].size() ||
         s.walls[0].size() > s.centre.size() || s.base_samples > s.samples)
         throw std::invalid_argument("field sums do not fit the grid");
-    const std::size_t nb = base_.size();
-    if (s.base_samples == 0) { // a checkpoint without the basal profile: it starts now
-        s.base = {};
-        s.base.resize(nb);
-    } else if (s.base.volume.size() != nb || s.base.mass.size() != nb || s.base.px.size() != nb) {
+    if (s.base_samples == 0) // a checkpoint without the basal profile: it starts now
+        s.base.assign(base_bins_);
+    else if (!s.base.fits(base_bins_))
         throw std::invalid_argument("basal profile sums do not fit its bins");
-    }
-    s.base.resize(nb); // the arrays it does not keep
     base_samples_ = s.base_samples;
     base_ = std::move(s.base);
     samples_ = s.samples;
@@ -496,7 +491,7 @@ Profile FieldAccumulator::base_profile() const {
     pr.bin = kBaseProfileBin;
     pr.band_lo = base_band_lo();
     pr.band_hi = base_band_hi();
-    const std::size_t nb = base_.size();
+    const std::size_t nb = base_bins_;
     pr.bins.nu.assign(nb, 0.0);
     pr.bins.vx.assign(nb, 0.0);
     if (base_samples_ == 0) return pr;

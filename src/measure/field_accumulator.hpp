@@ -61,6 +61,17 @@ struct BlockMoments {
     void add(const BlockMoments& other); // other.size() <= size()
 };
 
+// The basal profile's sums per bin: volume, mass and streamwise momentum shares.
+struct BaseSums {
+    std::vector<double> volume, mass, px;
+    void assign(std::size_t bins) {
+        for (auto* v : {&volume, &mass, &px}) v->assign(bins, 0.0);
+    }
+    bool fits(std::size_t bins) const {
+        return volume.size() == bins && mass.size() == bins && px.size() == bins;
+    }
+};
+
 using analysis::BinAverages;
 using analysis::FieldMaps;
 using analysis::Profile;
@@ -102,10 +113,10 @@ public:
         std::size_t block_samples_seen = 0; // samples in the open block
         BlockMoments grid_block, centre_block;
         WallSums walls;
-        // The basal profile's volume, mass and px (its other arrays unused), over base_samples
-        // samples (fewer than `samples` when a checkpoint of an older build was resumed).
+        // The basal profile's sums over base_samples samples (fewer than `samples` when a
+        // checkpoint of an older build was resumed).
         std::size_t base_samples = 0;
-        BinSums base;
+        BaseSums base;
     };
     State state() const;
     // Throws std::invalid_argument if the state does not fit this grid.
@@ -131,7 +142,8 @@ private:
     void add_contacts(const core::Particles& p, const std::vector<core::ContactForce>& contacts,
                       std::size_t nz);
     std::size_t samples_ = 0, contact_samples_ = 0, block_seen_ = 0, base_samples_ = 0;
-    BinSums base_;
+    std::size_t base_bins_;
+    BaseSums base_;
     void add_to_base_profile(const core::Particles& p);
     double base_band_lo() const;
     double base_band_hi() const;
