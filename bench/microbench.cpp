@@ -42,8 +42,8 @@ core::Engine settled_bed(std::size_t grains, int threads) {
 
 static void BM_ContactLaw(benchmark::State& state) {
     const core::LinearSpringDashpot law({2e5, 2.0 / 7.0, 0.972, 0.33, 0.0}, 1e-4);
-    core::Vec3 shear{1e-5, 0, 0};
-    const core::ContactKinematics c{{0.0, 0.6, 0.8}, 1e-4, {0.1, -0.2, -0.05}, 0.5, 0.25};
+    core::LawHistory<core::LinearSpringDashpot> shear{1e-5, 0, 0};
+    const core::ContactKinematics c{{0.0, 0.6, 0.8}, 1e-4, {0.1, -0.2, -0.05}, 0.5, 0.25, {}};
     for (auto _ : state) {
         benchmark::DoNotOptimize(law.apply(c, shear));
         benchmark::ClobberMemory();
@@ -56,21 +56,22 @@ BENCHMARK(BM_ContactLaw);
 // contacts are independent, as in the engine's grain-grain rows.
 static void BM_ContactBatch(benchmark::State& state) {
     using B = core::ContactBatch;
-    const core::LinearSpringDashpot law({2e5, 2.0 / 7.0, 0.972, 0.33, 0.0}, 1e-4);
+    using Law = core::LinearSpringDashpot;
+    const Law law({2e5, 2.0 / 7.0, 0.972, 0.33, 0.0}, 1e-4);
     constexpr std::size_t kContacts = 256;
     B batch;
-    batch.reset(kContacts, 1);
+    batch.reset<Law>(kContacts, 1);
     for (std::size_t e = 0; e < kContacts; ++e) {
-        double* c = batch.at(e);
+        double* c = batch.at<Law>(e);
         const double a = 0.1 * static_cast<double>(e); // directions around a cone
         const double d[] = {0.6 * std::cos(a), 0.6 * std::sin(a), 0.8 * 0.9999};
-        for (int f = 0; f < B::kFields; ++f) c[f * B::kWidth] = 0.0;
+        for (int f = 0; f < B::Layout<Law>::kFields; ++f) c[f * B::kWidth] = 0.0;
         c[B::dx * B::kWidth] = d[0], c[B::dy * B::kWidth] = d[1], c[B::dz * B::kWidth] = d[2];
         c[B::r2 * B::kWidth] = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         c[B::ri * B::kWidth] = c[B::rj * B::kWidth] = 0.5;
         c[B::mi * B::kWidth] = c[B::mj * B::kWidth] = 1.0;
         c[B::vix * B::kWidth] = 0.1, c[B::viy * B::kWidth] = -0.2, c[B::wjz * B::kWidth] = 0.3;
-        c[B::sx * B::kWidth] = 1e-5;
+        c[B::kHistoryField * B::kWidth] = 1e-5; // the shear displacement's x
     }
     batch.end_row(kContacts);
     for (auto _ : state) {

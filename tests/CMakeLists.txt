@@ -11,6 +11,7 @@ add_executable(chuteflow_tests
   test_hertz.cpp
   test_reference_stepper.cpp
   test_incline.cpp
+  test_rolling_resistance.cpp
   test_energy.cpp
   test_neighbor_list.cpp
   test_engine_boundaries.cpp

@@ -150,6 +150,8 @@ TEST(Config, RefusesUnknownKeysWrongTypesAndImpossibleValues) {
     EXPECT_EQ(refusal("[contact]\nrestitution = 1.2\n"),
               "contact.restitution: must be in (0, 1], got 1.2");
     EXPECT_EQ(refusal("[wall]\nrestitution = 0\n"), "wall.restitution: must be in (0, 1], got 0");
+    EXPECT_EQ(refusal("[wall]\nrolling_friction = -0.1\n"),
+              "wall.rolling_friction: must be zero or positive, got -0.1");
     EXPECT_EQ(refusal("[flow]\nparticles = 10.5\n"),
               "flow.particles: expected an integer, got a number");
     EXPECT_EQ(refusal("[flow]\nangle_deg = 95\n"), "flow.angle_deg: must be in [0, 90), got 95");

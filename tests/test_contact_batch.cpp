@@ -1,6 +1,7 @@
 // The law in lanes (core/contact_batch.hpp) against the same law one contact at a time: every
 // output bit equal, for contacts that stick, slide, separate (clamped normal force), have no
-// history yet or a history along the normal, and for batches that end in a partial pack.
+// history yet or a history along the normal, and for batches that end in a partial pack; with
+// and without the rolling couple.
 #include "core/contact_batch.hpp"
 #include "core/contact_laws.hpp"
 
@@ -18,7 +19,7 @@ namespace {
 struct Pair {
     Vec3 d;
     double ri, rj, mi, mj;
-    Vec3 vi, wi, vj, wj, shear;
+    Vec3 vi, wi, vj, wj, shear, roll;
 };
 
 // Random touching pairs; `kind` cycles through the cases the law branches on.
@@ -43,16 +44,19 @@ std::vector<Pair> random_pairs(std::size_t n, std::uint64_t seed) {
         p.wi = Vec3{u(rng), u(rng), u(rng)}, p.wj = Vec3{u(rng), u(rng), u(rng)};
         switch (k % 4) {
         case 0:
-            p.shear = {};
+            p.shear = p.roll = {};
             break; // a new contact
         case 1:
             p.shear = (1e-3 / len) * dir;
+            p.roll = (1e-4 / len) * dir;
             break; // history along the normal
         case 2:
             p.shear = 1e-4 * Vec3{u(rng), u(rng), u(rng)};
+            p.roll = 1e-6 * Vec3{u(rng), u(rng), u(rng)};
             break; // sticks
         default:
             p.shear = 0.05 * Vec3{u(rng), u(rng), u(rng)};
+            p.roll = 0.05 * Vec3{u(rng), u(rng), u(rng)};
             break; // slides
         }
         pairs.push_back(p);
@@ -65,8 +69,17 @@ std::uint64_t bits(double v) {
 }
 
 struct Cases {
-    int sliding = 0, clamped = 0;
+    int sliding = 0, clamped = 0, rolling_capped = 0;
 };
+
+// Pair p's history for law Law: the shear displacement, then the rolling one.
+template <class Law>
+LawHistory<Law> history_of(const Pair& p) {
+    LawHistory<Law> h{};
+    set_history_vector(h, 0, p.shear);
+    if constexpr (Law::kRolling) set_history_vector(h, kRollingHistory, p.roll);
+    return h;
+}
 
 // Checks the batch of n pairs; counts the cases met into `cases`.
 template <class Law>
@@ -75,41 +88,49 @@ void expect_lanes_equal_scalar(const Law& law, std::size_t n, Cases& cases) {
     constexpr std::size_t w = B::kWidth;
     const std::vector<Pair> pairs = random_pairs(n, 42 + n);
     ContactBatch batch;
-    batch.reset(n, 1);
+    batch.reset<Law>(n, 1);
     for (std::size_t e = 0; e < n; ++e) {
         const Pair& p = pairs[e];
-        double* c = batch.at(e);
-        const double in[] = {p.d.x,  p.d.y,  p.d.z,     norm2(p.d), p.ri,     p.rj,
-                             p.mi,   p.mj,   p.vi.x,    p.vi.y,     p.vi.z,   p.wi.x,
-                             p.wi.y, p.wi.z, p.vj.x,    p.vj.y,     p.vj.z,   p.wj.x,
-                             p.wj.y, p.wj.z, p.shear.x, p.shear.y,  p.shear.z};
-        for (int f = 0; f <= B::sz; ++f) c[f * w] = in[f];
+        double* c = batch.at<Law>(e);
+        const double in[] = {p.d.x,  p.d.y,  p.d.z,  norm2(p.d), p.ri,   p.rj,   p.mi,
+                             p.mj,   p.vi.x, p.vi.y, p.vi.z,     p.wi.x, p.wi.y, p.wi.z,
+                             p.vj.x, p.vj.y, p.vj.z, p.wj.x,     p.wj.y, p.wj.z};
+        for (int f = 0; f < B::fx; ++f) c[f * w] = in[f];
+        const LawHistory<Law> h = history_of<Law>(p);
+        for (int k = 0; k < Law::kHistory; ++k) c[(B::kHistoryField + k) * w] = h[k];
     }
     batch.end_row(n);
     const double largest = batch.evaluate(law);
 
     double expected_largest = 0.0;
-    int slid = 0, clamped = 0;
+    int slid = 0, clamped = 0, capped = 0;
     for (std::size_t e = 0; e < n; ++e) {
         const Pair& p = pairs[e];
-        Vec3 shear = p.shear;
+        LawHistory<Law> history = history_of<Law>(p);
         const double r = std::sqrt(norm2(p.d));
         const ContactLoad load =
-            grain_pair_load(law, p.d, r, p.ri, p.rj, p.vi, p.wi, p.vj, p.wj, p.mi, p.mj, shear);
+            grain_pair_load(law, p.d, r, p.ri, p.rj, p.vi, p.wi, p.vj, p.wj, p.mi, p.mj, history);
         expected_largest =
             std::max(expected_largest, (p.ri + p.rj - r) / (2.0 * std::min(p.ri, p.rj)));
-        const double* c = batch.at(e);
-        const double want[] = {shear.x,
-                               shear.y,
-                               shear.z,
-                               load.force.x,
-                               load.force.y,
-                               load.force.z,
-                               load.torque_per_radius.x,
-                               load.torque_per_radius.y,
-                               load.torque_per_radius.z};
-        for (int f = B::sx; f <= B::tz; ++f)
-            ASSERT_EQ(bits(c[f * w]), bits(want[f - B::sx])) << "contact " << e << " field " << f;
+        const double* c = batch.at<Law>(e);
+        std::vector<double> want = {load.force.x,
+                                    load.force.y,
+                                    load.force.z,
+                                    load.torque_per_radius.x,
+                                    load.torque_per_radius.y,
+                                    load.torque_per_radius.z};
+        want.insert(want.end(), history.begin(), history.end());
+        if constexpr (Law::kRolling) {
+            for (double v : {load.rolling_torque.x, load.rolling_torque.y, load.rolling_torque.z})
+                want.push_back(v);
+            // The couple at its cap mu_r R* F_n (R* = r_i r_j / (r_i + r_j)).
+            const double cap =
+                law.material().rolling_friction * p.ri * p.rj / (p.ri + p.rj) * load.normal_force;
+            capped += cap > 0 && norm(load.rolling_torque) >= 0.999999 * cap;
+        }
+        ASSERT_EQ(want.size(), static_cast<std::size_t>(B::Layout<Law>::kFields - B::fx));
+        for (int f = B::fx; f < B::Layout<Law>::kFields; ++f)
+            ASSERT_EQ(bits(c[f * w]), bits(want[f - B::fx])) << "contact " << e << " field " << f;
         const Vec3 ft = load.force - load.normal_force * (1.0 / r) * p.d;
         slid += norm2(ft) > 0 &&
                 norm2(ft) >= 0.999999 * (0.33 * load.normal_force) * (0.33 * load.normal_force);
@@ -118,12 +139,14 @@ void expect_lanes_equal_scalar(const Law& law, std::size_t n, Cases& cases) {
     EXPECT_EQ(bits(largest), bits(expected_largest));
     cases.sliding += slid;
     cases.clamped += clamped;
+    cases.rolling_capped += capped;
     std::printf("%zu contacts in packs of %zu: %d sliding, %d with the normal force clamped\n", n,
                 w, slid, clamped);
 }
 
-ContactMaterial material(ContactLawKind model) {
+ContactMaterial material(ContactLawKind model, double rolling_friction = 0.0) {
     ContactMaterial m{2e5, 2.0 / 7.0, 0.972, 0.33, 0.0};
+    m.rolling_friction = rolling_friction;
     m.law = model;
     m.youngs_modulus = 1e7;
     m.poisson_ratio = 0.3;
@@ -147,4 +170,15 @@ TEST(ContactBatch, HertzLawInLanesIsBitwiseTheScalarLaw) {
     for (std::size_t n : {3u, 64u, 203u}) expect_lanes_equal_scalar(law, n, cases);
     EXPECT_GT(cases.sliding, 10);
     EXPECT_GT(cases.clamped, 10);
+}
+
+TEST(ContactBatch, LawsWithTheRollingCoupleInLanesAreBitwiseTheScalarLaws) {
+    Cases cases;
+    const WithRolling<LinearSpringDashpot> linear(material(ContactLawKind::linear, 0.1), 1e-4);
+    for (std::size_t n : {5u, 64u, 203u}) expect_lanes_equal_scalar(linear, n, cases);
+    const WithRolling<HertzMindlin> hertz(material(ContactLawKind::hertz, 0.1), 6e-5);
+    for (std::size_t n : {5u, 203u}) expect_lanes_equal_scalar(hertz, n, cases);
+    EXPECT_GT(cases.sliding, 10);
+    EXPECT_GT(cases.clamped, 10);
+    EXPECT_GT(cases.rolling_capped, 10); // the couple's cap was met too
 }

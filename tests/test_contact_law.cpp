@@ -1,5 +1,6 @@
 // Unit tests of the contact law alone: forces for prescribed kinematics.
 #include "core/linear_spring_dashpot.hpp"
+#include "core/rolling_resistance.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,12 +12,13 @@ using namespace chuteflow::core;
 namespace {
 const ContactMaterial kMat{1000.0, 0.5, 0.9, 0.4, 0.0};
 constexpr double kDt = 1e-4;
+using History = LawHistory<LinearSpringDashpot>;
 } // namespace
 
 TEST(ContactLaw, StaticOverlapGivesSpringForceAlongNormal) {
     LinearSpringDashpot law(kMat, kDt);
-    Vec3 shear{};
-    const ContactLoad c = law.apply({{0, 0, 1}, 0.01, {0, 0, 0}, 0.5, 0.25}, shear);
+    History shear{};
+    const ContactLoad c = law.apply({{0, 0, 1}, 0.01, {0, 0, 0}, 0.5, 0.25, {}}, shear);
     EXPECT_DOUBLE_EQ(c.normal_force, 10.0);
     EXPECT_DOUBLE_EQ(c.force.z, 10.0);
     EXPECT_EQ(c.force.x, 0.0);
@@ -25,12 +27,12 @@ TEST(ContactLaw, StaticOverlapGivesSpringForceAlongNormal) {
 
 TEST(ContactLaw, DampingOpposesApproachAndForceIsNeverAttractive) {
     LinearSpringDashpot law(kMat, kDt);
-    Vec3 shear{};
+    History shear{};
     const double gamma = law.normal_damping(0.5);
-    const ContactLoad approaching = law.apply({{0, 0, 1}, 0.01, {0, 0, -1}, 0.5, 0.25}, shear);
+    const ContactLoad approaching = law.apply({{0, 0, 1}, 0.01, {0, 0, -1}, 0.5, 0.25, {}}, shear);
     EXPECT_NEAR(approaching.normal_force, 10.0 + gamma, 1e-12);
     // Separating fast: the dashpot would pull; the force is clamped at zero.
-    const ContactLoad separating = law.apply({{0, 0, 1}, 1e-4, {0, 0, 10}, 0.5, 0.25}, shear);
+    const ContactLoad separating = law.apply({{0, 0, 1}, 1e-4, {0, 0, 10}, 0.5, 0.25, {}}, shear);
     EXPECT_EQ(separating.normal_force, 0.0);
 }
 
@@ -83,28 +85,80 @@ TEST(ContactLaw, ClampedRestitutionIsTheIndependentlyIntegratedOne) {
 
 TEST(ContactLaw, TangentialSpringAccumulatesSlipAndIsCappedByCoulomb) {
     LinearSpringDashpot law(kMat, kDt);
-    Vec3 shear{};
+    History shear{};
     const Vec3 n{0, 0, 1};
     // Slow slip: the spring stretches by v dt each call, force -k_t xi.
     ContactLoad c{};
-    for (int k = 0; k < 10; ++k) c = law.apply({n, 0.01, {0.1, 0, 0}, 0.5, 0.25}, shear);
-    EXPECT_NEAR(shear.x, 10 * kDt * 0.1, 1e-15);
-    EXPECT_NEAR(c.force.x, -500.0 * shear.x, 1e-12);
+    for (int k = 0; k < 10; ++k) c = law.apply({n, 0.01, {0.1, 0, 0}, 0.5, 0.25, {}}, shear);
+    EXPECT_NEAR(shear[0], 10 * kDt * 0.1, 1e-15);
+    EXPECT_NEAR(c.force.x, -500.0 * shear[0], 1e-12);
     // Torque on a body below the contact (normal +z): -n x F_t, i.e. +y for F_t along -x.
     EXPECT_GT(c.torque_per_radius.y, 0.0);
     // Fast slip: the force saturates at mu F_n and the spring is rescaled to carry it.
-    for (int k = 0; k < 1000; ++k) c = law.apply({n, 0.01, {1.0, 0, 0}, 0.5, 0.25}, shear);
+    for (int k = 0; k < 1000; ++k) c = law.apply({n, 0.01, {1.0, 0, 0}, 0.5, 0.25, {}}, shear);
     EXPECT_NEAR(c.force.x, -0.4 * 10.0, 1e-12);
-    EXPECT_NEAR(500.0 * shear.x, 0.4 * 10.0, 1e-12);
+    EXPECT_NEAR(500.0 * shear[0], 0.4 * 10.0, 1e-12);
 }
 
 TEST(ContactLaw, ShearHistoryIsKeptInTheTangentPlaneWithItsMagnitude) {
     LinearSpringDashpot law(kMat, kDt);
-    Vec3 shear{1e-3, 0, 0};
+    History shear{1e-3, 0, 0};
     // The contact normal has rotated by 30 degrees about y.
     const double a = std::numbers::pi / 6;
     const Vec3 n{std::sin(a), 0, std::cos(a)};
-    law.apply({n, 0.01, {0, 0, 0}, 0.5, 0.25}, shear);
-    EXPECT_NEAR(dot(shear, n), 0.0, 1e-18);
-    EXPECT_NEAR(norm(shear), 1e-3, 1e-15);
+    law.apply({n, 0.01, {0, 0, 0}, 0.5, 0.25, {}}, shear);
+    EXPECT_NEAR(dot(history_vector(shear, 0), n), 0.0, 1e-18);
+    EXPECT_NEAR(norm(history_vector(shear, 0)), 1e-3, 1e-15);
+}
+
+// The rolling couple (core/rolling_resistance.hpp) for prescribed kinematics: a contact below
+// grain i (normal +z, R* = 0.25, F_n = 10) whose grain spins about +y relative to its partner
+// (rolling towards +x). The spring is the tangential one (k_t = 500), so the rolling
+// displacement grows by R* omega dt per call and the couple -R* k_t xi_r (about -y) opposes the
+// spin, until it reaches mu_r R* F_n and stays there.
+TEST(ContactLaw, RollingCoupleOpposesTheRelativeRollingAndIsCappedAtMuRRFn) {
+    ContactMaterial m = kMat;
+    m.rolling_friction = 0.1;
+    const WithRolling<LinearSpringDashpot> law(m, kDt);
+    LawHistory<WithRolling<LinearSpringDashpot>> h{};
+    const Vec3 n{0, 0, 1}, spin{0, 2.0, 0};
+    const ContactKinematics c{n, 0.01, {}, 0.5, 0.25, spin};
+    ContactLoad load{};
+    for (int k = 0; k < 10; ++k) load = law.apply(c, h);
+    const double xi = 10 * kDt * 0.25 * 2.0; // R* omega t, along +x
+    EXPECT_NEAR(h[kRollingHistory], xi, 1e-15);
+    EXPECT_NEAR(load.rolling_torque.y, -0.25 * 500.0 * xi, 1e-12);
+    EXPECT_EQ(load.rolling_torque.x, 0.0);
+    EXPECT_EQ(load.rolling_torque.z, 0.0);
+    // No slip at the contact point: the tangential force and its torque stay zero.
+    EXPECT_EQ(load.force.x, 0.0);
+    EXPECT_EQ(load.torque_per_radius.y, 0.0);
+    for (int k = 0; k < 10000; ++k) load = law.apply(c, h);
+    EXPECT_NEAR(load.rolling_torque.y, -0.1 * 0.25 * 10.0, 1e-12);
+    EXPECT_NEAR(500.0 * h[kRollingHistory], 0.1 * 10.0, 1e-12); // the spring carries the cap
+}
+
+// A pair seen from either grain: the normal and the relative spin flip, so the rolling velocity
+// does not, and the couple on the other grain is minus this one's. Hence the rolling history's
+// swap sign +1, the shear's -1 (core/contact_history.hpp).
+TEST(ContactLaw, RollingHistoryIsTheSameSeenFromEitherGrain) {
+    ContactMaterial m = kMat;
+    m.rolling_friction = 0.3;
+    using Law = WithRolling<LinearSpringDashpot>;
+    const Law law(m, kDt);
+    const Vec3 n = (1.0 / std::sqrt(3.0)) * Vec3{1, 1, 1};
+    const Vec3 vrel{0.2, -0.1, 0.05}, spin{0.3, -0.7, 1.1};
+    LawHistory<Law> from_i{}, from_j{};
+    ContactLoad on_i{}, on_j{};
+    for (int k = 0; k < 50; ++k) {
+        on_i = law.apply({n, 0.01, vrel, 0.5, 0.25, spin}, from_i);
+        on_j = law.apply({-1.0 * n, 0.01, -1.0 * vrel, 0.5, 0.25, -1.0 * spin}, from_j);
+    }
+    for (int h = 0; h < Law::kHistory; ++h)
+        EXPECT_DOUBLE_EQ(from_j[h], Law::kSwapSign[h] * from_i[h]) << "component " << h;
+    EXPECT_EQ(Law::kSwapSign[0], -1.0);
+    EXPECT_EQ(Law::kSwapSign[kRollingHistory], 1.0);
+    const Vec3 sum = on_i.rolling_torque + on_j.rolling_torque;
+    EXPECT_NEAR(norm(sum), 0.0, 1e-15);
+    EXPECT_GT(norm(on_i.rolling_torque), 0.0);
 }

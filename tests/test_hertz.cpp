@@ -100,14 +100,14 @@ TEST(HertzLaw, DampingCoefficientGivesTheRequestedRestitution) {
 TEST(HertzLaw, StaticOverlapGivesTheHertzForceAndMindlinStiffness) {
     const core::HertzMindlin law(hertz(0.972, 0.33), 1e-4);
     const double e_star = 1e7 / (2.0 * (1.0 - 0.09));
-    core::Vec3 shear{};
+    core::LawHistory<core::HertzMindlin> shear{};
     const double d = 1e-3, r_star = 0.25;
-    const core::ContactLoad c = law.apply({{0, 0, 1}, d, {0, 0, 0}, 0.5, r_star}, shear);
+    const core::ContactLoad c = law.apply({{0, 0, 1}, d, {0, 0, 0}, 0.5, r_star, {}}, shear);
     EXPECT_NEAR(c.normal_force, 4.0 / 3.0 * e_star * std::sqrt(r_star) * std::pow(d, 1.5),
                 1e-12 * c.normal_force);
     // A tiny slip (no Coulomb cap): F_t = -k_t xi, k_t = 2 (1 - nu) / (2 - nu) 2 E* sqrt(R* d).
-    core::Vec3 slip{};
-    const core::ContactLoad t = law.apply({{0, 0, 1}, d, {1e-3, 0, 0}, 0.5, r_star}, slip);
+    core::LawHistory<core::HertzMindlin> slip{};
+    const core::ContactLoad t = law.apply({{0, 0, 1}, d, {1e-3, 0, 0}, 0.5, r_star, {}}, slip);
     const double kt = 2.0 * 0.7 / 1.7 * 2.0 * e_star * std::sqrt(r_star * d);
     EXPECT_NEAR(t.force.x, -kt * 1e-3 * 1e-4, 1e-9 * kt * 1e-7);
 }

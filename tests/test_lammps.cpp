@@ -156,6 +156,33 @@ TEST(Lammps, BumpyBaseCarriesTheWeightInTheImport) {
     expect_momentum_balance(e.lammps, n, 30.0);
 }
 
+// Rolling resistance exports as LAMMPS' `rolling sds` with chuteflow's rolling spring (k_t, g_t,
+// mu_r): a thin flow on the flat base at 25 degrees, the couple on every contact. Measured:
+// V 0.5839 (LAMMPS) against 0.5841 (chuteflow) over t = 1-3, where without the couple it is
+// 0.690: the engines agree to 1 % on an effect of 18 %.
+TEST(Lammps, RollingFrictionRunsAsLammpsRollingSds) {
+    if (!have("lmp")) GTEST_SKIP() << "LAMMPS (lmp) is not installed: apt-get install lammps";
+    const std::string config = "[geometry]\nlength = 12\nwidth = 8\n"
+                               "[flow]\nangle_deg = 25\nmass_holdup = 2\n"
+                               "[contact]\nrolling_friction = 0.2\n"
+                               "[wall]\nrolling_friction = 0.2\n"
+                               "[run]\nduration = 3\nseed = 5\n"
+                               "[output]\nfield_window = 1\n";
+    const Exchange e = exchange("rolling", config);
+    EXPECT_NE(slurp(e.dir / "lmp" / "in.chute").find("rolling sds"), std::string::npos);
+    const double v = mean_between(e.chuteflow, "vx_mean", 1.0, 3.0);
+    EXPECT_NEAR(mean_between(e.lammps, "vx_mean", 1.0, 3.0), v, 0.01 * v);
+    int status = 0;
+    const fs::path free = e.dir / "free";
+    shell(kBin + " run " + (e.dir / "lmp" / "chuteflow.toml").string() + " --out " + free.string() +
+              " --set run.threads=1 --set contact.rolling_friction=0 --set wall.rolling_friction=0"
+              " 2>&1",
+          &status);
+    ASSERT_EQ(status, 0);
+    const auto without = chuteflow::io::read_csv_columns((free / "timeseries.csv").string());
+    EXPECT_GT(mean_between(without, "vx_mean", 1.0, 3.0), 1.1 * v); // the couple slows it
+}
+
 // A run directory in place of the configuration (DESIGN.md): its configuration, from its
 // latest checkpoint's grains (no LAMMPS needed to write the export).
 TEST(Lammps, ARunDirectoryExportsFromItsLatestCheckpoint) {

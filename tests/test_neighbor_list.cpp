@@ -1,5 +1,6 @@
 // The cell-binned Verlet list against a brute-force search, periodic images included.
 #include "core/cell_grid.hpp"
+#include "core/contact_laws.hpp"
 #include "core/neighbor_list.hpp"
 #include "setup/random.hpp"
 
@@ -116,24 +117,31 @@ TEST(NeighborList, ALongDiluteChannelGetsWiderColumnsNotMoreCells) {
     }
 }
 
-// A history is the slip of the row's grain relative to its partner: carried through a
-// re-sort, and negated for a pair whose grains swapped rows.
-TEST(NeighborList, CarriesShearHistoryThroughReordering) {
+// A history is that of the row's grain against its partner: carried through a re-sort, the
+// shear displacement (i's slip against j) negated for a pair whose grains swapped rows, the
+// rolling displacement (even under the swap) not.
+TEST(NeighborList, CarriesHistoriesThroughReorderingWithTheirSwapSigns) {
     const core::Channel ch{10.0, 7.0, false};
     core::Particles p = random_grains(300, ch, 4.0, 5);
     core::CellGrid grid;
     grid.bin(p, ch, 1.3);
     p.permute(grid.order());
-    core::NeighborList list;
+    using Law = core::WithRolling<core::LinearSpringDashpot>;
+    core::NeighborList list(core::history_layout<Law>());
     list.rebuild(p, grid, ch, 0.1, grid.order());
     ASSERT_GT(list.pairs(), 10u);
-    // Tag each pair's history with its ids, antisymmetric as a slip is: row id - partner id.
+    ASSERT_EQ(list.history().components(), 6);
+    // Tag each pair's history with its ids: antisymmetric as a slip is (row id - partner id)
+    // in the shear components, symmetric (their sum) in the rolling ones.
+    const auto tag = [](std::uint32_t a, std::uint32_t b, int h) {
+        const double da = static_cast<double>(a), db = static_cast<double>(b);
+        return h < 3 ? (h + 1) * (da - db) : (h + 1) * (da + db);
+    };
     std::set<std::pair<std::uint32_t, std::uint32_t>> rows_before; // (row id, partner id)
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
             const std::uint32_t a = p.id[i], b = p.id[list.partner(k)];
-            list.shear_x()[k] = static_cast<double>(a) - static_cast<double>(b);
-            list.shear_y()[k] = 0.5 * (static_cast<double>(a) - static_cast<double>(b));
+            for (int h = 0; h < 6; ++h) list.history().component(h)[k] = tag(a, b, h);
             rows_before.insert({a, b});
         }
     // Move grains a little and rebuild (the order changes).
@@ -147,9 +155,9 @@ TEST(NeighborList, CarriesShearHistoryThroughReordering) {
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
             const std::uint32_t a = p.id[i], b = p.id[list.partner(k)];
-            if (list.shear_x()[k] == 0.0) continue; // a pair new to the list
-            EXPECT_EQ(list.shear_x()[k], static_cast<double>(a) - static_cast<double>(b));
-            EXPECT_EQ(list.shear_y()[k], 0.5 * (static_cast<double>(a) - static_cast<double>(b)));
+            if (list.history().component(3)[k] == 0.0) continue; // a pair new to the list
+            for (int h = 0; h < 6; ++h)
+                EXPECT_EQ(list.history().component(h)[k], tag(a, b, h)) << "component " << h;
             ++carried;
             if (rows_before.count({b, a})) ++swapped;
         }

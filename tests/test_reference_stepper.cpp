@@ -1,5 +1,6 @@
 // The engine's fast path (Verlet list, cells, thread blocks, fused kicks, multi-step sweeps)
-// against the plain reference stepper (core/reference_stepper.hpp), for every law.
+// against the plain reference stepper (core/reference_stepper.hpp), for every law, with and
+// without the rolling couple.
 //
 // The state: 400 grains of a 10 % polydisperse lattice collapsed for three time units onto the
 // base of a 8 x 8 channel at 30 degrees (the lower layers dense, hundreds of contacts, base
@@ -27,8 +28,10 @@ using namespace chuteflow::testing;
 
 namespace {
 
-core::EngineParams params_for(core::ContactLawKind model, bool bumpy, int threads) {
+core::EngineParams params_for(core::ContactLawKind model, bool bumpy, int threads,
+                              double rolling_friction = 0.0) {
     core::EngineParams p = paper_params();
+    p.grain_contact.rolling_friction = p.boundary_contact.rolling_friction = rolling_friction;
     p.channel = {8.0, 8.0, false};
     p.gravity = incline_gravity(30.0);
     p.threads = threads;
@@ -91,38 +94,73 @@ core::Particles stirred(core::Particles p) {
     return p;
 }
 
+// 2000 steps of the engine (with each thread count) and of the reference from the collapsed
+// packing: the same grains and boundary forces, to the rounding of the packing's chaos.
+void expect_engine_follows_reference(core::ContactLawKind model, bool bumpy,
+                                     double rolling_friction, std::initializer_list<int> threads) {
+    const core::EngineParams params = params_for(model, bumpy, 1, rolling_friction);
+    const core::Particles start = collapsed(params);
+    core::ReferenceStepper reference(params, start);
+    for (int s = 0; s < 2000; ++s) reference.step();
+    const std::string name =
+        std::string(model == core::ContactLawKind::hertz ? "hertz" : "linear") +
+        (bumpy ? ", bumpy base" : ", flat base") +
+        (rolling_friction > 0 ? ", rolling friction " + std::to_string(rolling_friction) : "");
+    for (int t : threads) {
+        core::Engine engine(params_for(model, bumpy, t, rolling_friction), start);
+        engine.advance(2000);
+        const Gap g = compare(engine.particles(), reference.particles(), params.channel);
+        std::cout << name << ", " << t
+                  << " thread(s): largest gap to the reference after 2000 steps: position "
+                  << g.position << ", velocity " << g.velocity << ", spin " << g.spin << " ("
+                  << engine.rebuilds() << " list rebuilds)\n";
+        EXPECT_LT(g.position, 1e-9) << name << t;
+        EXPECT_LT(g.velocity, 1e-8) << name << t;
+        EXPECT_LT(g.spin, 1e-8) << name << t;
+        EXPECT_GT(engine.rebuilds(), 1u);
+        const core::BoundaryForces& a = engine.boundary_forces();
+        const core::BoundaryForces& b = reference.boundary_forces();
+        EXPECT_NEAR(a.base.x, b.base.x, 1e-9 * std::abs(b.base.z)) << name << t;
+        EXPECT_NEAR(a.base.z, b.base.z, 1e-9 * std::abs(b.base.z)) << name << t;
+        EXPECT_NEAR(a.left.y, b.left.y, 1e-9 + 1e-9 * std::abs(b.left.y)) << name;
+        EXPECT_LT(b.base.z, -100.0); // the base carries the packing (400 grains)
+    }
+}
+
 } // namespace
 
 TEST(ReferenceStepper, TheEngineFollowsTheSpecificationToRounding) {
     for (const auto model : {core::ContactLawKind::linear, core::ContactLawKind::hertz})
-        for (const bool bumpy : {false, true}) {
-            const core::EngineParams params = params_for(model, bumpy, 1);
-            const core::Particles start = collapsed(params);
-            core::ReferenceStepper reference(params, start);
-            for (int s = 0; s < 2000; ++s) reference.step();
-            const std::string name =
-                std::string(model == core::ContactLawKind::hertz ? "hertz" : "linear") +
-                (bumpy ? ", bumpy base" : ", flat base");
-            for (int threads : {1, 2, 3}) {
-                core::Engine engine(params_for(model, bumpy, threads), start);
-                engine.advance(2000);
-                const Gap g = compare(engine.particles(), reference.particles(), params.channel);
-                std::cout << name << ", " << threads
-                          << " thread(s): largest gap to the reference after 2000 steps: position "
-                          << g.position << ", velocity " << g.velocity << ", spin " << g.spin
-                          << " (" << engine.rebuilds() << " list rebuilds)\n";
-                EXPECT_LT(g.position, 1e-9) << name << threads;
-                EXPECT_LT(g.velocity, 1e-8) << name << threads;
-                EXPECT_LT(g.spin, 1e-8) << name << threads;
-                EXPECT_GT(engine.rebuilds(), 1u);
-                const core::BoundaryForces& a = engine.boundary_forces();
-                const core::BoundaryForces& b = reference.boundary_forces();
-                EXPECT_NEAR(a.base.x, b.base.x, 1e-9 * std::abs(b.base.z)) << name << threads;
-                EXPECT_NEAR(a.base.z, b.base.z, 1e-9 * std::abs(b.base.z)) << name << threads;
-                EXPECT_NEAR(a.left.y, b.left.y, 1e-9 + 1e-9 * std::abs(b.left.y)) << name;
-                EXPECT_LT(b.base.z, -100.0); // the base carries the packing (400 grains)
-            }
-        }
+        for (const bool bumpy : {false, true})
+            expect_engine_follows_reference(model, bumpy, 0.0, {1, 2, 3});
+}
+
+// The rolling couple (core/rolling_resistance.hpp) on every contact, grains and boundaries:
+// its history carried through re-sorts (swap sign +1), kept in the boundary slots, saved and
+// restored by the multi-step sweeps like the shear's.
+TEST(ReferenceStepper, TheEngineWithRollingResistanceFollowsTheSpecificationToRounding) {
+    expect_engine_follows_reference(core::ContactLawKind::linear, false, 0.1, {1, 2});
+    expect_engine_follows_reference(core::ContactLawKind::linear, true, 0.1, {1, 2});
+    expect_engine_follows_reference(core::ContactLawKind::hertz, true, 0.1, {1, 2});
+}
+
+// With the rolling couple, an engine continued from its state (the 6-component histories)
+// ends bitwise where the uninterrupted one does.
+TEST(ReferenceStepper, AnEngineWithRollingResistanceContinuesBitwiseFromItsState) {
+    const core::EngineParams params = params_for(core::ContactLawKind::linear, true, 2, 0.1);
+    const core::Particles start = collapsed(params);
+    core::Engine whole(params, start);
+    whole.advance(600);
+    core::Engine first(params, start);
+    first.advance(300);
+    ASSERT_EQ(first.state().pair_history.components(), 6);
+    core::Engine continued(params, first.state());
+    continued.advance(300);
+    EXPECT_EQ(continued.particles().x, whole.particles().x);
+    EXPECT_EQ(continued.particles().wy, whole.particles().wy);
+    // A state of another layout (a run without the couple) is refused.
+    EXPECT_THROW(core::Engine(params_for(core::ContactLawKind::linear, true, 2), first.state()),
+                 std::invalid_argument);
 }
 
 // An automatic skin (EngineParams::skin = 0) changes from list to list: every list must still

@@ -35,6 +35,29 @@ constexpr std::uint32_t kStressVersion = 9;
 // Version 11 wrote the stop rule's half labels as strings ("rest"; one character before) and
 // added the basal profile's sums (measure::FieldAccumulator::State::base).
 constexpr std::uint32_t kLabelVersion = 11;
+// Version 12 wrote the contact histories' layout (core::HistoryLayout: components and swap
+// signs) before the arrays, and as many arrays per store as it has components (older: 3).
+constexpr std::uint32_t kHistoryLayoutVersion = 12;
+
+void put(io::BinaryWriter& w, const core::HistoryLayout& l) {
+    w.value<std::uint32_t>(static_cast<std::uint32_t>(l.components));
+    for (int h = 0; h < l.components; ++h) w.value(l.swap_sign[h]);
+}
+core::HistoryLayout get_history_layout(io::BinaryReader& r) {
+    core::HistoryLayout l;
+    const auto components = r.value<std::uint32_t>();
+    if (components > core::HistoryLayout::kMaxComponents)
+        throw std::runtime_error("a contact history of " + std::to_string(components) +
+                                 " components");
+    l.components = static_cast<int>(components);
+    for (int h = 0; h < l.components; ++h) l.swap_sign[h] = r.value<double>();
+    return l;
+}
+// The state's stores laid out as `l`, empty (before they are read).
+void set_history_layout(core::EngineState& e, const core::HistoryLayout& l) {
+    e.pair_history = core::ContactHistory(l);
+    for (auto& slot : e.boundary_history.slot) slot = core::ContactHistory(l);
+}
 
 void put(io::BinaryWriter& w, const measure::BinSums& s, std::uint32_t version) {
     for (const auto* v : {&s.volume, &s.mass, &s.px, &s.py, &s.pz}) w.vector(*v);
@@ -162,16 +185,15 @@ void for_each_engine_array(State& e, F&& f, std::uint32_t version = kCheckpointV
     f(p.id);
     // Version 4 added the bumpy base's slots (empty arrays for a flat base).
     const int slots = version >= 4 ? core::BoundaryHistory::kSlots : core::BoundaryHistory::kPlanes;
-    for (int k = 0; k < slots; ++k) {
-        f(e.boundary_history.x[k]);
-        f(e.boundary_history.y[k]);
-        f(e.boundary_history.z[k]);
-    }
+    for (int k = 0; k < slots; ++k)
+        for (int h = 0; h < e.boundary_history.slot[k].components(); ++h)
+            f(e.boundary_history.slot[k].values(h));
     if (version >= 4)
         for (auto& b : e.boundary_history.base_grain) f(b);
     f(e.boundary_history.touching);
     for (auto* a : {&e.row_start, &e.partner}) f(*a);
-    for (auto* a : {&e.shear_x, &e.shear_y, &e.shear_z, &e.x0, &e.y0, &e.z0}) f(*a);
+    for (int h = 0; h < e.pair_history.components(); ++h) f(e.pair_history.values(h));
+    for (auto* a : {&e.x0, &e.y0, &e.z0}) f(*a);
 }
 } // namespace
 
@@ -184,6 +206,12 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
     const core::EngineState& e = c.engine;
     w.value(e.step);
     w.value(e.rebuilds);
+    if (version >= kHistoryLayoutVersion) {
+        put(w, e.pair_history.layout());
+    } else if (e.pair_history.components() != 3) {
+        throw CheckpointError("version " + std::to_string(version) +
+                              " holds 3 history components per contact");
+    }
     for_each_engine_array(
         e, [&w](const auto& v) { w.vector(v); }, version);
     put(w, e.mean_displacement);
@@ -250,6 +278,8 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
         core::EngineState& e = c.engine;
         e.step = r.value<std::uint64_t>();
         e.rebuilds = r.value<std::uint64_t>();
+        set_history_layout(e, version >= kHistoryLayoutVersion ? get_history_layout(r)
+                                                               : core::HistoryLayout{});
         for_each_engine_array(
             e, [&r](auto& v) { r.vector(v); }, version);
         e.mean_displacement = get_vec3(r);

@@ -8,6 +8,8 @@
 // Writing is atomic and keeps the previous checkpoint: the new one is written and synced under a
 // temporary name, then the current one becomes checkpoint.prev.bin and the new one checkpoint.bin.
 //
+// Version 12 gives the contact histories' layout (their number of components: 6 with
+// rolling resistance); older ones read with the 3 of the shear displacement.
 // Version 8 added the resolved configuration the run was made with (its TOML), so that a
 // resume is checked against the checkpoint's own physics; older ones read without it.
 // Version 7 added run.stop_when_known's state (analysis::StopState and the window's halves);
@@ -38,7 +40,7 @@ namespace chuteflow::app {
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
-inline constexpr std::uint32_t kCheckpointVersion = 11;
+inline constexpr std::uint32_t kCheckpointVersion = 12;
 
 // A stretch of a run made by one process: steps [from_step, to_step) on `threads` threads in
 // `elapsed_s` of wall time. A run resumed n times has n + 1 of them, so that its cost is what

@@ -91,10 +91,11 @@ PreparedRun prepare_run(const io::Config& config) {
 
     core::EngineParams& p = r.params;
     p.channel = channel;
-    const auto material = [&c](double restitution, double friction) {
+    const auto material = [&c](double restitution, double friction, double rolling_friction) {
         core::ContactMaterial m{c.contact.stiffness.value_or(0.0),
                                 c.contact.tangential_stiffness_ratio.value_or(0.0), restitution,
                                 friction, c.contact.tangential_damping_ratio};
+        m.rolling_friction = rolling_friction;
         if (c.contact.law == "hertz") {
             m.law = core::ContactLawKind::hertz;
             m.youngs_modulus = *c.contact.youngs_modulus;
@@ -102,8 +103,9 @@ PreparedRun prepare_run(const io::Config& config) {
         }
         return m;
     };
-    p.grain_contact = material(c.contact.restitution, c.contact.friction);
-    p.boundary_contact = material(c.wall.restitution, c.wall.friction);
+    p.grain_contact =
+        material(c.contact.restitution, c.contact.friction, c.contact.rolling_friction);
+    p.boundary_contact = material(c.wall.restitution, c.wall.friction, c.wall.rolling_friction);
     const double theta = c.flow.angle_deg * std::numbers::pi / 180.0;
     p.gravity = {std::sin(theta), 0.0, -std::cos(theta)};
     p.skin = c.run.skin;

@@ -32,8 +32,11 @@ struct KickArrays {
           ty(p.ty.data()), tz(p.tz.data()), inv_mass(p.inv_mass.data()),
           inv_inertia(p.inv_inertia.data()), mass(p.mass.data()) {}
 
-    // A half kick of grain i over time h: v += h F / m, w += h T / I.
-    void kick(std::size_t i, double h) const {
+    // A half kick of grain i over time h: v += h F / m, w += h T / I. Always inlined: the
+    // `omp simd` loops vectorise only with it in their body (left to the inliner's budget,
+    // which the laws' instantiations in this file use up, it was called per grain: measured
+    // 1.3-1.5x slower steps).
+    [[gnu::always_inline]] void kick(std::size_t i, double h) const {
         const double hm = h * inv_mass[i], hi = h * inv_inertia[i];
         vx[i] += hm * fx[i];
         vy[i] += hm * fy[i];
@@ -44,7 +47,7 @@ struct KickArrays {
     }
 
     // Grain i's loads back to its weight alone.
-    void reset_loads(std::size_t i, Vec3 g) const {
+    [[gnu::always_inline]] void reset_loads(std::size_t i, Vec3 g) const {
         fx[i] = mass[i] * g.x;
         fy[i] = mass[i] * g.y;
         fz[i] = mass[i] * g.z;
@@ -57,7 +60,7 @@ struct KickArrays {
 Engine::Engine(const EngineParams& params, Particles initial)
     : params_(params), p_(std::move(initial)),
       laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)),
-      planes_(channel_planes(params.channel)) {
+      list_(history_layout(laws_)), planes_(channel_planes(params.channel)) {
     if (params_.threads < 1) throw std::invalid_argument("threads must be at least 1");
     if (!(params_.dt > 0.0)) throw std::invalid_argument("dt must be positive");
     if (!(params_.skin >= 0.0))
@@ -80,9 +83,8 @@ Engine::Engine(const EngineParams& params, Particles initial)
     set_up_base();
     const std::size_t n = p_.size();
     for (int w = 0; w < slots_; ++w) {
-        boundary_history_.x[w].assign(n, 0.0);
-        boundary_history_.y[w].assign(n, 0.0);
-        boundary_history_.z[w].assign(n, 0.0);
+        boundary_history_.slot[w] = ContactHistory(list_.history().layout());
+        boundary_history_.slot[w].assign_zero(n);
     }
     if (slots_ > BoundaryHistory::kPlanes)
         for (auto& b : boundary_history_.base_grain) b.assign(n, 0);
@@ -136,11 +138,7 @@ void Engine::rebuild() {
     const auto& order = grid_.order();
     p_.permute(order);
     GrainVector<double> scratch;
-    for (int w = 0; w < slots_; ++w) {
-        apply_order(boundary_history_.x[w], order, scratch);
-        apply_order(boundary_history_.y[w], order, scratch);
-        apply_order(boundary_history_.z[w], order, scratch);
-    }
+    for (int w = 0; w < slots_; ++w) boundary_history_.slot[w].permute(order, scratch);
     if (slots_ > BoundaryHistory::kPlanes) {
         GrainVector<std::uint32_t> scratch_index;
         for (auto& b : boundary_history_.base_grain) apply_order(b, order, scratch_index);
@@ -391,9 +389,7 @@ EngineState Engine::state() const {
     s.boundary_history = boundary_history_;
     s.row_start = list_.row_starts();
     s.partner = list_.partners();
-    s.shear_x = list_.shear_x_values();
-    s.shear_y = list_.shear_y_values();
-    s.shear_z = list_.shear_z_values();
+    s.pair_history = list_.history();
     s.x0 = x0_;
     s.y0 = y0_;
     s.z0 = z0_;
@@ -407,17 +403,18 @@ EngineState Engine::state() const {
 Engine::Engine(const EngineParams& params, EngineState s)
     : params_(params), p_(std::move(s.particles)),
       laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)),
-      planes_(channel_planes(params.channel)), boundary_history_(std::move(s.boundary_history)),
-      x0_(std::move(s.x0)), y0_(std::move(s.y0)), z0_(std::move(s.z0)), list_skin_(s.list_skin),
-      built_at_(s.built_at), mean_displacement_(s.mean_displacement), boundary_(s.boundary),
-      max_overlap_(s.max_overlap), step_(s.step), rebuilds_(s.rebuilds) {
+      list_(history_layout(laws_)), planes_(channel_planes(params.channel)),
+      boundary_history_(std::move(s.boundary_history)), x0_(std::move(s.x0)), y0_(std::move(s.y0)),
+      z0_(std::move(s.z0)), list_skin_(s.list_skin), built_at_(s.built_at),
+      mean_displacement_(s.mean_displacement), boundary_(s.boundary), max_overlap_(s.max_overlap),
+      step_(s.step), rebuilds_(s.rebuilds) {
     const std::size_t n = p_.size();
     const auto sized = [n](std::size_t size) { return size == n; };
     bool ok = n > 0 && list_skin_ >= 0.0 && built_at_ <= step_ && s.row_start.size() == n + 1 &&
               sized(x0_.size()) && sized(y0_.size()) && sized(z0_.size()) &&
-              sized(boundary_history_.touching.size()) && s.partner.size() == s.shear_x.size() &&
-              s.partner.size() == s.shear_y.size() && s.partner.size() == s.shear_z.size() &&
-              s.row_start.back() == s.partner.size();
+              sized(boundary_history_.touching.size()) &&
+              s.pair_history.layout() == list_.history().layout() &&
+              s.partner.size() == s.pair_history.size() && s.row_start.back() == s.partner.size();
     max_radius_ = n > 0 ? *std::max_element(p_.radius.begin(), p_.radius.end()) : 0.0;
     if (!(list_skin_ > 0.0)) {
         // A state that does not say its list's skin (checkpoints before version 5): the
@@ -427,9 +424,11 @@ Engine::Engine(const EngineParams& params, EngineState s)
     }
     ok = ok && list_skin_ <= widest_skin();
     set_up_base();
-    for (int w = 0; w < slots_; ++w)
-        ok = ok && sized(boundary_history_.x[w].size()) && sized(boundary_history_.y[w].size()) &&
-             sized(boundary_history_.z[w].size());
+    for (int w = 0; w < slots_; ++w) {
+        const ContactHistory& h = boundary_history_.slot[w];
+        ok = ok && h.layout() == list_.history().layout();
+        for (int c = 0; c < h.components(); ++c) ok = ok && sized(h.values(c).size());
+    }
     if (slots_ > BoundaryHistory::kPlanes)
         for (const auto& b : boundary_history_.base_grain) {
             ok = ok && sized(b.size());
@@ -437,8 +436,7 @@ Engine::Engine(const EngineParams& params, EngineState s)
         }
     for (std::uint32_t j : s.partner) ok = ok && j < n;
     if (!ok) throw std::invalid_argument("inconsistent engine state");
-    list_.restore(std::move(s.row_start), std::move(s.partner), std::move(s.shear_x),
-                  std::move(s.shear_y), std::move(s.shear_z));
+    list_.restore(std::move(s.row_start), std::move(s.partner), std::move(s.pair_history));
     loads_.resize(params_.threads);
     displacement_parts_.resize(params_.threads);
     // The row split is kept when the thread count is the same (bitwise-identical
@@ -604,16 +602,15 @@ void Engine::contact_rows(std::size_t first, std::size_t last, std::size_t end, 
 template <class Law>
 void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size_t last,
                           std::size_t end, ThreadLoads& l) {
-    // The list keeps a 3-vector of history per pair (shear_x, _y, _z), as do the wall slots.
-    static_assert(Law::kHistory == 3, "the contact histories are stored as 3-vectors");
     ContactBatch& batch = l.batch;
-    gather_contacts(first, last, batch);
+    gather_contacts<Law>(first, last, batch);
     l.max_overlap = std::max(l.max_overlap, batch.evaluate(laws.grain));
     add_contact_loads(laws.boundary, first, last, end, l);
 }
 
 // Pass 1 of the rows [first, last): the touching pairs' states into the batch (row by row,
 // in list order), the open pairs' histories forgotten.
+template <class Law>
 void Engine::gather_contacts(std::size_t first, std::size_t last, ContactBatch& batch) {
     // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the
     // compiler need not reload them for every pair.
@@ -630,13 +627,13 @@ void Engine::gather_contacts(std::size_t first, std::size_t last, ContactBatch& 
     const double* __restrict mass = p_.mass.data();
     const std::uint32_t* __restrict partner = list_.partners().data();
     const std::uint32_t* __restrict row_start = list_.row_starts().data();
-    double* __restrict sx = list_.shear_x();
-    double* __restrict sy = list_.shear_y();
-    double* __restrict sz = list_.shear_z();
+    constexpr int kHistory = Law::kHistory;
+    std::array<double* __restrict, kHistory> history;
+    for (int h = 0; h < kHistory; ++h) history[h] = list_.history().component(h);
     const Channel ch = params_.channel;
     using B = ContactBatch;
     constexpr std::size_t w = B::kWidth;
-    batch.reset(row_start[last] - row_start[first], last - first);
+    batch.reset<Law>(row_start[last] - row_start[first], last - first);
     std::uint32_t* __restrict pair = batch.pair.data();
     std::uint32_t* __restrict other = batch.partner.data();
     // The count lives in a register (not the batch) while the rows are scanned.
@@ -656,21 +653,23 @@ void Engine::gather_contacts(std::size_t first, std::size_t last, ContactBatch& 
                 // Contact open: history forgotten, stored only if it is not already +0 (bit
                 // patterns: a -0 is reset too), so that the lines of a gas's open pairs are
                 // not written back every step.
-                if ((std::bit_cast<std::uint64_t>(sx[k]) | std::bit_cast<std::uint64_t>(sy[k]) |
-                     std::bit_cast<std::uint64_t>(sz[k])) != 0)
-                    sx[k] = sy[k] = sz[k] = 0.0;
+                std::uint64_t bits = 0;
+                for (int h = 0; h < kHistory; ++h)
+                    bits |= std::bit_cast<std::uint64_t>(history[h][k]);
+                if (bits != 0)
+                    for (int h = 0; h < kHistory; ++h) history[h][k] = 0.0;
                 continue;
             }
             pair[n] = k;
             other[n] = j;
-            double* __restrict c = batch.at(n++);
+            double* __restrict c = batch.at<Law>(n++);
             c[B::dx * w] = dx, c[B::dy * w] = dy, c[B::dz * w] = dz, c[B::r2 * w] = r2;
             c[B::ri * w] = ri, c[B::rj * w] = rj, c[B::mi * w] = mi, c[B::mj * w] = mass[j];
             c[B::vix * w] = vi.x, c[B::viy * w] = vi.y, c[B::viz * w] = vi.z;
             c[B::wix * w] = wi.x, c[B::wiy * w] = wi.y, c[B::wiz * w] = wi.z;
             c[B::vjx * w] = vx[j], c[B::vjy * w] = vy[j], c[B::vjz * w] = vz[j];
             c[B::wjx * w] = wx[j], c[B::wjy * w] = wy[j], c[B::wjz * w] = wz[j];
-            c[B::sx * w] = sx[k], c[B::sy * w] = sy[k], c[B::sz * w] = sz[k];
+            for (int h = 0; h < kHistory; ++h) c[(B::kHistoryField + h) * w] = history[h][k];
         }
         batch.end_row(n);
     }
@@ -686,9 +685,10 @@ void Engine::add_contact_loads(const Law& boundary_law, std::size_t first, std::
     const ContactBatch& batch = l.batch;
     using B = ContactBatch;
     const double* __restrict radius = p_.radius.data();
-    double* __restrict sx = list_.shear_x();
-    double* __restrict sy = list_.shear_y();
-    double* __restrict sz = list_.shear_z();
+    constexpr int kHistory = Law::kHistory;
+    std::array<double* __restrict, kHistory> history;
+    for (int h = 0; h < kHistory; ++h) history[h] = list_.history().component(h);
+    constexpr int kRolling = B::Layout<Law>::kRollingField;
     // Loads on the block's own grains, and on the interface past it (index grain - end).
     double* __restrict fx = p_.fx.data();
     double* __restrict fy = p_.fy.data();
@@ -716,20 +716,23 @@ void Engine::add_contact_loads(const Law& boundary_law, std::size_t first, std::
         Vec3 fi{}, ti{};
         for (; e < row_end; ++e) {
             const std::uint32_t k = pair[e], j = other[e];
-            const double* __restrict c = batch.at(e);
-            sx[k] = c[B::sx * w];
-            sy[k] = c[B::sy * w];
-            sz[k] = c[B::sz * w];
+            const double* __restrict c = batch.at<Law>(e);
+            for (int h = 0; h < kHistory; ++h) history[h][k] = c[(B::kHistoryField + h) * w];
             const Vec3 force{c[B::fx * w], c[B::fy * w], c[B::fz * w]};
             const Vec3 torque_per_radius{c[B::tx * w], c[B::ty * w], c[B::tz * w]};
             fi += force;
             ti += ri * torque_per_radius;
+            Vec3 tj = c[B::rj * w] * torque_per_radius;
+            if constexpr (Law::kRolling) { // the couple: on i, and minus it on j
+                const Vec3 couple{c[kRolling * w], c[(kRolling + 1) * w], c[(kRolling + 2) * w]};
+                ti += couple;
+                tj = tj - couple;
+            }
             if (record) // the branch from i to j: minus the separation i - j
                 l.contacts.push_back({static_cast<std::uint32_t>(i),
                                       j,
                                       force,
                                       {-c[B::dx * w], -c[B::dy * w], -c[B::dz * w]}});
-            const Vec3 tj = c[B::rj * w] * torque_per_radius;
             // The reaction on j: into the block's loads, or past it into the interface.
             const auto react = [&](double* ax, double* ay, double* az, double* bx, double* by,
                                    double* bz, std::size_t q) {
@@ -763,6 +766,18 @@ void Engine::add_contact_loads(const Law& boundary_law, std::size_t first, std::
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
 
+// Contact i's history in a store, as law Law's (the store has its layout), and back.
+template <class Law>
+inline LawHistory<Law> load_history(const ContactHistory& store, std::size_t i) {
+    LawHistory<Law> h;
+    for (int c = 0; c < Law::kHistory; ++c) h[c] = store.values(c)[i];
+    return h;
+}
+template <class Law>
+inline void store_history(const LawHistory<Law>& h, ContactHistory& store, std::size_t i) {
+    for (int c = 0; c < Law::kHistory; ++c) store.values(c)[i] = h[c];
+}
+
 // Whether grain i may touch a boundary (a plane or a glued base grain), or still holds the
 // history of such a contact.
 inline bool Engine::near_boundaries(std::size_t i) const {
@@ -793,26 +808,23 @@ inline void Engine::boundary_contacts(const Law& law, std::size_t i, ThreadLoads
         const PlaneWall& plane = planes_.plane[w];
         const double distance = plane.distance(p.x[i], p.y[i], p.z[i]);
         const std::uint8_t bit = static_cast<std::uint8_t>(1u << w);
-        double& shx = boundary_history_.x[w][i];
-        double& shy = boundary_history_.y[w][i];
-        double& shz = boundary_history_.z[w][i];
+        ContactHistory& store = boundary_history_.slot[w];
         if (distance >= r) {
             if (touching & bit) {
-                shx = shy = shz = 0.0; // contact open: history forgotten
+                store.clear(i); // contact open: history forgotten
                 touching &= static_cast<std::uint8_t>(~bit);
             }
             continue;
         }
-        Vec3 shear{shx, shy, shz};
+        LawHistory<Law> history = load_history<Law>(store, i);
         const ContactLoad c =
             plane_load(law, plane.normal, distance, r, {p.vx[i], p.vy[i], p.vz[i]},
-                       {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], shear);
-        shx = shear.x;
-        shy = shear.y;
-        shz = shear.z;
+                       {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
+        store_history<Law>(history, store, i);
         touching |= bit;
         force += c.force;
         torque += r * c.torque_per_radius;
+        if constexpr (Law::kRolling) torque += c.rolling_torque;
         l.boundary.on(plane.body) += -c.force;
         if (record_contacts_) // to the contact point on the wall's plane
             l.contacts.push_back({static_cast<std::uint32_t>(i), ContactForce::of(plane.body),
@@ -841,19 +853,15 @@ void Engine::base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& l, 
         const double d2 = norm2(sep);
         if (d2 >= reach * reach) return false;
         const double d = std::sqrt(d2);
-        Vec3 shear{};
-        const int slot = BoundaryHistory::kPlanes + s;
-        if (s >= 0)
-            shear = {boundary_history_.x[slot][i], boundary_history_.y[slot][i],
-                     boundary_history_.z[slot][i]};
-        const ContactLoad c = glued_sphere_load(law, sep, d, r, rb, v, w, p.mass[i], shear);
-        if (s >= 0) {
-            boundary_history_.x[slot][i] = shear.x;
-            boundary_history_.y[slot][i] = shear.y;
-            boundary_history_.z[slot][i] = shear.z;
-        }
+        LawHistory<Law> history{};
+        ContactHistory* store =
+            s >= 0 ? &boundary_history_.slot[BoundaryHistory::kPlanes + s] : nullptr;
+        if (store) history = load_history<Law>(*store, i);
+        const ContactLoad c = glued_sphere_load(law, sep, d, r, rb, v, w, p.mass[i], history);
+        if (store) store_history<Law>(history, *store, i);
         force += c.force;
         torque += r * c.torque_per_radius;
+        if constexpr (Law::kRolling) torque += c.rolling_torque;
         l.boundary.base += -c.force;
         if (record_contacts_) // to the contact point on the glued grain's surface
             l.contacts.push_back({static_cast<std::uint32_t>(i), ContactForce::kBase, c.force,
@@ -867,9 +875,7 @@ void Engine::base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& l, 
     for (int s = 0; s < BoundaryHistory::kBaseSlots; ++s) {
         if (!(touching & bit(s))) continue;
         if (!contact(boundary_history_.base_grain[s][i], s)) {
-            const int slot = BoundaryHistory::kPlanes + s;
-            boundary_history_.x[slot][i] = boundary_history_.y[slot][i] =
-                boundary_history_.z[slot][i] = 0.0;
+            boundary_history_.slot[BoundaryHistory::kPlanes + s].clear(i);
             touching &= static_cast<std::uint8_t>(~bit(s));
         }
     }

@@ -4,6 +4,7 @@
 #include "core/cell_grid.hpp"
 #include "core/channel.hpp"
 #include "core/contact_batch.hpp"
+#include "core/contact_history.hpp"
 #include "core/contact_laws.hpp"
 #include "core/engine_params.hpp"
 #include "core/glued_bed.hpp"
@@ -23,16 +24,16 @@
 
 namespace chuteflow::core {
 
-// The contact history (the tangential spring) of each grain against each boundary: the flat
-// planes (slots 0 .. 2: the base, y = 0, y = W; core/plane_wall.hpp) and, with a bumpy base,
-// up to kBaseSlots glued base grains at once (slot s holds the contact with glued grain
-// base_grain[s]); a bit per slot tells whether it is in use (most grains touch no boundary:
-// they are skipped cheaply). Without a bumpy base the base slots' arrays are empty.
+// The contact history (the law's, core/contact_history.hpp) of each grain against each
+// boundary: the flat planes (slots 0 .. 2: the base, y = 0, y = W; core/plane_wall.hpp) and,
+// with a bumpy base, up to kBaseSlots glued base grains at once (slot s holds the contact with
+// glued grain base_grain[s]); a bit per slot tells whether it is in use (most grains touch no
+// boundary: they are skipped cheaply). Without a bumpy base the base slots' arrays are empty.
 struct BoundaryHistory {
     static constexpr int kPlanes = static_cast<int>(ChannelPlanes::kMax);
     static constexpr int kBaseSlots = 5; // a grain on equal glued grains touches at most 3-4
     static constexpr int kSlots = kPlanes + kBaseSlots; // one bit each in `touching`
-    std::array<GrainVector<double>, kSlots> x, y, z;
+    std::array<ContactHistory, kSlots> slot; // grain i's contact in slot s: index i of slot[s]
     std::array<GrainVector<std::uint32_t>, kBaseSlots> base_grain;
     GrainVector<std::uint8_t> touching;
 };
@@ -44,7 +45,7 @@ struct EngineState {
     Particles particles;
     BoundaryHistory boundary_history;
     GrainVector<std::uint32_t> row_start, partner; // the neighbour list
-    GrainVector<double> shear_x, shear_y, shear_z; // its shear histories
+    ContactHistory pair_history;                   // its pairs' histories
     GrainVector<double> x0, y0, z0;                // positions at the last rebuild
     Vec3 mean_displacement;                        // of the grains since the last rebuild
     double list_skin = 0;                          // the list's skin (0: unknown, rebuilt)
@@ -154,6 +155,7 @@ private:
     template <class Law>
     void contact_rows(const LawPair<Law>& laws, std::size_t first, std::size_t last,
                       std::size_t end, ThreadLoads& l);
+    template <class Law>
     void gather_contacts(std::size_t first, std::size_t last, ContactBatch& batch);
     template <class Law>
     void add_contact_loads(const Law& boundary_law, std::size_t first, std::size_t last,
@@ -189,8 +191,8 @@ private:
     std::vector<std::uint32_t> reach_; // per chunk: 1 + the largest partner of rows up to it
     struct Rollback {
         std::array<GrainVector<double>, 9> grain; // x, y, z, v, w
-        std::array<GrainVector<double>, 3> shear; // the list's histories
-        std::array<GrainVector<double>, 3 * BoundaryHistory::kSlots> boundary;
+        ContactHistory pairs;                     // the list's histories
+        std::array<ContactHistory, BoundaryHistory::kSlots> boundary;
         std::array<GrainVector<std::uint32_t>, BoundaryHistory::kBaseSlots> base_grain;
         GrainVector<std::uint8_t> touching;
     };

@@ -64,19 +64,13 @@ void Engine::save_chunk(std::size_t first, std::size_t last) {
     const auto grain = grain_arrays(p_);
     for (std::size_t a = 0; a < grain.size(); ++a)
         std::copy(grain[a] + first, grain[a] + last, rollback_.grain[a].data() + first);
-    const std::size_t k0 = list_.row_begin(first), k1 = list_.row_begin(last);
-    double* shear[3] = {list_.shear_x(), list_.shear_y(), list_.shear_z()};
-    for (int a = 0; a < 3; ++a)
-        std::copy(shear[a] + k0, shear[a] + k1, rollback_.shear[a].data() + k0);
+    rollback_.pairs.copy_range(list_.history(), list_.row_begin(first), list_.row_begin(last));
     for (std::size_t i = first; i < last; ++i) {
         const std::uint8_t bits = boundary_history_.touching[i];
         rollback_.touching[i] = bits;
         if (bits == 0) continue;
-        for (int w = 0; w < slots_; ++w) {
-            rollback_.boundary[3 * w][i] = boundary_history_.x[w][i];
-            rollback_.boundary[3 * w + 1][i] = boundary_history_.y[w][i];
-            rollback_.boundary[3 * w + 2][i] = boundary_history_.z[w][i];
-        }
+        for (int w = 0; w < slots_; ++w)
+            rollback_.boundary[w].copy_range(boundary_history_.slot[w], i, i + 1);
         if (slots_ > BoundaryHistory::kPlanes)
             for (int b = 0; b < BoundaryHistory::kBaseSlots; ++b)
                 rollback_.base_grain[b][i] = boundary_history_.base_grain[b][i];
@@ -88,17 +82,15 @@ void Engine::roll_back() {
     const auto grain = grain_arrays(p_);
     for (std::size_t a = 0; a < grain.size(); ++a)
         std::copy(rollback_.grain[a].begin(), rollback_.grain[a].begin() + n, grain[a]);
-    double* shear[3] = {list_.shear_x(), list_.shear_y(), list_.shear_z()};
-    for (int a = 0; a < 3; ++a)
-        std::copy(rollback_.shear[a].begin(), rollback_.shear[a].begin() + list_.pairs(), shear[a]);
+    list_.history().copy_range(rollback_.pairs, 0, list_.pairs());
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint8_t bits = rollback_.touching[i];
         boundary_history_.touching[i] = bits;
         for (int w = 0; w < slots_; ++w) {
-            const bool set = (bits >> w) & 1u;
-            boundary_history_.x[w][i] = set ? rollback_.boundary[3 * w][i] : 0.0;
-            boundary_history_.y[w][i] = set ? rollback_.boundary[3 * w + 1][i] : 0.0;
-            boundary_history_.z[w][i] = set ? rollback_.boundary[3 * w + 2][i] : 0.0;
+            if ((bits >> w) & 1u)
+                boundary_history_.slot[w].copy_range(rollback_.boundary[w], i, i + 1);
+            else
+                boundary_history_.slot[w].clear(i);
         }
         // A free slot's glued-grain index is never read: only those in use are restored.
         for (int b = 0; b < slots_ - BoundaryHistory::kPlanes; ++b)
@@ -112,8 +104,14 @@ void Engine::roll_back() {
 int Engine::multi_step(int fronts) {
     const std::size_t n = p_.size(), chunks = reach_.size();
     for (auto& a : rollback_.grain) a.resize(n);
-    for (auto& a : rollback_.shear) a.resize(list_.pairs());
-    for (int w = 0; w < 3 * slots_; ++w) rollback_.boundary[w].resize(n);
+    if (rollback_.pairs.layout() != list_.history().layout())
+        rollback_.pairs = ContactHistory(list_.history().layout());
+    rollback_.pairs.resize(list_.pairs());
+    for (int w = 0; w < slots_; ++w) {
+        if (rollback_.boundary[w].layout() != boundary_history_.slot[w].layout())
+            rollback_.boundary[w] = ContactHistory(boundary_history_.slot[w].layout());
+        rollback_.boundary[w].resize(n);
+    }
     if (slots_ > BoundaryHistory::kPlanes)
         for (auto& a : rollback_.base_grain) a.resize(n);
     rollback_.touching.resize(n);

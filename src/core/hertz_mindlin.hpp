@@ -16,12 +16,15 @@
 // Tangential (Mindlin): k_t(d) = 8 G* sqrt(R* d) = 2 (1 - nu) / (2 - nu) k_n(d), with
 // G* = G / (2 (2 - nu)), G = E / (2 (1 + nu)); g_t = tangential_damping_ratio g_n.
 #include "core/contact_law.hpp"
+#include "core/contact_load.hpp"
 
 namespace chuteflow::core {
 
 class HertzMindlin {
 public:
-    static constexpr int kHistory = 3; // the shear displacement
+    static constexpr bool kRolling = false; // WithRolling<...> adds the rolling couple
+    static constexpr int kHistory = 3;      // the shear displacement
+    static constexpr std::array<double, kHistory> kSwapSign{-1.0, -1.0, -1.0};
 
     HertzMindlin() = default;
     HertzMindlin(const ContactMaterial& material, double dt);
@@ -43,7 +46,13 @@ public:
     double effective_modulus() const { return e_star_; }
 
     template <class T>
-    ContactLoadT<T> apply(const ContactKinematicsT<T>& c, Vec3T<T>& shear) const {
+    ContactLoadT<T> apply(const ContactKinematicsT<T>& c, HistoryT<T, kHistory>& history) const {
+        return evaluate<false>(c, history);
+    }
+
+    // The load, with the rolling couple if kWithRolling (history: shear, then rolling).
+    template <bool kWithRolling, class T, std::size_t K>
+    ContactLoadT<T> evaluate(const ContactKinematicsT<T>& c, std::array<T, K>& history) const {
         const Vec3T<T> n = c.normal;
         const T vn = dot(c.relative_velocity, n); // < 0 while approaching
         const Vec3T<T> vt = c.relative_velocity - vn * n;
@@ -51,10 +60,9 @@ public:
         const T gamma_n = alpha_ * root(c.effective_mass * kn);
         T fn = (2.0 / 3.0) * kn * c.overlap - gamma_n * vn;
         fn = choose(fn < 0.0, T(0.0), fn);
-        const Vec3T<T> ft =
-            tangential_force(n, vt, kt_ratio_ * kn, material_.tangential_damping_ratio * gamma_n,
-                             material_.friction * fn, dt_, shear);
-        return {fn * n + ft, -cross(n, ft), fn};
+        return frictional_load<kWithRolling>(c, vt, fn, kt_ratio_ * kn,
+                                             material_.tangential_damping_ratio * gamma_n,
+                                             material_, dt_, history);
     }
 
 private:

@@ -12,12 +12,15 @@
 // Tangential: k_t = tangential_stiffness_ratio k_n, g_t = tangential_damping_ratio g_n (see
 // core/contact_law.hpp).
 #include "core/contact_law.hpp"
+#include "core/contact_load.hpp"
 
 namespace chuteflow::core {
 
 class LinearSpringDashpot {
 public:
-    static constexpr int kHistory = 3; // the shear displacement
+    static constexpr bool kRolling = false; // WithRolling<...> adds the rolling couple
+    static constexpr int kHistory = 3;      // the shear displacement
+    static constexpr std::array<double, kHistory> kSwapSign{-1.0, -1.0, -1.0};
 
     LinearSpringDashpot() = default;
     LinearSpringDashpot(const ContactMaterial& material, double dt);
@@ -37,17 +40,22 @@ public:
     const ContactMaterial& material() const { return material_; }
 
     template <class T>
-    ContactLoadT<T> apply(const ContactKinematicsT<T>& c, Vec3T<T>& shear) const {
+    ContactLoadT<T> apply(const ContactKinematicsT<T>& c, HistoryT<T, kHistory>& history) const {
+        return evaluate<false>(c, history);
+    }
+
+    // The load, with the rolling couple if kWithRolling (history: shear, then rolling).
+    template <bool kWithRolling, class T, std::size_t K>
+    ContactLoadT<T> evaluate(const ContactKinematicsT<T>& c, std::array<T, K>& history) const {
         const Vec3T<T> n = c.normal;
         const T vn = dot(c.relative_velocity, n); // < 0 while approaching
         const Vec3T<T> vt = c.relative_velocity - vn * n;
         const T gamma_n = normal_damping(c.effective_mass);
         T fn = kn_ * c.overlap - gamma_n * vn;
         fn = choose(fn < 0.0, T(0.0), fn);
-        const Vec3T<T> ft =
-            tangential_force(n, vt, T(kt_), material_.tangential_damping_ratio * gamma_n,
-                             material_.friction * fn, dt_, shear);
-        return {fn * n + ft, -cross(n, ft), fn};
+        return frictional_load<kWithRolling>(c, vt, fn, T(kt_),
+                                             material_.tangential_damping_ratio * gamma_n,
+                                             material_, dt_, history);
     }
 
 private:

@@ -39,9 +39,7 @@ void NeighborList::rebuild(const Particles& p, const CellGrid& grid, const Chann
                            int threads) {
     old_row_start_.swap(row_start_);
     old_partner_.swap(partner_);
-    old_shear_x_.swap(shear_x_);
-    old_shear_y_.swap(shear_y_);
-    old_shear_z_.swap(shear_z_);
+    old_history_.swap(history_); // (of the same layout: set together)
     const bool carry = old_row_start_.size() == p.size() + 1;
 
     const std::size_t n = p.size();
@@ -63,34 +61,25 @@ void NeighborList::rebuild(const Particles& p, const CellGrid& grid, const Chann
         {
             for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
             partner_.resize(row_start_[n]);
-            shear_x_.resize(row_start_[n]);
-            shear_y_.resize(row_start_[n]);
-            shear_z_.resize(row_start_[n]);
+            history_.resize(row_start_[n]);
         }
         std::copy(out.begin(), out.end(), partner_.begin() + row_start_[a]);
-        // Carry the shear history of pairs that were already listed. A history is the slip
-        // of the row's grain relative to its partner: a pair whose grains swapped rows (the
-        // re-sort put the old partner first) carries it negated.
+        // Carry the history of pairs that were already listed. A history is that of the
+        // row's grain against its partner: a pair whose grains swapped rows (the re-sort put
+        // the old partner first) carries it with its components' swap signs.
         for (std::size_t i = a; i < b; ++i) {
             for (std::uint32_t k = row_start_[i]; k < row_start_[i + 1]; ++k) {
-                double hx = 0.0, hy = 0.0, hz = 0.0;
-                if (carry) {
-                    std::uint32_t u = previous_index[i], v = previous_index[partner_[k]];
-                    const bool swapped = u > v;
-                    if (swapped) std::swap(u, v);
-                    for (std::uint32_t q = old_row_start_[u]; q < old_row_start_[u + 1]; ++q) {
-                        if (old_partner_[q] == v) {
-                            const double sign = swapped ? -1.0 : 1.0;
-                            hx = sign * old_shear_x_[q];
-                            hy = sign * old_shear_y_[q];
-                            hz = sign * old_shear_z_[q];
-                            break;
-                        }
+                history_.clear(k);
+                if (!carry) continue;
+                std::uint32_t u = previous_index[i], v = previous_index[partner_[k]];
+                const bool swapped = u > v;
+                if (swapped) std::swap(u, v);
+                for (std::uint32_t q = old_row_start_[u]; q < old_row_start_[u + 1]; ++q) {
+                    if (old_partner_[q] == v) {
+                        history_.carry(k, old_history_, q, swapped);
+                        break;
                     }
                 }
-                shear_x_[k] = hx;
-                shear_y_[k] = hy;
-                shear_z_[k] = hz;
             }
         }
     }

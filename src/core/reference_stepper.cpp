@@ -2,6 +2,7 @@
 
 #include "core/contact_kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace chuteflow::core {
@@ -59,10 +60,21 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
         p.ty[i] += t.y;
         p.tz[i] += t.z;
     };
-    // Grain pairs: i the lower id, the normal from j to i. Only touching pairs keep a
-    // history: the maps are rebuilt each step from the previous ones.
-    std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3> pairs;
-    std::map<std::pair<std::uint32_t, int>, Vec3> wall_pairs;
+    // A contact's history from the previous step's map (zero for a new contact), into the
+    // next step's map. Only touching pairs keep a history: the maps are rebuilt each step.
+    const auto carried = [](const auto& old_map, auto& new_map, const auto& key) {
+        History& kept = new_map[key];
+        if (const auto old = old_map.find(key); old != old_map.end()) kept = old->second;
+        LawHistory<Law> h;
+        std::copy_n(kept.begin(), Law::kHistory, h.begin());
+        return std::make_pair(&kept, h);
+    };
+    const auto keep = [](History* kept, const LawHistory<Law>& h) {
+        std::copy(h.begin(), h.end(), kept->begin());
+    };
+    // Grain pairs: i the lower id, the normal from j to i.
+    std::map<std::pair<std::uint32_t, std::uint32_t>, History> pairs;
+    std::map<std::pair<std::uint32_t, int>, History> wall_pairs;
     for (std::size_t a = 0; a < n; ++a) {
         for (std::size_t b = a + 1; b < n; ++b) {
             const std::size_t i = p.id[a] < p.id[b] ? a : b, j = i == a ? b : a;
@@ -73,16 +85,14 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
             const double r2 = dx * dx + dy * dy + dz * dz;
             if (r2 >= (ri + rj) * (ri + rj)) continue; // open: its history is not carried on
             const double r = std::sqrt(r2);
-            const auto key = std::make_pair(p.id[i], p.id[j]);
-            Vec3& history = pairs[key];
-            if (const auto old = pair_history_.find(key); old != pair_history_.end())
-                history = old->second;
+            auto [kept, history] = carried(pair_history_, pairs, std::make_pair(p.id[i], p.id[j]));
             const ContactLoad c =
                 grain_pair_load(laws.grain, {dx, dy, dz}, r, ri, rj, {p.vx[i], p.vy[i], p.vz[i]},
                                 {p.wx[i], p.wy[i], p.wz[i]}, {p.vx[j], p.vy[j], p.vz[j]},
                                 {p.wx[j], p.wy[j], p.wz[j]}, p.mass[i], p.mass[j], history);
-            add(i, c.force, ri * c.torque_per_radius);
-            add(j, -c.force, rj * c.torque_per_radius);
+            keep(kept, history);
+            add(i, c.force, ri * c.torque_per_radius + c.rolling_torque);
+            add(j, -c.force, rj * c.torque_per_radius - c.rolling_torque);
         }
     }
     // The base and the side walls (the engine's planes, in its slot order).
@@ -94,14 +104,12 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
             const PlaneWall& plane = planes.plane[static_cast<std::size_t>(w)];
             const double distance = plane.distance(p.x[i], p.y[i], p.z[i]);
             if (distance >= r) continue;
-            const auto key = std::make_pair(p.id[i], w);
-            Vec3& history = wall_pairs[key];
-            if (const auto old = wall_history_.find(key); old != wall_history_.end())
-                history = old->second;
+            auto [kept, history] = carried(wall_history_, wall_pairs, std::make_pair(p.id[i], w));
             const ContactLoad c =
                 plane_load(laws.boundary, plane.normal, distance, r, {p.vx[i], p.vy[i], p.vz[i]},
                            {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
-            add(i, c.force, r * c.torque_per_radius);
+            keep(kept, history);
+            add(i, c.force, r * c.torque_per_radius + c.rolling_torque);
             boundary_.on(plane.body) += -c.force;
         }
     }
@@ -117,14 +125,13 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
             if (d2 >= (r + rb) * (r + rb)) continue;
             const double d = std::sqrt(d2);
             // Keys 3, 4, ...: after the three walls.
-            const auto key = std::make_pair(p.id[i], 3 + static_cast<int>(b));
-            Vec3& history = wall_pairs[key];
-            if (const auto old = wall_history_.find(key); old != wall_history_.end())
-                history = old->second;
+            auto [kept, history] = carried(wall_history_, wall_pairs,
+                                           std::make_pair(p.id[i], 3 + static_cast<int>(b)));
             const ContactLoad c = glued_sphere_load(
                 laws.boundary, {dx, dy, dz}, d, r, rb, {p.vx[i], p.vy[i], p.vz[i]},
                 {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
-            add(i, c.force, r * c.torque_per_radius);
+            keep(kept, history);
+            add(i, c.force, r * c.torque_per_radius + c.rolling_torque);
             boundary_.base += -c.force;
         }
     }

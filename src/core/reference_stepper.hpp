@@ -10,6 +10,7 @@
 #include "core/observer.hpp"
 #include "core/particles.hpp"
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <utility>
@@ -34,11 +35,12 @@ private:
     EngineParams params_;
     Particles p_;
     ContactLaws laws_;
-    // Shear history of each touching pair (lower id, higher id), as seen from the lower id's
-    // grain, and of each grain (id) against each wall (0 base, 1 y = 0, 2 y = W) and each
-    // glued base grain (3 + its index).
-    std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3> pair_history_;
-    std::map<std::pair<std::uint32_t, int>, Vec3> wall_history_;
+    // Contact history (the law's components) of each touching pair (lower id, higher id), as
+    // seen from the lower id's grain, and of each grain (id) against each wall (0 base,
+    // 1 y = 0, 2 y = W) and each glued base grain (3 + its index).
+    using History = std::array<double, HistoryLayout::kMaxComponents>;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, History> pair_history_;
+    std::map<std::pair<std::uint32_t, int>, History> wall_history_;
     BoundaryForces boundary_;
 };
 

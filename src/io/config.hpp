@@ -41,6 +41,7 @@ struct Config {
         double restitution = 0.972;
         double friction = 0.33;
         double tangential_damping_ratio = 0.0;
+        double rolling_friction = 0.0; // mu_r of the rolling couple (0: none)
     } contact;
     struct Base {
         std::string kind = "flat";            // or "bumpy"
@@ -49,6 +50,7 @@ struct Config {
     struct Wall {
         double restitution = 0.8;
         double friction = 0.596;
+        double rolling_friction = 0.0;
     } wall;
     struct Run {
         double duration = 2000.0;

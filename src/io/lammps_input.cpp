@@ -15,14 +15,21 @@ namespace {
 
 // The `hooke ... limit_damping` coefficients of pair/wall granular for a material: LAMMPS'
 // mass_velocity damping is eta m_eff v_n, chuteflow's 2 zeta sqrt(m_eff k_n) v_n, so
-// eta = 2 zeta sqrt(k_n / m_eff) for the contact's m_eff (equal grains: exact).
+// eta = 2 zeta sqrt(k_n / m_eff) for the contact's m_eff (equal grains: exact). A rolling
+// friction adds `rolling sds k_roll gamma_roll mu_roll` with chuteflow's rolling spring, the
+// tangential one (core/rolling_resistance.hpp): k_roll = k_t, gamma_roll = g_t (LAMMPS takes
+// it as a coefficient, not a ratio: g_t = tangential_damping_ratio eta m_eff).
 std::string hooke(const core::ContactMaterial& m, double effective_mass) {
     const double zeta = core::LinearSpringDashpot::damping_ratio(m.restitution);
     const double eta = 2.0 * zeta * std::sqrt(m.stiffness / effective_mass);
-    return fmt::format("hooke {:.17g} {:.17g} damping mass_velocity tangential linear_history "
-                       "{:.17g} {:.17g} {:.17g} limit_damping",
-                       m.stiffness, eta, m.tangential_stiffness_ratio * m.stiffness,
-                       m.tangential_damping_ratio, m.friction);
+    const double kt = m.tangential_stiffness_ratio * m.stiffness;
+    std::string model = fmt::format("hooke {:.17g} {:.17g} damping mass_velocity tangential "
+                                    "linear_history {:.17g} {:.17g} {:.17g} limit_damping",
+                                    m.stiffness, eta, kt, m.tangential_damping_ratio, m.friction);
+    if (m.rolling_friction > 0.0)
+        model += fmt::format(" rolling sds {:.17g} {:.17g} {:.17g}", kt,
+                             m.tangential_damping_ratio * eta * effective_mass, m.rolling_friction);
+    return model;
 }
 
 double grain_mass(const Config& c) {
