@@ -84,8 +84,9 @@ struct ContactMaterial {
 // the history `shear` by the slip over dt (see the header comment). Branch-free: the scalar
 // form's tests (is there a history to turn? does the contact slide?) pick per lane.
 template <class T>
-[[gnu::always_inline]] inline Vec3T<T> tangential_force(const Vec3T<T>& n, const Vec3T<T>& vt, T kt, T gamma_t, T fmax,
-                                 double dt, Vec3T<T>& shear) {
+[[gnu::always_inline]] inline Vec3T<T> tangential_force(const Vec3T<T>& n, const Vec3T<T>& vt, T kt,
+                                                        T gamma_t, T fmax, double dt,
+                                                        Vec3T<T>& shear) {
     // Keep the shear history in the current tangent plane, with its magnitude.
     const T s2 = norm2(shear);
     const Vec3T<T> projected = shear - dot(shear, n) * n;
