@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import chuteflow_data as cd  # noqa: E402
+import chuteflow as cd  # noqa: E402
 
 
 def main():

@@ -18,17 +18,15 @@ refinement (`paper_grid_core_hours`), with the same grid priced from the --basel
 (today's rule, every point from the lattice: `paper_grid_core_hours_baseline`) beside it.
 """
 import argparse
-import csv
 import json
-import math
 import shutil
 import subprocess
 import sys
 import tempfile
-import tomllib
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import chuteflow as cd  # noqa: E402
 import time_to_solution as tts  # noqa: E402
 
 SMALL_FILES = ["config.toml", "summary.json", "stop.toml", "performance.json", "timeseries.csv",
@@ -87,8 +85,7 @@ def main():
     ap.add_argument("--cap", type=float, default=2000.0)
     args = ap.parse_args()
     run([args.chuteflow, "analyze", args.runs])
-    with open(args.runs / "phase_diagram.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = cd.read_rows(args.runs / "phase_diagram.csv")
     finished = [r for r in rows if r["status"] == "finished"]
     if not finished:
         fail(f"{args.runs}: no finished point yet")
@@ -98,8 +95,8 @@ def main():
         target = destination(args.validation, r)
         copy_point(args.chuteflow, args.runs / r["dir"], target)
         m = tts.measure(target, args.cap)
-        perf = json.loads((target / "performance.json").read_text())
-        summary = json.loads((target / "summary.json").read_text())
+        point = cd.load_point(target)
+        perf, summary = point.performance, point.summary
         points.append({"dir": str(target.relative_to(args.validation)), "angle_deg": m.angle,
                        "mass_holdup": m.holdup, "N": m.n, "start": r["start"],
                        "regime": r["regime"], "stop": m.stop, "t_end": m.t_stop,
@@ -110,8 +107,7 @@ def main():
     for name in ("phase_diagram.csv", "scaling.json"):
         shutil.copyfile(args.runs / name, args.validation / name)
 
-    with open(args.grid, "rb") as f:
-        grid = tomllib.load(f)
+    grid = cd.read_toml(args.grid)
     angles = tts.grid_axis(grid.get("angles_deg"), "angles_deg")
     holdups = tts.grid_axis(grid.get("mass_holdups"), "mass_holdups")
     measured = [tts.measure(args.validation / p["dir"], args.cap) for p in points

@@ -22,7 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import chuteflow_data as cd  # noqa: E402
+import chuteflow as cd  # noqa: E402
 import chuteflow_report as cr  # noqa: E402
 
 

@@ -15,12 +15,13 @@ A bumpy base (glued grains in the snapshots) is refused: its grains touch no pla
 """
 import sys
 import tomllib
+from xml.etree.ElementTree import ParseError
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import chuteflow_data as cd  # noqa: E402
+import chuteflow as cd  # noqa: E402
 
 COLUMNS = ["t", "base_grains", "base_vx", "base_r_wy", "base_slip", "base_touching_x",
            "base_touching_y", "upper_grains", "upper_vx", "upper_r_wy"]
@@ -63,9 +64,8 @@ def main():
         sys.exit(2)
     try:
         snapshots = cd.load_snapshots(sys.argv[1])
-        with open(Path(sys.argv[1]) / "config.toml", "rb") as f:
-            length = float(tomllib.load(f)["geometry"]["length"])
-    except (cd.MissingData, OSError, cd.ET.ParseError, tomllib.TOMLDecodeError, KeyError) as e:
+        length = float(cd.read_toml(Path(sys.argv[1]) / "config.toml")["geometry"]["length"])
+    except (cd.MissingData, OSError, ParseError, tomllib.TOMLDecodeError, KeyError) as e:
         print(f"base_layer.py: error: {e}", file=sys.stderr)
         sys.exit(1)
     if not snapshots:

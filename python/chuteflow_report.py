@@ -16,9 +16,7 @@ sin(theta) (Fig. 7b). Exit status 2 with one line on stderr when data is missing
 """
 import argparse
 import base64
-import csv
 import html
-import json
 import math
 import sys
 from pathlib import Path
@@ -30,7 +28,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import chuteflow_data as cd  # noqa: E402
+import chuteflow as cd  # noqa: E402
 import rheology as rh  # noqa: E402
 
 REGIME_COLOURS = {"U": "tab:gray", "R": "tab:blue", "S": "tab:purple", "C": "tab:red",
@@ -64,9 +62,7 @@ def grid(fields):
 
 def run_length(d):
     """The channel's periodic length L, from the run's config.toml."""
-    import tomllib
-    with open(need(d / "config.toml"), "rb") as f:
-        return float(tomllib.load(f)["geometry"]["length"])
+    return float(cd.read_toml(d / "config.toml")["geometry"]["length"])
 
 
 def flow_top(zs, nu_by_z):
@@ -84,7 +80,7 @@ def masked(values, seen):
 # ---------------------------------------------------------------- one run
 
 def run_figures(d, out):
-    summary = json.loads(need(d / "summary.json").read_text())
+    summary = cd.read_json(d / "summary.json")
     ts = read_columns(d / "timeseries.csv")
     profile = read_columns(d / "profile.csv")
     fields = read_columns(d / "fields.csv")
@@ -349,7 +345,7 @@ def by_holdup(pd):
 
 def sweep_figures(d, out):
     pd = read_columns(d / "phase_diagram.csv")
-    scaling = json.loads(need(d / "scaling.json").read_text())
+    scaling = cd.read_json(d / "scaling.json")
     figures = []
     theta, holdup = pd["angle_deg"].astype(float), pd["mass_holdup"].astype(float)
     regimes = [str(r) for r in pd["regime"]]

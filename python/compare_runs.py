@@ -9,10 +9,12 @@ should follow the same saturation; --drift-tau: the speed's slope over each run 
 run relaxes to with that summary's tau (for runs of an already developed state).
 """
 import argparse
-import csv
-import json
 import math
 import pathlib
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import chuteflow as cd  # noqa: E402
 
 ROWS = [  # (label, key, error key or None, format)
     ("regime", "regime", None, "{}"),
@@ -43,8 +45,8 @@ def cell(summary, key, err, fmt):
 
 
 def series(directory):
-    rows = list(csv.DictReader(open(directory / "timeseries.csv")))
-    return [float(r["t"]) for r in rows], [float(r["vx_mean"]) for r in rows]
+    columns = cd.read_columns(directory / "timeseries.csv")
+    return list(columns["t"]), list(columns["vx_mean"])
 
 
 def drift(t, v, blocks=10):
@@ -69,7 +71,7 @@ def velocity_at(t, v, time):
 def table(runs, at=(), drift_tau=None, rows=ROWS + SATURATION):
     """runs: [(label, directory)]; prints the table."""
     dirs = [pathlib.Path(d) for _, d in runs]
-    summaries = [json.loads((d / "summary.json").read_text()) for d in dirs]
+    summaries = [cd.read_json(d / "summary.json") for d in dirs]
     speeds = [series(d) for d in dirs] if at or drift_tau else []
     print("| quantity | " + " | ".join(label for label, _ in runs) + " |")
     print("|---" * (len(runs) + 1) + "|")
@@ -83,7 +85,7 @@ def table(runs, at=(), drift_tau=None, rows=ROWS + SATURATION):
         return
     # A state that is not the new numerics' steady state relaxes towards it with the flow's
     # saturation time (tau of the validation point): V_inf ~ vx_mean + slope * tau.
-    tau = json.loads(pathlib.Path(drift_tau).read_text())["tau"]
+    tau = cd.read_json(drift_tau)["tau"]
     slopes = [drift(t, v) for t, v in speeds]
     print("| v_x drift (√(gD) per √(D/g)) | " +
           " | ".join(f"{a:.4f} ± {e:.4f}" for a, e in slopes) + " |")

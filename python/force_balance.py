@@ -10,32 +10,24 @@ less while the flow accelerates), the base friction μ_b = base_fx / base_fz, an
 tan θ (1 − walls' share), the μ_b a base carrying the whole weight and the rest of the
 drag would show. Prints docs/validation.md's table, so that no number is typed by hand.
 """
-import json
 import math
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import chuteflow_data as cd  # noqa: E402
-
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python < 3.11
-    tomllib = None
+import chuteflow as cd  # noqa: E402
 
 
 def grain_mass(d):
     """Mean grain mass (density 6/π, so a unit grain weighs 1): d³ (1 + p²) for diameters
     uniform in [d (1 - p), d (1 + p)]."""
-    diameter, p = 1.0, 0.0
-    if tomllib is not None:
-        grains = tomllib.loads((d / "config.toml").read_text()).get("grains", {})
-        diameter, p = grains.get("diameter", 1.0), grains.get("polydispersity", 0.0)
+    grains = cd.read_toml(d / "config.toml").get("grains", {})
+    diameter, p = grains.get("diameter", 1.0), grains.get("polydispersity", 0.0)
     return diameter ** 3 * (1 + p * p)
 
 
 def row(d):
-    s = json.loads(cd.need(d / "summary.json").read_text())
+    s = cd.read_json(d / "summary.json")
     ts = cd.read_columns(d / "timeseries.csv")
     theta = math.radians(s["angle_deg"])
     sel = (ts["t"] >= s["window_start"]) & (ts["t"] <= s["window_end"])
@@ -50,8 +42,8 @@ def main():
     root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("validation")
     print("| point | base | walls | sum (1 = steady) | μ_b | tan θ (1 − walls) |")
     print("| --- | --- | --- | --- | --- | --- |")
-    points = sorted(root.glob("theta*_H*"), key=lambda d: json.loads(
-        (d / "summary.json").read_text())["angle_deg"] if (d / "summary.json").exists() else 0)
+    points = sorted(root.glob("theta*_H*"), key=lambda d: cd.read_json(
+        d / "summary.json")["angle_deg"] if (d / "summary.json").exists() else 0)
     for d in points:
         if (d / "summary.json").exists():
             print(row(d))

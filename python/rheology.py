@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import chuteflow_data as cd  # noqa: E402
+import chuteflow as cd  # noqa: E402
 
 GRAIN_DENSITY = 6.0 / math.pi  # m / D^3
 # The bins mu(I) is fitted on: dense ones. Above nu = 0.45 the contacts carry most of the
@@ -86,10 +86,9 @@ class Window:
         if "s_zz" not in self.maps.values:
             raise cd.MissingData(f"{d}/fields.csv has no stress columns")
         self.walls = cd.read_columns(d / "wall_profile.csv")
-        self.summary = json.loads(cd.need(d / "summary.json").read_text())
+        self.summary = cd.read_json(d / "summary.json")
         try:
-            with open(cd.need(d / "config.toml"), "rb") as f:
-                config = tomllib.load(f)
+            config = cd.read_toml(d / "config.toml")
             self.length = float(config["geometry"]["length"])
             self.restitution = float(config["contact"]["restitution"])
         except (tomllib.TOMLDecodeError, KeyError) as e:

@@ -32,6 +32,9 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import chuteflow as cd  # noqa: E402
+
 
 @dataclass
 class Measured:
@@ -65,23 +68,19 @@ def fail(message):
     sys.exit(1)
 
 
-def read_json(path):
+def read(reader, path):
+    """reader(path) (a chuteflow loader function), or the run stops with one line naming path."""
     try:
-        with open(path) as f:
-            return json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
+        return reader(path)
+    except (OSError, cd.MissingData, json.JSONDecodeError, tomllib.TOMLDecodeError) as e:
         fail(f"{path}: {e}")
 
 
 def measure(run_dir, cap):
     d = Path(run_dir)
-    summary = read_json(d / "summary.json")
-    perf = read_json(d / "performance.json")
-    try:
-        with open(d / "config.toml", "rb") as f:
-            config = tomllib.load(f)
-    except (OSError, tomllib.TOMLDecodeError) as e:
-        fail(f"{d / 'config.toml'}: {e}")
+    summary = read(cd.read_json, d / "summary.json")
+    perf = read(cd.read_json, d / "performance.json")
+    config = read(cd.read_toml, d / "config.toml")
     window = float(config.get("output", {}).get("field_window", 0.0))
     t_end = float(summary["window_end"])
     seen = summary.get("steady_seen_at")
@@ -164,11 +163,7 @@ def sweep_cost(runs, angles, holdups):
 
 
 def extrapolate(runs, grid_path, cores):
-    try:
-        with open(grid_path, "rb") as f:
-            grid = tomllib.load(f)
-    except (OSError, tomllib.TOMLDecodeError) as e:
-        fail(f"{grid_path}: {e}")
+    grid = read(cd.read_toml, grid_path)
     angles = grid_axis(grid.get("angles_deg"), "angles_deg")
     holdups = grid_axis(grid.get("mass_holdups"), "mass_holdups")
     core_seconds, bound = sweep_cost(runs, angles, holdups)

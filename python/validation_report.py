@@ -18,12 +18,12 @@ fields.csv, fields_final.csv):
   maps_<point>.png Fig. 5's panels: window-mean ν and v_y, and ν at the run's last sample
 """
 import argparse
-import json
 import re
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import chuteflow as cd  # noqa: E402
 import chuteflow_report as cr  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
@@ -33,7 +33,7 @@ PAPER_COM_SLOPE = 54.6
 
 
 def load(d):
-    s = json.loads(cr.need(d / "summary.json").read_text())
+    s = cd.read_json(d / "summary.json")
     fields = cr.read_columns(d / "fields.csv")
     ys, zs, g = cr.grid(fields)
     length, samples = cr.run_length(d), max(1, s.get("window_samples") or 1)

@@ -6,10 +6,12 @@
 Prints one markdown row per point: the paper's statement beside chuteflow's measurement
 (value ± block-averaging or fit standard error), so that no number is typed by hand.
 """
-import json
 import math
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import chuteflow as cd  # noqa: E402
 
 PAPER = {
     (33, 5): "supported (C): Fig. 3, Fig. 5 bottom right",
@@ -31,8 +33,8 @@ def pm(s, key, digits=3):
 
 
 def row(d):
-    s = json.loads((d / "summary.json").read_text())
-    perf = json.loads((d / "performance.json").read_text())
+    point = cd.load_point(d)
+    s, perf = point.summary, point.performance
     theta, h = s["angle_deg"], s["mass_holdup"]
     law = h ** 0.25 * (122 * math.sin(math.radians(theta)) - 37)
     steps = s["window_end"] / perf["dt"]

@@ -14,6 +14,9 @@ import math
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import chuteflow as cd  # noqa: E402
+
 CHANGES = {
     "control": "none (the paper's defaults continued)",
     "control_to_2000": "none, on to t = 2000 (window 1500-2000)",
@@ -24,7 +27,7 @@ CHANGES = {
 
 
 def row(d):
-    s = json.loads((d / "summary.json").read_text())
+    s = cd.read_json(d / "summary.json")
     v, dv = s["vx_mean"], s["vx_mean_err"]
     return {"variant": d.name, "change": CHANGES.get(d.name, ""), "vx_mean": v, "vx_mean_err": dv,
             "V_L": s["V_L"], "V_L_err": s["V_L_err"], "tau": s["tau"],

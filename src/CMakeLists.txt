@@ -150,11 +150,13 @@ target_link_libraries(chuteflow PRIVATE chuteflow_sweep CLI11::CLI11 fmt::fmt)
 include(GNUInstallDirs)
 install(TARGETS chuteflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/python/chuteflow_report.py
-              ${PROJECT_SOURCE_DIR}/python/chuteflow_data.py
               ${PROJECT_SOURCE_DIR}/python/rheology.py
               ${PROJECT_SOURCE_DIR}/python/validation_report.py
               ${PROJECT_SOURCE_DIR}/python/validation_table.py
               ${PROJECT_SOURCE_DIR}/python/time_to_solution.py
               ${PROJECT_SOURCE_DIR}/python/base_layer.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/chuteflow/python)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/chuteflow
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/chuteflow/python
+        PATTERN __pycache__ EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chuteflow/examples)

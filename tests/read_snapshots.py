@@ -15,7 +15,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "python"))
 from base_layer import touching_counts  # noqa: E402
-from chuteflow_data import read_vtk_array as read_array  # noqa: E402
+from chuteflow import read_vtk_array as read_array  # noqa: E402
 
 
 def main(run_dir, length):

@@ -16,7 +16,7 @@ sys.path.insert(0, str(SOURCE / "python"))
 import numpy as np  # noqa: E402
 
 import base_layer  # noqa: E402
-import chuteflow_data as cd  # noqa: E402
+import chuteflow as cd  # noqa: E402
 
 BINARY = None
 SIN = math.sin(math.radians(20))

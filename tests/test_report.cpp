@@ -59,11 +59,11 @@ TEST(Report, RunFiguresAreImagesInOneHtml) {
         expect_png(dir / "report" / f);
     const std::string html = slurp(dir / "report" / "report.html");
     EXPECT_EQ(count(html, "src='data:image/png;base64,"), 9);
-    // The same files from a notebook: chuteflow_data loads them into NumPy arrays.
+    // The same files from a notebook: the chuteflow package loads them into NumPy arrays.
     const std::string loaded =
         shell("/usr/bin/python3 -c \"import sys; sys.path.insert(0, '" +
                   std::string(CHUTEFLOW_SOURCE_DIR) +
-                  "/python'); import chuteflow_data as cd; r = cd.load_run('" + dir.string() +
+                  "/python'); import chuteflow as cd; r = cd.load_run('" + dir.string() +
                   "'); print(r.summary['N'], r.fields['nu'].shape == (len(r.fields.z), "
                   "len(r.fields.y)), r.timeseries['t'][-1], r.final is not None)\"",
               &status);

@@ -2,7 +2,7 @@
 // frames.bin: x-averaged (y, z) maps of single samples (nu, vx, vy, vz, T), a frame every
 // output.frame_interval over the run's averaging window: the time-resolved maps (a core
 // swinging, rolls turning) beside fields.csv's window means. A compact binary read by
-// python/chuteflow_data.py (load_frames):
+// python/chuteflow/data.py (load_frames):
 //   "CHUTEFRM", uint32 version (1), uint64 frame count, then per frame: float64 t,
 //   uint64 ny, uint64 nz, float64 bin_y, float64 bin_z, then float32 nu, vx, vy, vz, T,
 //   each nz * ny values, iz-major (y fastest), as fields.csv's rows.

@@ -1,8 +1,10 @@
-"""Read chuteflow's run and sweep directories into NumPy structures (for notebooks).
+"""Read chuteflow's run and sweep directories into NumPy structures: the one loader of the
+project's scripts (python/*.py), and for notebooks.
 
     import sys; sys.path.insert(0, "/path/to/chuteflow/python")   # or P/share/chuteflow/python
-    import chuteflow_data as cd
+    import chuteflow as cd
     run = cd.load_run("runs/default")
+    point = cd.load_point("runs/default")          # summary, config, performance, stop: no maps
     run.summary["regime"], run.timeseries["vx_mean"], run.fields["T"]   # T[iz, iy]
     run.fields["s_xz"], run.fields["mu_eff"], run.walls["walls_fz"]     # stress, rheology
     run.fields.y, run.fields.z                                           # bin centres (D)
@@ -20,6 +22,7 @@ import csv
 import json
 import math
 import struct
+import tomllib
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -76,6 +79,41 @@ def read_columns(path):
     return cols
 
 
+def read_rows(path):
+    """A CSV as a list of rows, each a dict of its cells (text), in the file's order."""
+    with open(need(path), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def read_json(path):
+    """A JSON file (summary.json, performance.json, scaling.json) as a dict."""
+    return json.loads(need(path).read_text())
+
+
+def read_toml(path):
+    """A TOML file (config.toml, stop.toml, a sweep file) as a dict."""
+    with open(need(path), "rb") as f:
+        return tomllib.load(f)
+
+
+@dataclass
+class Point:
+    """A run directory's small records, without its maps."""
+    dir: Path
+    summary: dict
+    config: dict
+    performance: dict | None  # written when the run finished
+    stop: dict | None         # stop.toml (run.stop_when_known), when written
+
+
+def load_point(path):
+    d = Path(path)
+    perf, stop = d / "performance.json", d / "stop.toml"
+    return Point(d, read_json(d / "summary.json"), read_toml(d / "config.toml"),
+                 read_json(perf) if perf.exists() else None,
+                 read_toml(stop) if stop.exists() else None)
+
+
 @dataclass
 class Maps:
     """(y, z) maps: each field as an array [iz, iy] over the bin centres y and z."""
@@ -114,11 +152,11 @@ def load_run(path):
     perf = d / "performance.json"
     walls = d / "wall_profile.csv"
     base = d / "base_profile.csv"
-    return Run(d, json.loads(need(d / "summary.json").read_text()),
+    return Run(d, read_json(d / "summary.json"),
                read_columns(d / "timeseries.csv"), read_columns(d / "profile.csv"),
                grid(read_columns(d / "fields.csv")),
                grid(read_columns(final)) if final.exists() else None,
-               json.loads(perf.read_text()) if perf.exists() else None,
+               read_json(perf) if perf.exists() else None,
                read_columns(walls) if walls.exists() else None,
                read_columns(base) if base.exists() else None)
 
@@ -132,8 +170,7 @@ class Sweep:
 
 def load_sweep(path):
     d = Path(path)
-    return Sweep(d, read_columns(d / "phase_diagram.csv"),
-                 json.loads(need(d / "scaling.json").read_text()))
+    return Sweep(d, read_columns(d / "phase_diagram.csv"), read_json(d / "scaling.json"))
 
 
 @dataclass
