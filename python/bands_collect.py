@@ -117,18 +117,26 @@ def main():
     complete = all(r["status"] == "finished" for r in rows)
     run_points, full = grid_fraction([r for r in finished])
     fraction = run_points / full if complete else 1.0
-    core_s, bound = tts.sweep_cost(measured, angles, holdups)
+    # Both rules' grids are priced at the baseline runs' rates when given (their ratio is then
+    # that of grain-steps): the band points' own rates are wall time times threads where their
+    # build did not record CPU time, inflated by whatever else shared the cores.
+    base = [tts.measure(d, args.cap) for d in args.baseline]
+    core_s, bound, steps = tts.sweep_cost(measured, angles, holdups, rates=base or None)
+    own_s, _, _ = tts.sweep_cost(measured, angles, holdups)
     out = {"points": points,
            "grid": args.grid, "grid_points": len(angles) * len(holdups),
            "bands_complete": complete,
            "band_points_run": run_points, "band_grid_points": full,
            "refined_fraction": fraction,
+           "paper_grid_grain_steps": steps * fraction,
            "paper_grid_core_hours": core_s * fraction / 3600.0,
            "paper_grid_core_hours_is_lower_bound": bound,
-           "paper_grid_core_hours_unrefined": core_s / 3600.0}
-    if args.baseline:
-        base = [tts.measure(d, args.cap) for d in args.baseline]
-        base_s, base_bound = tts.sweep_cost(base, angles, holdups)
+           "paper_grid_core_hours_unrefined": core_s / 3600.0,
+           "paper_grid_priced_at": "the baseline runs' rates" if base else "the band points' rates",
+           "paper_grid_core_hours_at_band_rates": own_s * fraction / 3600.0}
+    if base:
+        base_s, base_bound, base_steps = tts.sweep_cost(base, angles, holdups)
+        out["paper_grid_grain_steps_baseline"] = base_steps
         out["paper_grid_core_hours_baseline"] = base_s / 3600.0
         out["paper_grid_core_hours_baseline_is_lower_bound"] = base_bound
         out["baseline_runs"] = [str(d) for d in args.baseline]

@@ -136,9 +136,12 @@ def grid_axis(value, name):
     fail(f"the grid's {name} is neither a list nor {{start, stop, step}}")
 
 
-def grid_points(runs, angles, holdups):
-    """Each point of the grid (angles x holdups): the run whose stop it takes and its
-    core-seconds."""
+def grid_points(runs, angles, holdups, rates=None):
+    """Each point of the grid (angles x holdups): the run whose stop it takes, its
+    core-seconds and its grain-steps. The rate per core is that of the run of nearest N among
+    `rates` (default: `runs` themselves): pricing two rules' grids at the same runs' rates
+    makes their ratio that of grain-steps, whatever shared the machine while each ran."""
+    rates = rates or runs
     angle_span = max(max(angles) - min(angles), 1.0)
     holdup_span = max(max(holdups) - min(holdups), 1.0)
     grains_per_holdup = sum(r.n / r.holdup for r in runs) / len(runs)
@@ -151,29 +154,32 @@ def grid_points(runs, angles, holdups):
             n = grains_per_holdup * h
             # Among runs of the same N (a bed at rest and a flow at one holdup run at rates
             # apart), the nearest in (angle, holdup), not the first given.
-            rate_from = min(runs, key=lambda r: (abs(math.log(r.n / n)), distance(r)))
-            yield stop_from, n * stop_from.t_stop / stop_from.dt / rate_from.rate_per_thread
+            rate_from = min(rates, key=lambda r: (abs(math.log(r.n / n)), distance(r)))
+            grain_steps = n * stop_from.t_stop / stop_from.dt
+            yield stop_from, grain_steps / rate_from.rate_per_thread, grain_steps
 
 
-def sweep_cost(runs, angles, holdups):
-    """Core-seconds of the grid from the measured runs, and whether that is a lower bound."""
-    points = list(grid_points(runs, angles, holdups))
-    return (sum(seconds for _, seconds in points),
-            any(stop_from.lower_bound for stop_from, _ in points))
+def sweep_cost(runs, angles, holdups, rates=None):
+    """Core-seconds of the grid from the measured runs (priced at `rates`' runs, see
+    grid_points), whether that is a lower bound, and its grain-steps."""
+    points = list(grid_points(runs, angles, holdups, rates))
+    return (sum(seconds for _, seconds, _ in points),
+            any(stop_from.lower_bound for stop_from, _, _ in points),
+            sum(steps for _, _, steps in points))
 
 
 def extrapolate(runs, grid_path, cores):
     grid = read(cd.read_toml, grid_path)
     angles = grid_axis(grid.get("angles_deg"), "angles_deg")
     holdups = grid_axis(grid.get("mass_holdups"), "mass_holdups")
-    core_seconds, bound = sweep_cost(runs, angles, holdups)
+    core_seconds, bound, _ = sweep_cost(runs, angles, holdups)
     at_least = "at least " if bound else ""
     lines = [f"{len(angles) * len(holdups)} points ({grid_path}): {at_least}"
              f"{core_seconds / 3600.0:.0f} core-hours, {at_least}"
              f"{core_seconds / cores / 86400.0:.1f} days on {cores} cores "
              f"(extrapolated from {len(runs)} runs); by the run whose stop they take:"]
     by_run = {}
-    for stop_from, seconds in grid_points(runs, angles, holdups):
+    for stop_from, seconds, _ in grid_points(runs, angles, holdups):
         count, total = by_run.get(stop_from.name, (0, 0.0))
         by_run[stop_from.name] = (count + 1, total + seconds)
     for name, (count, total) in sorted(by_run.items(), key=lambda item: -item[1][1]):

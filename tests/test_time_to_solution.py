@@ -103,13 +103,23 @@ class TimeToSolution(unittest.TestCase):
         # N / H is 2500 for both, so N is 5000 at H 2 and 50000 at H 20, each with its run's
         # rate. Distances over the grid's spans (34 deg, 18): (10, 20) is 1 from the rest run,
         # 30/34 from the cap run; (44, 2) is 1 from the rest run, hypot(4/34, 1) from the cap.
-        seconds, bound = tts.sweep_cost(runs, [10.0, 44.0], [2.0, 20.0])
+        seconds, bound, steps = tts.sweep_cost(runs, [10.0, 44.0], [2.0, 20.0])
         rest_s = 5000 * 582 / 1e-4 / 2e7
         cap_s = 50000 * 2000 / 1e-4 / 8e6
         self.assertTrue(math.isclose(seconds, 2 * rest_s + 2 * cap_s, rel_tol=1e-12))
+        self.assertTrue(math.isclose(steps, 2 * 5000 * 582 / 1e-4 + 2 * 50000 * 2000 / 1e-4,
+                                     rel_tol=1e-12))
         self.assertFalse(bound)
-        _, bound = tts.sweep_cost(runs + [tts.measure(self.short, 2000.0)], [18.0], [5.0])
+        _, bound, _ = tts.sweep_cost(runs + [tts.measure(self.short, 2000.0)], [18.0], [5.0])
         self.assertTrue(bound)
+        # Priced at other runs' rates (the baseline's): the same grain-steps, their rates. A
+        # copy of the rest run at a quarter of its rate prices the small points 4x dearer.
+        slow = tts.measure(self.rest, 2000.0)
+        slow.rate_per_thread /= 4
+        priced, _, same_steps = tts.sweep_cost(runs, [10.0, 44.0], [2.0, 20.0],
+                                               rates=[slow, runs[1]])
+        self.assertEqual(same_steps, steps)
+        self.assertTrue(math.isclose(priced, 8 * rest_s + 2 * cap_s, rel_tol=1e-12))
 
     def test_runs_of_the_same_size_give_their_rates_to_the_points_nearest_them(self):
         # A bed at rest and a flow of the same N (50000 at H 20): (10, 20) takes the rest
@@ -121,7 +131,7 @@ class TimeToSolution(unittest.TestCase):
         flow_s = 50000 * 2000 / 1e-4 / 8e6
         for runs in ([at_rest, flow], [flow, at_rest]):
             points = list(tts.grid_points(runs, [10.0, 44.0], [20.0]))
-            self.assertEqual([r.name for r, _ in points], ["deep_rest", "cap"])
+            self.assertEqual([r.name for r, _, _ in points], ["deep_rest", "cap"])
             self.assertTrue(math.isclose(points[0][1], rest_s, rel_tol=1e-12))
             self.assertTrue(math.isclose(points[1][1], flow_s, rel_tol=1e-12))
 
