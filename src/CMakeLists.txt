@@ -99,6 +99,10 @@ add_library(chuteflow_app
   app/progress.cpp
   app/run_directory.cpp
   app/run_simulation.cpp
+  app/run_loop.cpp
+  app/run_opening.cpp
+  app/run_cost.cpp
+  app/timeseries_sink.cpp
   app/snapshot_series.cpp
   app/report.cpp
 )
