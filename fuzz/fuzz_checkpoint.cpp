@@ -1,9 +1,9 @@
 // libFuzzer target: the checkpoint decoder must read or refuse any bytes with a
-// CheckpointError, never crash, read out of bounds or allocate without bound. Each input is
+// io::CheckpointError, never crash, read out of bounds or allocate without bound. Each input is
 // decoded as it is, and again with a valid checksum appended (most mutations would otherwise
 // stop at the checksum, before the structure is read).
-#include "app/checkpoint.hpp"
 #include "io/binary_stream.hpp"
+#include "io/checkpoint_file.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -12,8 +12,8 @@
 namespace {
 void decode(const std::string& bytes) {
     try {
-        (void)chuteflow::app::decode_checkpoint(bytes);
-    } catch (const chuteflow::app::CheckpointError&) {
+        (void)chuteflow::io::decode_checkpoint(bytes);
+    } catch (const chuteflow::io::CheckpointError&) {
     }
 }
 } // namespace

@@ -52,6 +52,7 @@ target_link_libraries(chuteflow_setup PUBLIC chuteflow_core PRIVATE fmt::fmt)
 
 add_library(chuteflow_io
   io/atomic_file.cpp
+  io/checkpoint_file.cpp
   io/config.cpp
   io/csv_reader.cpp
   io/csv_writer.cpp
@@ -66,7 +67,7 @@ add_library(chuteflow_io
   io/sweep_file.cpp
   io/vtp_writer.cpp
 )
-target_link_libraries(chuteflow_io PUBLIC chuteflow_core chuteflow_analysis
+target_link_libraries(chuteflow_io PUBLIC chuteflow_core chuteflow_analysis chuteflow_measure
   PRIVATE fmt::fmt PkgConfig::TOMLPP)
 target_include_directories(chuteflow_io PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(chuteflow_io PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
@@ -89,7 +90,6 @@ add_custom_target(chuteflow_provenance
 add_library(chuteflow_app
   app/benchmark.cpp
   app/build_provenance.cpp
-  app/checkpoint.cpp
   app/export_state.cpp
   app/frame_series.cpp
   app/lammps_exchange.cpp

@@ -1,7 +1,7 @@
 // Checkpoints and exact resume, through the command line: kills, signals, corruption,
 // changed configurations, extension, and a run that blows up.
-#include "app/checkpoint.hpp"
 #include "io/binary_stream.hpp"
+#include "io/checkpoint_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -260,7 +260,7 @@ TEST(Checkpoint, RunThatBlowsUpStopsWithItsMessageAndKeepsAValidCheckpoint) {
     EXPECT_NE(r.output.find("raise contact.stiffness or lower run.dt"), std::string::npos)
         << r.output;
     std::string skipped;
-    const auto c = chuteflow::app::load_latest_checkpoint((dir / "run").string(), skipped);
+    const auto c = chuteflow::io::load_latest_checkpoint((dir / "run").string(), skipped);
     ASSERT_TRUE(c.has_value());
     EXPECT_TRUE(skipped.empty());
     EXPECT_GT(c->engine.step, 0u);
@@ -315,7 +315,7 @@ TEST(Checkpoint, AStopMidIntervalResumesExactly) {
     const Result r = terminated_mid_run(run_cmd(dir, slow), dir);
     EXPECT_NE(r.output.find("rc=143 "), std::string::npos) << r.output;
     std::string skipped;
-    const auto c = chuteflow::app::load_latest_checkpoint(dir.string(), skipped);
+    const auto c = chuteflow::io::load_latest_checkpoint(dir.string(), skipped);
     ASSERT_TRUE(c.has_value());
     EXPECT_GT(c->timeseries_partial.steps, 0u); // taken inside the interval
     EXPECT_LT(c->timeseries_partial.steps, 100000u);
@@ -364,8 +364,8 @@ TEST(Checkpoint, AStopMidIntervalResumesExactly) {
 }
 
 namespace {
-chuteflow::app::RunCheckpoint small_checkpoint() {
-    chuteflow::app::RunCheckpoint c;
+chuteflow::io::RunCheckpoint small_checkpoint() {
+    chuteflow::io::RunCheckpoint c;
     c.engine.step = 1234;
     c.engine.particles.x = {0.5, 1.5};
     c.end_step = 5000;
@@ -379,7 +379,7 @@ chuteflow::app::RunCheckpoint small_checkpoint() {
 
 TEST(CheckpointFormat, TheIntervalSumsRoundTrip) {
     const auto c =
-        chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(small_checkpoint()));
+        chuteflow::io::decode_checkpoint(chuteflow::io::encode_checkpoint(small_checkpoint()));
     EXPECT_EQ(c.engine.step, 1234u);
     EXPECT_EQ(c.timeseries_bytes, 77u);
     EXPECT_EQ(c.timeseries_partial.steps, 321u);
@@ -391,63 +391,64 @@ TEST(CheckpointFormat, TheIntervalSumsRoundTrip) {
 // The run's segments travel through the checkpoint; a version 5 checkpoint (before them) reads
 // with one unmeasured segment from step 0 to its own, or none at step 0.
 TEST(CheckpointFormat, TheRunSegmentsRoundTrip) {
-    using chuteflow::app::RunSegment;
-    chuteflow::app::RunCheckpoint c = small_checkpoint();
+    using chuteflow::io::RunSegment;
+    chuteflow::io::RunCheckpoint c = small_checkpoint();
     c.segments = {
         {.from_step = 0, .to_step = 1000},
         {.from_step = 1000, .to_step = 1234, .threads = 2, .elapsed_s = 3.25, .cpu_s = 5.5}};
-    const auto back = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c));
+    const auto back = chuteflow::io::decode_checkpoint(chuteflow::io::encode_checkpoint(c));
     EXPECT_EQ(back.segments, c.segments);
     // Before version 10 a segment had no CPU time: it reads as not measured.
-    const auto v9 = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c, 9));
+    const auto v9 = chuteflow::io::decode_checkpoint(chuteflow::io::encode_checkpoint(c, 9));
     EXPECT_EQ(v9.segments[1].cpu_s, -1.0);
     EXPECT_EQ(v9.segments[1].elapsed_s, 3.25);
     EXPECT_FALSE(back.segments[0].measured());
     EXPECT_TRUE(back.segments[1].measured());
-    const auto v5 = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c, 5));
-    EXPECT_EQ(v5.segments, (std::vector<RunSegment>{{.from_step = 0, .to_step = 1234}}));
+    const auto v5 = chuteflow::io::decode_checkpoint(chuteflow::io::encode_checkpoint(c, 5));
+    EXPECT_EQ(v5.segments,
+              (std::vector<chuteflow::io::RunSegment>{{.from_step = 0, .to_step = 1234}}));
     c.engine.step = 0;
-    EXPECT_TRUE(chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c, 5))
-                    .segments.empty());
+    EXPECT_TRUE(
+        chuteflow::io::decode_checkpoint(chuteflow::io::encode_checkpoint(c, 5)).segments.empty());
 }
 
 // Checkpoints of older builds still read: version 2 (taken at samples, without the interval
 // sums) and 3 (without the bumpy base's slots) with those empty; a version from the future is
 // refused by name.
 TEST(CheckpointFormat, TheAutomaticSkinRoundTrips) {
-    chuteflow::app::RunCheckpoint c = small_checkpoint();
+    chuteflow::io::RunCheckpoint c = small_checkpoint();
     c.engine.list_skin = 0.287;
     c.engine.built_at = 1200;
-    const auto back = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c));
+    const auto back = chuteflow::io::decode_checkpoint(chuteflow::io::encode_checkpoint(c));
     EXPECT_EQ(back.engine.list_skin, 0.287);
     EXPECT_EQ(back.engine.built_at, 1200u);
     // A version 4 checkpoint (a fixed skin's run) reads with the run's skin, built now.
-    const auto v4 = chuteflow::app::decode_checkpoint(chuteflow::app::encode_checkpoint(c, 4));
+    const auto v4 = chuteflow::io::decode_checkpoint(chuteflow::io::encode_checkpoint(c, 4));
     EXPECT_EQ(v4.engine.list_skin, 0.0);
     EXPECT_EQ(v4.engine.built_at, v4.engine.step);
 }
 
 TEST(CheckpointFormat, OlderVersionsReadWithTheirMissingPartsEmpty) {
     for (std::uint32_t version : {2u, 3u}) {
-        const auto c = chuteflow::app::decode_checkpoint(
-            chuteflow::app::encode_checkpoint(small_checkpoint(), version));
+        const auto c = chuteflow::io::decode_checkpoint(
+            chuteflow::io::encode_checkpoint(small_checkpoint(), version));
         EXPECT_EQ(c.engine.step, 1234u) << version;
         EXPECT_EQ(c.timeseries_bytes, 77u) << version;
         EXPECT_EQ(c.engine.particles.x, small_checkpoint().engine.particles.x) << version;
         EXPECT_EQ(c.timeseries_partial.steps, version >= 3 ? 321u : 0u) << version;
         for (const auto& b : c.engine.boundary_history.base_grain) EXPECT_TRUE(b.empty());
     }
-    std::string bytes = chuteflow::app::encode_checkpoint(small_checkpoint());
+    std::string bytes = chuteflow::io::encode_checkpoint(small_checkpoint());
     std::string later = bytes.substr(0, bytes.size() - 8);
-    const std::uint32_t future = chuteflow::app::kCheckpointVersion + 1;
+    const std::uint32_t future = chuteflow::io::kCheckpointVersion + 1;
     std::memcpy(later.data() + 8, &future, sizeof(future));
     const std::uint64_t sum = chuteflow::io::fnv1a(later.data(), later.size());
     later.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
     const std::string name = "version " + std::to_string(future);
     try {
-        chuteflow::app::decode_checkpoint(later);
+        chuteflow::io::decode_checkpoint(later);
         ADD_FAILURE() << name << " was read";
-    } catch (const chuteflow::app::CheckpointError& e) {
+    } catch (const chuteflow::io::CheckpointError& e) {
         EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
     }
 }

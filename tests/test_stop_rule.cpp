@@ -2,7 +2,7 @@
 // (stop.toml), and a run that stops by it.
 #include "analysis/stop_rule.hpp"
 #include "analysis/summary.hpp"
-#include "app/checkpoint.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/csv_reader.hpp"
 #include "io/stop_record.hpp"
 #include "process.hpp"
@@ -326,10 +326,10 @@ TEST(KnownStop, ARunStopsAtItsVerdictAndResumesAndAnalyzesToTheSameFiles) {
 }
 
 TEST(KnownStop, TheRulesStateAndHalvesRoundTripInACheckpoint) {
-    app::RunCheckpoint c;
+    io::RunCheckpoint c;
     c.engine.step = 99;
     c.end_step = 1000;
-    app::KnownStop::Saved k;
+    io::KnownStopState k;
     k.state.averaging = true;
     k.state.saturated_at = 250.5;
     k.state.half = 100;
@@ -343,7 +343,7 @@ TEST(KnownStop, TheRulesStateAndHalvesRoundTripInACheckpoint) {
     k.first_half.grid.mass = {1.0, 2.0, 3.5};
     k.second_half.samples = 2;
     c.known_stop = k;
-    const app::RunCheckpoint back = app::decode_checkpoint(app::encode_checkpoint(c));
+    const io::RunCheckpoint back = io::decode_checkpoint(io::encode_checkpoint(c));
     ASSERT_TRUE(back.known_stop.has_value());
     EXPECT_EQ(back.known_stop->state, k.state);
     EXPECT_EQ(back.known_stop->first_half.samples, 7u);
@@ -351,8 +351,8 @@ TEST(KnownStop, TheRulesStateAndHalvesRoundTripInACheckpoint) {
     EXPECT_EQ(back.known_stop->second_half.samples, 2u);
     // Without the rule, and from version 6 (before it), none.
     c.known_stop.reset();
-    EXPECT_FALSE(app::decode_checkpoint(app::encode_checkpoint(c)).known_stop.has_value());
-    EXPECT_FALSE(app::decode_checkpoint(app::encode_checkpoint(c, 6)).known_stop.has_value());
+    EXPECT_FALSE(io::decode_checkpoint(io::encode_checkpoint(c)).known_stop.has_value());
+    EXPECT_FALSE(io::decode_checkpoint(io::encode_checkpoint(c, 6)).known_stop.has_value());
 }
 
 namespace {

@@ -1,9 +1,9 @@
 #include "app/export_state.hpp"
 
-#include "app/checkpoint.hpp"
 #include "app/prepared_run.hpp"
 #include "app/run_directory.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/config.hpp"
 #include "setup/init_file.hpp"
 
@@ -17,8 +17,8 @@ ExportedState export_state(const std::string& dir, const std::string& file) {
         throw io::ConfigError(dir + ": no " + std::string(kConfigFile) + " (not a run directory)");
     const io::Config c = io::load_config(config.string());
     std::string skipped;
-    const std::optional<RunCheckpoint> ck = load_latest_checkpoint(dir, skipped);
-    if (!ck) throw CheckpointError(dir + ": no checkpoint to export");
+    const std::optional<io::RunCheckpoint> ck = io::load_latest_checkpoint(dir, skipped);
+    if (!ck) throw io::CheckpointError(dir + ": no checkpoint to export");
     const core::Channel channel{c.geometry.length, c.geometry.width, c.geometry.periodic_y};
     io::write_file_atomically(file, setup::init_file_text(ck->engine.particles, channel));
     return {ck->engine.particles.size(), static_cast<double>(ck->engine.step) * c.run.dt};

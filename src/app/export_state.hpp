@@ -7,7 +7,7 @@
 namespace chuteflow::app {
 
 // Writes FILE atomically and returns the number of grains and the checkpoint's time.
-// Throws CheckpointError or io::ConfigError naming the directory.
+// Throws io::CheckpointError or io::ConfigError naming the directory.
 struct ExportedState {
     std::size_t grains = 0;
     double time = 0;

@@ -6,6 +6,7 @@
 #include "analysis/stop_rule.hpp"
 #include "analysis/summary.hpp"
 #include "app/prepared_run.hpp"
+#include "io/checkpoint_file.hpp"
 #include "measure/field_accumulator.hpp"
 #include "measure/field_observer.hpp"
 
@@ -31,11 +32,8 @@ public:
 
     const analysis::StopState& state() const { return state_; }
 
-    // What a checkpoint keeps.
-    struct Saved {
-        analysis::StopState state;
-        measure::FieldAccumulator::State first_half, second_half;
-    };
+    // What a checkpoint keeps (io/checkpoint_file.hpp writes it).
+    using Saved = io::KnownStopState;
     Saved saved() const;
     void restore(Saved s);
 

@@ -23,13 +23,13 @@ namespace {
 
 // The run's cost over all its segments: what each took, and the measured ones' core-seconds
 // and rate (a run resumed from a checkpoint of an older build has an unmeasured first one).
-void add_segments(io::JsonObject& j, const std::vector<RunSegment>& segments, double dt,
+void add_segments(io::JsonObject& j, const std::vector<io::RunSegment>& segments, double dt,
                   std::size_t grains) {
     std::vector<io::JsonObject> rows;
     double core_s = 0, cpu_s = 0;
     bool all_cpu = true; // every measured segment has its CPU time
     std::uint64_t measured_steps = 0, unmeasured_steps = 0;
-    for (const RunSegment& s : segments) {
+    for (const io::RunSegment& s : segments) {
         io::JsonObject row;
         row.number("from_t", static_cast<double>(s.from_step) * dt);
         row.number("to_t", static_cast<double>(s.to_step) * dt);
@@ -72,7 +72,8 @@ void add_segments(io::JsonObject& j, const std::vector<RunSegment>& segments, do
 } // namespace
 
 std::string performance_json(const PreparedRun& run, const core::Engine& engine, double elapsed_s,
-                             double grain_steps_per_s, const std::vector<RunSegment>& segments) {
+                             double grain_steps_per_s,
+                             const std::vector<io::RunSegment>& segments) {
     io::JsonObject j;
     j.integer("threads", static_cast<std::size_t>(run.params.threads));
     j.integer("steps", engine.step());

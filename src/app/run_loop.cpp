@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-core::Engine make_engine(const PreparedRun& run, std::optional<RunCheckpoint>& resume) {
+core::Engine make_engine(const PreparedRun& run, std::optional<io::RunCheckpoint>& resume) {
     return resume ? core::Engine(run.params, std::move(resume->engine))
                   : core::Engine(run.params, run.particles);
 }
@@ -32,7 +32,7 @@ core::Engine make_engine(const PreparedRun& run, std::optional<RunCheckpoint>& r
 // be written again), performance.json (it marks a finished run) removed while this one runs,
 // config.toml written.
 std::string prepare_directory(const PreparedRun& run, const std::string& dir,
-                              const std::optional<RunCheckpoint>& resume, bool& writing) {
+                              const std::optional<io::RunCheckpoint>& resume, bool& writing) {
     const fs::path d(dir);
     if (resume) fs::resize_file(d / kTimeseriesFile, resume->timeseries_bytes);
     writing = true;
@@ -46,7 +46,7 @@ std::string prepare_directory(const PreparedRun& run, const std::string& dir,
 } // namespace
 
 RunLoop::RunLoop(const PreparedRun& run, const RunOptions& options,
-                 std::optional<RunCheckpoint> resume, const std::string& notice, bool& writing)
+                 std::optional<io::RunCheckpoint> resume, const std::string& notice, bool& writing)
     : run_(run), options_(options), dir_(options.out_dir), engine_(make_engine(run, resume)),
       sink_(prepare_directory(run, dir_, resume, writing), resume.has_value()),
       timeseries_(run.params.channel, run.sample_every,
@@ -95,7 +95,7 @@ RunLoop::RunLoop(const PreparedRun& run, const RunOptions& options,
 
 // The averaging window a checkpoint was taken in: kept when the run continues it, started
 // over when run.duration moved it.
-void RunLoop::restore_window(RunCheckpoint& resume) {
+void RunLoop::restore_window(io::RunCheckpoint& resume) {
     const io::Config& c = run_.config;
     const double duration = static_cast<double>(run_.total_steps) * run_.params.dt;
     steady_seen_ = resume.steady_seen;
@@ -103,7 +103,7 @@ void RunLoop::restore_window(RunCheckpoint& resume) {
         steady_seen_ ||
         (resume.field_stop == duration && resume.field_start == duration - c.output.field_window);
     if (window_kept && !resume.fields_usable)
-        throw CheckpointError(
+        throw io::CheckpointError(
             fmt::format("{}: the checkpoint comes from an older build whose field sums this one "
                         "cannot continue; extend run.duration (the averaging window then starts "
                         "over) or pass --fresh",
@@ -121,8 +121,8 @@ std::uint64_t RunLoop::steps_of(double t) const {
     return static_cast<std::uint64_t>(std::llround(t / run_.params.dt));
 }
 
-std::vector<RunSegment> RunLoop::segments_so_far() const {
-    std::vector<RunSegment> all = earlier_;
+std::vector<io::RunSegment> RunLoop::segments_so_far() const {
+    std::vector<io::RunSegment> all = earlier_;
     if (engine_.step() > start_step_)
         all.push_back({.from_step = start_step_,
                        .to_step = engine_.step(),
@@ -144,23 +144,23 @@ void RunLoop::checkpoint() {
     write_fields(dir_, fields_);
     io::write_file_atomically((d / kFinalMapFile).string(), io::fields_csv(sample_maps()));
     if (frames_) frames_->write();
-    RunCheckpoint ck{.engine = engine_.state(),
-                     .fields = fields_.state(),
-                     .field_start = field_observer_.start(),
-                     .field_stop = field_observer_.stop(),
-                     .steady_seen = steady_seen_ || (known_ && known_->state().averaging),
-                     .end_step = end_step_,
-                     .timeseries_bytes = sink_.bytes(),
-                     .timeseries_partial = timeseries_.partial(),
-                     .segments = segments_so_far(),
-                     .known_stop = std::nullopt,
-                     .config_text = io::to_toml(run_.config)};
+    io::RunCheckpoint ck{.engine = engine_.state(),
+                         .fields = fields_.state(),
+                         .field_start = field_observer_.start(),
+                         .field_stop = field_observer_.stop(),
+                         .steady_seen = steady_seen_ || (known_ && known_->state().averaging),
+                         .end_step = end_step_,
+                         .timeseries_bytes = sink_.bytes(),
+                         .timeseries_partial = timeseries_.partial(),
+                         .segments = segments_so_far(),
+                         .known_stop = std::nullopt,
+                         .config_text = io::to_toml(run_.config)};
     if (known_) {
         ck.known_stop = known_->saved();
         io::write_file_atomically((d / io::kStopRecordFile).string(),
                                   io::stop_record_toml(known_->state()));
     }
-    write_checkpoint(dir_, ck);
+    io::write_checkpoint(dir_, ck);
 }
 
 // After the sample at `step` (or the run's last step).

@@ -3,7 +3,6 @@
 // stop rules, snapshots, frames, progress), advanced sample by sample, checkpointed, and
 // finished with the summary and performance.json. run_simulation() opens the directory and
 // drives it.
-#include "app/checkpoint.hpp"
 #include "app/frame_series.hpp"
 #include "app/known_stop.hpp"
 #include "app/prepared_run.hpp"
@@ -12,6 +11,7 @@
 #include "app/snapshot_series.hpp"
 #include "app/timeseries_sink.hpp"
 #include "core/engine.hpp"
+#include "io/checkpoint_file.hpp"
 #include "measure/field_accumulator.hpp"
 #include "measure/field_observer.hpp"
 #include "measure/timeseries_observer.hpp"
@@ -28,8 +28,8 @@ class RunLoop {
 public:
     // From a fresh start (`resume` empty) or a checkpoint; writes config.toml and starts the
     // time series. `writing` is set once the directory's files begin to change.
-    RunLoop(const PreparedRun& run, const RunOptions& options, std::optional<RunCheckpoint> resume,
-            const std::string& notice, bool& writing);
+    RunLoop(const PreparedRun& run, const RunOptions& options,
+            std::optional<io::RunCheckpoint> resume, const std::string& notice, bool& writing);
     RunLoop(const RunLoop&) = delete;
     RunLoop& operator=(const RunLoop&) = delete;
 
@@ -38,12 +38,12 @@ public:
     RunResult run();
 
 private:
-    void restore_window(RunCheckpoint& resume);
+    void restore_window(io::RunCheckpoint& resume);
     // Between samples: the stop rules, snapshots, frames, checkpoints and field flushes.
     void after_sample(std::uint64_t step);
     void checkpoint();
     void finish();
-    std::vector<RunSegment> segments_so_far() const;
+    std::vector<io::RunSegment> segments_so_far() const;
     analysis::FieldMaps sample_maps() const; // the x-averaged maps of the grains now
     std::uint64_t steps_of(double t) const;
 
@@ -63,7 +63,7 @@ private:
     ProgressReporter progress_;
     std::vector<core::Observer*> observers_;
     // The segments before this one (the checkpoint's); this one from start_step_.
-    std::vector<RunSegment> earlier_;
+    std::vector<io::RunSegment> earlier_;
     std::uint64_t start_step_;
     double cpu_at_start_;
     std::optional<FrameSeries> frames_;

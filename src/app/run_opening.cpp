@@ -21,7 +21,7 @@ namespace {
 // A resume is checked against the checkpoint's own physics, whatever config.toml says (it
 // may have been edited): its grain count, and from version 8 its whole configuration, with
 // what a continuation may change (continuation_difference) aside.
-void check_checkpoint_physics(const RunCheckpoint& c, const PreparedRun& run,
+void check_checkpoint_physics(const io::RunCheckpoint& c, const PreparedRun& run,
                               const std::string& dir) {
     if (c.engine.particles.size() != run.particles.size())
         throw io::ConfigError(fmt::format(
@@ -29,7 +29,7 @@ void check_checkpoint_physics(const RunCheckpoint& c, const PreparedRun& run,
             "directory or pass --fresh",
             dir, c.engine.particles.size(), run.particles.size()));
     if (c.config_text.empty()) return;
-    const io::Config made = io::parse_config(c.config_text, dir + "/" + kCheckpointFile, dir);
+    const io::Config made = io::parse_config(c.config_text, dir + "/" + io::kCheckpointFile, dir);
     const std::string diff = continuation_difference(made, run.config);
     if (!diff.empty())
         throw io::ConfigError(fmt::format("--out {}: its checkpoint was made with another "
@@ -57,7 +57,7 @@ void check_timeseries_columns(const std::string& dir) {
 }
 
 // Run.duration shorter than what was simulated, or a time series cut below the checkpoint's.
-void check_resumable(const RunCheckpoint& c, const PreparedRun& run, const std::string& dir) {
+void check_resumable(const io::RunCheckpoint& c, const PreparedRun& run, const std::string& dir) {
     if (c.engine.step > run.total_steps)
         throw io::ConfigError(fmt::format("run.duration: {} is shorter than the {} already "
                                           "simulated in {}",
@@ -65,19 +65,30 @@ void check_resumable(const RunCheckpoint& c, const PreparedRun& run, const std::
                                           static_cast<double>(c.engine.step) * run.params.dt, dir));
     const fs::path series = fs::path(dir) / kTimeseriesFile;
     if (!fs::exists(series) || fs::file_size(series) < c.timeseries_bytes)
-        throw CheckpointError(dir + "/" + kTimeseriesFile + " is shorter than at the checkpoint");
+        throw io::CheckpointError(dir + "/" + kTimeseriesFile +
+                                  " is shorter than at the checkpoint");
 }
 
 } // namespace
 
-std::optional<RunCheckpoint> open_run_directory(const PreparedRun& run, const RunOptions& o,
-                                                std::string& notice) {
+std::optional<io::RunCheckpoint> open_run_directory(const PreparedRun& run, const RunOptions& o,
+                                                    std::string& notice) {
     const fs::path dir(o.out_dir);
-    const std::vector<const char*> files = {
-        kConfigFile,     kTimeseriesFile,         kFieldsFile,        kFieldsHdf5File,
-        kProfileFile,    kFinalMapFile,           kSummaryFile,       kPerformanceFile,
-        kCheckpointFile, kPreviousCheckpointFile, kNewCheckpointFile, io::kStopRecordFile,
-        io::kFramesFile, kWallProfileFile,        kBaseProfileFile};
+    const std::vector<const char*> files = {kConfigFile,
+                                            kTimeseriesFile,
+                                            kFieldsFile,
+                                            kFieldsHdf5File,
+                                            kProfileFile,
+                                            kFinalMapFile,
+                                            kSummaryFile,
+                                            kPerformanceFile,
+                                            io::kCheckpointFile,
+                                            io::kPreviousCheckpointFile,
+                                            io::kNewCheckpointFile,
+                                            io::kStopRecordFile,
+                                            io::kFramesFile,
+                                            kWallProfileFile,
+                                            kBaseProfileFile};
     if (fs::exists(dir / kConfigFile) && !o.fresh) {
         const std::string diff =
             continuation_difference(io::load_config((dir / kConfigFile).string()), run.config);
@@ -86,7 +97,7 @@ std::optional<RunCheckpoint> open_run_directory(const PreparedRun& run, const Ru
                 fmt::format("--out {}: holds a run with another configuration ({} "
                             "differs); choose another directory or pass --fresh",
                             o.out_dir, diff));
-        std::optional<RunCheckpoint> c = load_latest_checkpoint(o.out_dir, notice);
+        std::optional<io::RunCheckpoint> c = io::load_latest_checkpoint(o.out_dir, notice);
         if (c) {
             check_checkpoint_physics(*c, run, o.out_dir);
             check_timeseries_columns(o.out_dir);

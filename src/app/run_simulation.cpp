@@ -17,7 +17,7 @@ namespace {
 RunResult simulate(const PreparedRun& run, const RunOptions& options, bool& writing) {
     const RunLock lock(options.out_dir); // one run at a time in a directory
     std::string notice;
-    std::optional<RunCheckpoint> resume = open_run_directory(run, options, notice);
+    std::optional<io::RunCheckpoint> resume = open_run_directory(run, options, notice);
     RunLoop loop(run, options, std::move(resume), notice, writing);
     return loop.run();
 }

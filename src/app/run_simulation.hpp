@@ -39,7 +39,7 @@ struct RunResult {
 // aside) is continued from its latest valid checkpoint; one with another configuration is
 // refused (io::ConfigError) unless `fresh`. Throws core::SimulationFault if the run had to
 // stop (the files and the last checkpoint are kept), RunStopped if a write failed once the
-// run had begun writing, CheckpointError if the directory's checkpoints are all corrupt.
+// run had begun writing, io::CheckpointError if the directory's checkpoints are all corrupt.
 RunResult run_simulation(const PreparedRun& run, const RunOptions& options);
 
 } // namespace chuteflow::app

@@ -24,7 +24,7 @@
 // checkpoint is read with its field sums marked unusable, so that a run extended past it
 // (whose averaging window moves, its sums starting over) continues, and one that would need
 // them is refused.
-#include "app/known_stop.hpp"
+#include "analysis/stop_rule.hpp"
 #include "core/engine.hpp"
 #include "measure/field_accumulator.hpp"
 #include "measure/timeseries_observer.hpp"
@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-namespace chuteflow::app {
+namespace chuteflow::io {
 
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
@@ -57,6 +57,12 @@ struct RunSegment {
     bool operator==(const RunSegment&) const = default;
 };
 
+// run.stop_when_known's state (app/known_stop.hpp): the rule's, and the window's halves' sums.
+struct KnownStopState {
+    analysis::StopState state;
+    measure::FieldAccumulator::State first_half, second_half;
+};
+
 struct RunCheckpoint {
     core::EngineState engine;
     measure::FieldAccumulator::State fields;
@@ -67,8 +73,8 @@ struct RunCheckpoint {
     std::uint64_t timeseries_bytes = 0; // timeseries.csv's length at the checkpoint
     // Between two samples (a stop request mid-interval): the interval's boundary-force sums.
     measure::TimeseriesObserver::Partial timeseries_partial;
-    std::vector<RunSegment> segments;           // from step 0 to the checkpoint's step
-    std::optional<KnownStop::Saved> known_stop; // run.stop_when_known's rule and halves
+    std::vector<RunSegment> segments;         // from step 0 to the checkpoint's step
+    std::optional<KnownStopState> known_stop; // run.stop_when_known's rule and halves
     std::string config_text; // the run's resolved configuration (io::to_toml); "" before v8
 };
 
@@ -89,4 +95,4 @@ void write_checkpoint(const std::string& dir, const RunCheckpoint& c);
 // CheckpointError when checkpoint files exist but none is valid.
 std::optional<RunCheckpoint> load_latest_checkpoint(const std::string& dir, std::string& skipped);
 
-} // namespace chuteflow::app
+} // namespace chuteflow::io

@@ -1,4 +1,4 @@
-#include "app/checkpoint.hpp"
+#include "io/checkpoint_file.hpp"
 
 #include "io/atomic_file.hpp"
 #include "io/binary_stream.hpp"
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace chuteflow::app {
+namespace chuteflow::io {
 
 namespace fs = std::filesystem;
 
@@ -329,7 +329,7 @@ RunCheckpoint decode_checkpoint(const std::string& bytes) {
             c.segments.push_back({.from_step = 0, .to_step = e.step});
         }
         if (version >= 7 && r.value<std::uint8_t>() != 0) {
-            KnownStop::Saved k;
+            KnownStopState k;
             k.state = get_stop_state(r, version);
             k.first_half = get_field_state(r, version, c.fields_usable);
             k.second_half = get_field_state(r, version, c.fields_usable);
@@ -375,4 +375,4 @@ std::optional<RunCheckpoint> load_latest_checkpoint(const std::string& dir, std:
     return best;
 }
 
-} // namespace chuteflow::app
+} // namespace chuteflow::io
