@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -64,7 +65,8 @@ TEST(Config, ABumpyBaseTakesTheGrainsDiameterUnlessGivenOne) {
 // Grains of an init file that start inside a bumpy base's glued grains are refused, naming
 // the file and the grain; above them they are accepted.
 TEST(Config, InitFileGrainsInsideTheBumpyBaseAreRefused) {
-    const std::string file = "/tmp/chuteflow_test_bumpy_init.csv";
+    const std::string file =
+        (std::filesystem::temp_directory_path() / "chuteflow_test_bumpy_init.csv").string();
     const std::string base = "[geometry]\nlength = 10\nwidth = 10\n[base]\nkind = \"bumpy\"\n"
                              "[init]\nfile = \"" +
                              file + "\"\n";

@@ -14,6 +14,7 @@
 #include "core/engine.hpp"
 #include "core/reference_stepper.hpp"
 #include "fixtures.hpp"
+#include "io/checkpoint_file.hpp"
 #include "setup/glued_monolayer.hpp"
 #include "setup/lattice_packing.hpp"
 
@@ -158,6 +159,20 @@ TEST(ReferenceStepper, AnEngineWithRollingResistanceContinuesBitwiseFromItsState
     continued.advance(300);
     EXPECT_EQ(continued.particles().x, whole.particles().x);
     EXPECT_EQ(continued.particles().wy, whole.particles().wy);
+    // Through the checkpoint file's format, on a bumpy base and on a flat one (whose glued
+    // grains' slots are empty): the same.
+    for (const bool bumpy : {true, false}) {
+        const core::EngineParams p = params_for(core::ContactLawKind::linear, bumpy, 2, 0.1);
+        core::Engine a(p, start), b(p, start);
+        a.advance(600);
+        b.advance(300);
+        io::RunCheckpoint c;
+        c.engine = b.state();
+        core::Engine resumed(p, io::decode_checkpoint(io::encode_checkpoint(c)).engine);
+        resumed.advance(300);
+        EXPECT_EQ(resumed.particles().x, a.particles().x) << bumpy;
+        EXPECT_EQ(resumed.particles().wz, a.particles().wz) << bumpy;
+    }
     // A state of another layout (a run without the couple) is refused.
     EXPECT_THROW(core::Engine(params_for(core::ContactLawKind::linear, true, 2), first.state()),
                  std::invalid_argument);

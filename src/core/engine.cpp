@@ -82,9 +82,11 @@ Engine::Engine(const EngineParams& params, Particles initial)
 
     set_up_base();
     const std::size_t n = p_.size();
-    for (int w = 0; w < slots_; ++w) {
+    // Every slot of the law's layout (a state's stores are written and read alike), those in
+    // use sized to the grains.
+    for (int w = 0; w < BoundaryHistory::kSlots; ++w) {
         boundary_history_.slot[w] = ContactHistory(list_.history().layout());
-        boundary_history_.slot[w].assign_zero(n);
+        if (w < slots_) boundary_history_.slot[w].assign_zero(n);
     }
     if (slots_ > BoundaryHistory::kPlanes)
         for (auto& b : boundary_history_.base_grain) b.assign(n, 0);
@@ -424,10 +426,11 @@ Engine::Engine(const EngineParams& params, EngineState s)
     }
     ok = ok && list_skin_ <= widest_skin();
     set_up_base();
-    for (int w = 0; w < slots_; ++w) {
+    for (int w = 0; w < BoundaryHistory::kSlots; ++w) {
         const ContactHistory& h = boundary_history_.slot[w];
         ok = ok && h.layout() == list_.history().layout();
-        for (int c = 0; c < h.components(); ++c) ok = ok && sized(h.values(c).size());
+        for (int c = 0; c < h.components(); ++c)
+            ok = ok && (w < slots_ ? sized(h.values(c).size()) : h.values(c).empty());
     }
     if (slots_ > BoundaryHistory::kPlanes)
         for (const auto& b : boundary_history_.base_grain) {
