@@ -23,6 +23,7 @@ CHANGES = {
     "tangential_stiffness_1": "k_t / k_n = 1 (instead of 2/7)",
     "hertz": "Hertz-Mindlin (instead of the linear spring-dashpot), same e and mu",
     "tangential_damping_1": "tangential damping = the normal one (instead of none)",
+    "tangential_stiffness_082": "k_t / k_n = 0.82, Mindlin's at nu = 0.3 (the linear law)",
 }
 
 
