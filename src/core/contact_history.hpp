@@ -15,7 +15,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -60,13 +59,6 @@ public:
     // Contact k's history forgotten (the contact opened).
     void clear(std::size_t k) {
         for (int h = 0; h < layout_.components; ++h) values_[h][k] = 0.0;
-    }
-    // Whether contact k holds a history (any component's bits not +0).
-    bool held(std::size_t k) const {
-        std::uint64_t bits = 0;
-        for (int h = 0; h < layout_.components; ++h)
-            bits |= std::bit_cast<std::uint64_t>(values_[h][k]);
-        return bits != 0;
     }
     // Contact k's history set to `from`'s contact q, each component times its swap sign if
     // the pair's rows were swapped.
