@@ -99,13 +99,14 @@ BENCHMARK(BM_EngineStep)
 static void BM_NeighborListBuild(benchmark::State& state) {
     const core::Engine engine = settled_bed(12987, 1);
     const core::Channel ch = engine.params().channel;
-    core::NeighborList list;
+    core::PairList list;
+    core::NeighborList builder;
     for (auto _ : state) {
         core::Particles p = engine.particles();
         core::CellGrid grid;
         grid.bin(p, ch, 1.1);
         p.permute(grid.order());
-        list.rebuild(p, grid, ch, 0.1, grid.order(), static_cast<int>(state.range(0)));
+        builder.rebuild(list, p, grid, ch, 0.1, grid.order(), static_cast<int>(state.range(0)));
         benchmark::DoNotOptimize(list.pairs());
     }
     state.SetItemsProcessed(state.iterations() * 12987);

@@ -45,8 +45,9 @@ core::CellGrid expect_matches_brute_force(const core::Channel& ch, core::Particl
     core::CellGrid grid;
     grid.bin(p, ch, 1.2 + skin);
     p.permute(grid.order());
-    core::NeighborList list;
-    list.rebuild(p, grid, ch, skin, grid.order());
+    core::PairList list;
+    core::NeighborList builder;
+    builder.rebuild(list, p, grid, ch, skin, grid.order());
     std::set<std::pair<std::uint32_t, std::uint32_t>> found;
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
@@ -127,8 +128,9 @@ TEST(NeighborList, CarriesHistoriesThroughReorderingWithTheirSwapSigns) {
     grid.bin(p, ch, 1.3);
     p.permute(grid.order());
     using Law = core::WithRolling<core::LinearSpringDashpot>;
-    core::NeighborList list(core::history_layout<Law>());
-    list.rebuild(p, grid, ch, 0.1, grid.order());
+    core::PairList list(core::history_layout<Law>());
+    core::NeighborList builder;
+    builder.rebuild(list, p, grid, ch, 0.1, grid.order());
     ASSERT_GT(list.pairs(), 10u);
     ASSERT_EQ(list.history().components(), 6);
     // Tag each pair's history with its ids: antisymmetric as a slip is (row id - partner id)
@@ -150,7 +152,7 @@ TEST(NeighborList, CarriesHistoriesThroughReorderingWithTheirSwapSigns) {
     grid.bin(p, ch, 1.3);
     const auto order = grid.order();
     p.permute(order);
-    list.rebuild(p, grid, ch, 0.1, order);
+    builder.rebuild(list, p, grid, ch, 0.1, order);
     std::size_t carried = 0, swapped = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {

@@ -154,7 +154,7 @@ TEST(ReferenceStepper, AnEngineWithRollingResistanceContinuesBitwiseFromItsState
     whole.advance(600);
     core::Engine first(params, start);
     first.advance(300);
-    ASSERT_EQ(first.state().pair_history.components(), 6);
+    ASSERT_EQ(first.state().list.history().components(), 6);
     core::Engine continued(params, first.state());
     continued.advance(300);
     EXPECT_EQ(continued.particles().x, whole.particles().x);

@@ -3,8 +3,9 @@
 // the shear displacement, and the rolling displacement with rolling resistance) for a set of
 // contacts, one array per component, so that the loops stream each component beside the
 // contacts' other arrays. The neighbour list holds one for its pairs, each boundary slot one
-// for the grains (core/engine.hpp); the engine sizes them from its law (`history_layout`),
-// saves and restores them (multi-step rollback, checkpoints) and re-sorts them with the grains.
+// for the grains (core/boundary_history.hpp); the engine sizes them from its law
+// (`history_layout`), saves and restores them (multi-step rollback, checkpoints) and re-sorts
+// them with the grains.
 //
 // A pair's history is that of its row's grain against its partner: when a re-sort swaps the
 // pair's rows, each component is carried multiplied by its `swap_sign` (-1 for the shear

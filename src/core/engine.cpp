@@ -58,16 +58,17 @@ struct KickArrays {
 } // namespace
 
 Engine::Engine(const EngineParams& params, Particles initial)
-    : params_(params), p_(std::move(initial)),
-      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)),
-      list_(history_layout(laws_)), planes_(channel_planes(params.channel)) {
+    : params_(params),
+      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)) {
+    state_.particles = std::move(initial);
+    state_.list = PairList(history_layout(laws_));
     if (params_.threads < 1) throw std::invalid_argument("threads must be at least 1");
     if (!(params_.dt > 0.0)) throw std::invalid_argument("dt must be positive");
     if (!(params_.skin >= 0.0))
         throw std::invalid_argument("skin must be positive (or 0: automatic)");
-    if (p_.size() == 0) throw std::invalid_argument("no grains");
-    if (p_.size() >= UINT32_MAX) throw std::invalid_argument("too many grains");
-    max_radius_ = *std::max_element(p_.radius.begin(), p_.radius.end());
+    if (state_.particles.size() == 0) throw std::invalid_argument("no grains");
+    if (state_.particles.size() >= UINT32_MAX) throw std::invalid_argument("too many grains");
+    max_radius_ = *std::max_element(state_.particles.radius.begin(), state_.particles.radius.end());
     // A pair must see a single periodic image of its partner (an automatic skin needs room
     // for its smallest).
     const bool automatic = params_.skin == 0.0;
@@ -78,19 +79,11 @@ Engine::Engine(const EngineParams& params, Particles initial)
     if (params_.channel.periodic_y && params_.channel.width < 2.0 * range)
         throw std::invalid_argument("periodic width must be at least twice the largest "
                                     "diameter plus skin");
-    list_skin_ = automatic ? std::min(SkinBounds::kInitial, widest_skin()) : params_.skin;
+    state_.list_skin = automatic ? std::min(SkinBounds::kInitial, widest_skin()) : params_.skin;
 
-    set_up_base();
-    const std::size_t n = p_.size();
-    // Every slot of the law's layout (a state's stores are written and read alike), those in
-    // use sized to the grains.
-    for (int w = 0; w < BoundaryHistory::kSlots; ++w) {
-        boundary_history_.slot[w] = ContactHistory(list_.history().layout());
-        if (w < slots_) boundary_history_.slot[w].assign_zero(n);
-    }
-    if (slots_ > BoundaryHistory::kPlanes)
-        for (auto& b : boundary_history_.base_grain) b.assign(n, 0);
-    boundary_history_.touching.assign(n, 0);
+    boundaries_ = Boundaries(params_, max_radius_);
+    state_.boundary_history.reset(state_.particles.size(), boundaries_.slots(),
+                                  state_.list.history().layout());
     loads_.resize(params_.threads);
     displacement_parts_.resize(params_.threads);
     rebuild();
@@ -106,18 +99,20 @@ double Engine::widest_skin() const {
 }
 
 void Engine::check_positions() const {
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-        const bool finite = std::isfinite(p_.x[i]) && std::isfinite(p_.y[i]) &&
-                            std::isfinite(p_.z[i]) && std::isfinite(p_.vx[i]) &&
-                            std::isfinite(p_.vy[i]) && std::isfinite(p_.vz[i]);
+    for (std::size_t i = 0; i < state_.particles.size(); ++i) {
+        const bool finite =
+            std::isfinite(state_.particles.x[i]) && std::isfinite(state_.particles.y[i]) &&
+            std::isfinite(state_.particles.z[i]) && std::isfinite(state_.particles.vx[i]) &&
+            std::isfinite(state_.particles.vy[i]) && std::isfinite(state_.particles.vz[i]);
         if (!finite)
-            throw SimulationFault("grain " + std::to_string(p_.id[i]) +
+            throw SimulationFault("grain " + std::to_string(state_.particles.id[i]) +
                                   " has a non-finite position or velocity: the integration "
                                   "blew up (time step too long for the contacts)");
-        for (const PlaneWall& plane : planes_)
-            if (plane.distance(p_.x[i], p_.y[i], p_.z[i]) < 0.0)
+        for (const PlaneWall& plane : boundaries_.planes)
+            if (plane.distance(state_.particles.x[i], state_.particles.y[i],
+                               state_.particles.z[i]) < 0.0)
                 throw SimulationFault(
-                    describe_grain(p_, i) + " passed through " +
+                    describe_grain(state_.particles, i) + " passed through " +
                     (plane.body == Body::base ? "the base" : "a side wall") +
                     ": contacts are under-resolved (too soft, or the time step too long)");
     }
@@ -125,37 +120,33 @@ void Engine::check_positions() const {
 
 void Engine::rebuild() {
     check_positions();
-    const std::size_t n = p_.size();
+    const std::size_t n = state_.particles.size();
     // An automatic skin follows the list that wore out; one rebuilt because the flow as a
     // whole drifted far (still valid) says nothing about its skin.
     const bool drifted_far =
-        !(norm2(mean_displacement_) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
+        !(norm2(state_.mean_displacement) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
     if (params_.skin > 0.0)
-        list_skin_ = params_.skin; // (a continued state's list may have had another)
-    else if (rebuilds_ > 0 && !drifted_far)
-        list_skin_ =
-            next_skin(list_skin_, step_ - built_at_, {std::min(SkinBounds::kMax, widest_skin())});
-    for (std::size_t i = 0; i < n; ++i) params_.channel.wrap(p_.x[i], p_.y[i]);
-    grid_.bin(p_, params_.channel, 2.0 * max_radius_ + list_skin_);
+        state_.list_skin = params_.skin; // (a continued state's list may have had another)
+    else if (state_.rebuilds > 0 && !drifted_far)
+        state_.list_skin = next_skin(state_.list_skin, state_.step - state_.built_at,
+                                     {std::min(SkinBounds::kMax, widest_skin())});
+    for (std::size_t i = 0; i < n; ++i)
+        params_.channel.wrap(state_.particles.x[i], state_.particles.y[i]);
+    grid_.bin(state_.particles, params_.channel, 2.0 * max_radius_ + state_.list_skin);
     const auto& order = grid_.order();
-    p_.permute(order);
-    GrainVector<double> scratch;
-    for (int w = 0; w < slots_; ++w) boundary_history_.slot[w].permute(order, scratch);
-    if (slots_ > BoundaryHistory::kPlanes) {
-        GrainVector<std::uint32_t> scratch_index;
-        for (auto& b : boundary_history_.base_grain) apply_order(b, order, scratch_index);
-    }
-    GrainVector<std::uint8_t> scratch_bits;
-    apply_order(boundary_history_.touching, order, scratch_bits);
-    list_.rebuild(p_, grid_, params_.channel, list_skin_, order, params_.threads);
-    x0_ = p_.x;
-    y0_ = p_.y;
-    z0_ = p_.z;
-    mean_displacement_ = previous_mean_displacement_ = {}; // displacements now count from here
+    state_.particles.permute(order);
+    state_.boundary_history.permute(order, boundaries_.slots());
+    list_builder_.rebuild(state_.list, state_.particles, grid_, params_.channel, state_.list_skin,
+                          order, params_.threads);
+    state_.x0 = state_.particles.x;
+    state_.y0 = state_.particles.y;
+    state_.z0 = state_.particles.z;
+    state_.mean_displacement =
+        previous_mean_displacement_ = {}; // displacements now count from here
     balance_threads();
-    built_at_ = step_;
+    state_.built_at = state_.step;
     list_unknown_ = false;
-    ++rebuilds_;
+    ++state_.rebuilds;
 }
 
 // Splits the rows into one contiguous block per thread, of equal estimated work, and sizes
@@ -164,21 +155,24 @@ void Engine::rebuild() {
 // integration); it depends on the state only, so the split, hence the summation order, is
 // reproducible.
 void Engine::balance_threads() {
-    const std::size_t n = p_.size();
+    const std::size_t n = state_.particles.size();
     const int threads = params_.threads;
     constexpr double kGrainCost = 2.0, kPairCost = 1.0, kContactCost = 3.0, kWallCost = 3.0;
     work_.assign(n + 1, 0.0);
-    const auto& partners = list_.partners();
+    const auto& partners = state_.list.partners();
     for (std::size_t i = 0; i < n; ++i) {
-        const double r = p_.radius[i];
+        const double r = state_.particles.radius[i];
         bool wall = false;
-        for (const PlaneWall& plane : planes_)
-            wall = wall || plane.distance(p_.x[i], p_.y[i], p_.z[i]) < r;
+        for (const PlaneWall& plane : boundaries_.planes)
+            wall = wall || plane.distance(state_.particles.x[i], state_.particles.y[i],
+                                          state_.particles.z[i]) < r;
         double w = kGrainCost + (wall ? kWallCost : 0.0);
-        for (std::uint32_t k = list_.row_begin(i); k < list_.row_end(i); ++k) {
+        for (std::uint32_t k = state_.list.row_begin(i); k < state_.list.row_end(i); ++k) {
             const std::uint32_t j = partners[k];
-            double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j];
-            const double dz = p_.z[i] - p_.z[j], contact = p_.radius[i] + p_.radius[j];
+            double dx = state_.particles.x[i] - state_.particles.x[j],
+                   dy = state_.particles.y[i] - state_.particles.y[j];
+            const double dz = state_.particles.z[i] - state_.particles.z[j],
+                         contact = state_.particles.radius[i] + state_.particles.radius[j];
             params_.channel.minimum_image(dx, dy);
             w += dx * dx + dy * dy + dz * dz < contact * contact ? kContactCost : kPairCost;
         }
@@ -189,12 +183,12 @@ void Engine::balance_threads() {
     // mid-line made the second thread's kick-drift pass ~1.6x slower (measured), every
     // vector load straddling two lines.
     constexpr std::size_t kGrainsPerLine = detail::kCacheLine / sizeof(double);
-    block_.assign(threads + 1, n);
-    block_[0] = 0;
+    state_.block.assign(threads + 1, n);
+    state_.block[0] = 0;
     for (int t = 1; t < threads; ++t) {
         const auto split = static_cast<std::size_t>(
             std::lower_bound(work_.begin(), work_.end(), work_[n] * t / threads) - work_.begin());
-        block_[t] = split / kGrainsPerLine * kGrainsPerLine;
+        state_.block[t] = split / kGrainsPerLine * kGrainsPerLine;
     }
     size_thread_buffers();
 }
@@ -202,15 +196,17 @@ void Engine::balance_threads() {
 void Engine::size_thread_buffers() {
     if (params_.threads == 1) update_reach();
     for (int u = 0; u < params_.threads; ++u) {
-        displacement_parts_[u].chunks.resize((block_[u + 1] - block_[u] + kChunk - 1) / kChunk);
+        displacement_parts_[u].chunks.resize((state_.block[u + 1] - state_.block[u] + kChunk - 1) /
+                                             kChunk);
         ThreadLoads& l = loads_[u];
-        const std::size_t last = std::max(block_[u + 1], row_reach(block_[u], block_[u + 1]));
-        l.first = block_[u + 1]; // the interface: grains past the block that its rows reach
+        const std::size_t last =
+            std::max(state_.block[u + 1], row_reach(state_.block[u], state_.block[u + 1]));
+        l.first = state_.block[u + 1]; // the interface: grains past the block that its rows reach
         for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) a->resize(last - l.first);
     }
     shared_chunks_.clear();
     for (int u = 1; u < params_.threads; ++u)
-        for (std::size_t c = block_[u], end = shared_end(u); c < end; c += kChunk)
+        for (std::size_t c = state_.block[u], end = shared_end(u); c < end; c += kChunk)
             shared_chunks_.push_back({u, c});
 }
 
@@ -218,8 +214,8 @@ void Engine::size_thread_buffers() {
 std::size_t Engine::row_reach(std::size_t first, std::size_t last) const {
     std::size_t reach = 0;
     if (first >= last) return reach;
-    const auto& partners = list_.partners();
-    for (std::uint32_t k = list_.row_begin(first); k < list_.row_end(last - 1); ++k)
+    const auto& partners = state_.list.partners();
+    for (std::uint32_t k = state_.list.row_begin(first); k < state_.list.row_end(last - 1); ++k)
         reach = std::max<std::size_t>(reach, partners[k] + 1);
     return reach;
 }
@@ -229,21 +225,21 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
         if (observers.empty()) return;
         StepView v = view();
         v.step_boundary_forces = before;
-        v.step_boundary_forces += boundary_;
+        v.step_boundary_forces += state_.boundary;
         v.step_boundary_forces = 0.5 * v.step_boundary_forces;
         for (Observer* o : observers) o->on_step(v);
     };
     for (std::uint64_t s = 0; s < steps; ++s) {
-        const BoundaryForces before = boundary_;
+        const BoundaryForces before = state_.boundary;
         // Steps nobody looks at, several to a sweep when they can (see multi_step).
         if (const int fronts = fronts_for(s, steps, observers); fronts > 1) {
             if (const int taken = multi_step(fronts); taken > 0) {
                 BoundaryForces previous = before;
                 for (int m = 0; m < taken; ++m) {
-                    ++step_;
-                    boundary_ = fronts_[m].loads.boundary;
+                    ++state_.step;
+                    state_.boundary = fronts_[m].loads.boundary;
                     notify(previous);
-                    previous = boundary_;
+                    previous = state_.boundary;
                 }
                 s += static_cast<std::uint64_t>(taken) - 1;
                 continue;
@@ -256,12 +252,13 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
         bool finish = s + 1 == steps;
         record_contacts_ = false;
         for (Observer* o : observers) {
-            record_contacts_ = record_contacts_ || o->reads_contacts(step_ + 1);
-            finish = finish || o->reads_grains(step_ + 1) || o->reads_contacts(step_ + 1);
+            record_contacts_ = record_contacts_ || o->reads_contacts(state_.step + 1);
+            finish =
+                finish || o->reads_grains(state_.step + 1) || o->reads_contacts(state_.step + 1);
         }
         step_once(finish);
-        ++step_;
-        if (record_contacts_) contacts_step_ = step_;
+        ++state_.step;
+        if (record_contacts_) contacts_step_ = state_.step;
         record_contacts_ = false;
         notify(before);
     }
@@ -303,15 +300,15 @@ template <bool kPendingKick, bool kExcursion>
 [[gnu::noinline]] Engine::DisplacementSum Engine::kick_drift(std::size_t first, std::size_t last,
                                                              Vec3 c) {
     const double dt = params_.dt, half = 0.5 * dt;
-    const double limit2 = 0.25 * list_skin_ * list_skin_;
+    const double limit2 = 0.25 * state_.list_skin * state_.list_skin;
     const Vec3 g = params_.gravity;
-    const KickArrays k(p_);
-    double* __restrict x = p_.x.data();
-    double* __restrict y = p_.y.data();
-    double* __restrict z = p_.z.data();
-    const double* __restrict x0 = x0_.data();
-    const double* __restrict y0 = y0_.data();
-    const double* __restrict z0 = z0_.data();
+    const KickArrays k(state_.particles);
+    double* __restrict x = state_.particles.x.data();
+    double* __restrict y = state_.particles.y.data();
+    double* __restrict z = state_.particles.z.data();
+    const double* __restrict x0 = state_.x0.data();
+    const double* __restrict y0 = state_.y0.data();
+    const double* __restrict z0 = state_.z0.data();
     int stale = 0;
     double sx = 0.0, sy = 0.0, sz = 0.0, excursion = 0.0;
 #pragma omp simd reduction(| : stale) reduction(+ : sx, sy, sz) reduction(max : excursion)
@@ -339,15 +336,15 @@ template <bool kPendingKick, bool kExcursion>
 // into the chunk's slot.
 template <bool kPendingKick>
 void Engine::drift_chunks(int thread, std::size_t from, std::size_t to) {
-    const std::size_t first = block_[thread], last = block_[thread + 1];
+    const std::size_t first = state_.block[thread], last = state_.block[thread + 1];
     auto& chunks = displacement_parts_[thread].chunks;
     for (std::size_t c = from; c < to; c += kChunk)
         chunks[(c - first) / kChunk] =
-            kick_drift<kPendingKick>(c, std::min(c + kChunk, last), mean_displacement_);
+            kick_drift<kPendingKick>(c, std::min(c + kChunk, last), state_.mean_displacement);
 }
 
 void Engine::kick_drift_pass(int thread) {
-    drift_chunks<false>(thread, block_[thread], block_[thread + 1]);
+    drift_chunks<false>(thread, state_.block[thread], state_.block[thread + 1]);
     fold_displacements(thread);
 }
 
@@ -365,7 +362,7 @@ void Engine::fold(DisplacementSum& total, const DisplacementSum& chunk) {
 
 // The grains' mean displacement from their sum (one rounding, wherever it is taken).
 Vec3 Engine::mean_displacement(Vec3 sum) const {
-    return (1.0 / static_cast<double>(p_.size())) * sum;
+    return (1.0 / static_cast<double>(state_.particles.size())) * sum;
 }
 
 void Engine::combine_displacements() {
@@ -375,91 +372,55 @@ void Engine::combine_displacements() {
         sum += d.total.sum;
         stale = stale || d.total.stale;
     }
-    previous_mean_displacement_ = mean_displacement_;
-    mean_displacement_ = mean_displacement(sum);
-    stale_ =
-        stale || !(norm2(mean_displacement_) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
+    previous_mean_displacement_ = state_.mean_displacement;
+    state_.mean_displacement = mean_displacement(sum);
+    stale_ = stale ||
+             !(norm2(state_.mean_displacement) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
 }
 
 EngineState Engine::state() const {
-    EngineState s;
-    s.step = step_;
-    s.rebuilds = rebuilds_;
-    s.list_skin = list_skin_;
-    s.built_at = built_at_;
-    s.particles = p_;
-    s.boundary_history = boundary_history_;
-    s.row_start = list_.row_starts();
-    s.partner = list_.partners();
-    s.pair_history = list_.history();
-    s.x0 = x0_;
-    s.y0 = y0_;
-    s.z0 = z0_;
-    s.mean_displacement = mean_displacement_;
-    s.boundary = boundary_;
-    s.max_overlap = max_overlap_;
-    s.block = block_;
-    return s;
+    return state_;
 }
 
 Engine::Engine(const EngineParams& params, EngineState s)
-    : params_(params), p_(std::move(s.particles)),
-      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)),
-      list_(history_layout(laws_)), planes_(channel_planes(params.channel)),
-      boundary_history_(std::move(s.boundary_history)), x0_(std::move(s.x0)), y0_(std::move(s.y0)),
-      z0_(std::move(s.z0)), list_skin_(s.list_skin), built_at_(s.built_at),
-      mean_displacement_(s.mean_displacement), boundary_(s.boundary), max_overlap_(s.max_overlap),
-      step_(s.step), rebuilds_(s.rebuilds) {
-    const std::size_t n = p_.size();
+    : params_(params), state_(std::move(s)),
+      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)) {
+    EngineState& e = state_;
+    const std::size_t n = e.particles.size();
     const auto sized = [n](std::size_t size) { return size == n; };
-    bool ok = n > 0 && list_skin_ >= 0.0 && built_at_ <= step_ && s.row_start.size() == n + 1 &&
-              sized(x0_.size()) && sized(y0_.size()) && sized(z0_.size()) &&
-              sized(boundary_history_.touching.size()) &&
-              s.pair_history.layout() == list_.history().layout() &&
-              s.partner.size() == s.pair_history.size() && s.row_start.back() == s.partner.size();
-    max_radius_ = n > 0 ? *std::max_element(p_.radius.begin(), p_.radius.end()) : 0.0;
-    if (!(list_skin_ > 0.0)) {
+    const HistoryLayout layout = history_layout(laws_);
+    bool ok = n > 0 && e.list_skin >= 0.0 && e.built_at <= e.step && sized(e.x0.size()) &&
+              sized(e.y0.size()) && sized(e.z0.size()) && e.list.fits(n, layout);
+    max_radius_ =
+        n > 0 ? *std::max_element(e.particles.radius.begin(), e.particles.radius.end()) : 0.0;
+    if (!(e.list_skin > 0.0)) {
         // A state that does not say its list's skin (checkpoints before version 5): the
         // list is rebuilt before the first step, so that no test relies on a guessed skin.
-        list_skin_ = params_.skin > 0.0 ? params_.skin : SkinBounds::kInitial;
+        e.list_skin = params_.skin > 0.0 ? params_.skin : SkinBounds::kInitial;
         list_unknown_ = true;
     }
-    ok = ok && list_skin_ <= widest_skin();
-    set_up_base();
-    for (int w = 0; w < BoundaryHistory::kSlots; ++w) {
-        const ContactHistory& h = boundary_history_.slot[w];
-        ok = ok && h.layout() == list_.history().layout();
-        for (int c = 0; c < h.components(); ++c)
-            ok = ok && (w < slots_ ? sized(h.values(c).size()) : h.values(c).empty());
-    }
-    if (slots_ > BoundaryHistory::kPlanes)
-        for (const auto& b : boundary_history_.base_grain) {
-            ok = ok && sized(b.size());
-            for (std::uint32_t g : b) ok = ok && g < params_.base.x.size();
-        }
-    for (std::uint32_t j : s.partner) ok = ok && j < n;
+    ok = ok && e.list_skin <= widest_skin();
+    boundaries_ = Boundaries(params_, max_radius_);
+    ok = ok && e.boundary_history.fits(n, boundaries_.slots(), layout, params_.base.x.size());
     if (!ok) throw std::invalid_argument("inconsistent engine state");
-    list_.restore(std::move(s.row_start), std::move(s.partner), std::move(s.pair_history));
     loads_.resize(params_.threads);
     displacement_parts_.resize(params_.threads);
     // The row split is kept when the thread count is the same (bitwise-identical
     // continuation); otherwise it is recomputed.
-    if (s.block.size() == static_cast<std::size_t>(params_.threads) + 1 && s.block.back() == n) {
-        block_ = std::move(s.block);
+    if (e.block.size() == static_cast<std::size_t>(params_.threads) + 1 && e.block.back() == n)
         size_thread_buffers();
-    } else {
+    else
         balance_threads();
-    }
 }
 
 StepView Engine::view() const {
-    return {step_,
+    return {state_.step,
             time(),
             params_.dt,
-            p_,
+            state_.particles,
             params_.gravity,
-            boundary_,
-            contacts_step_ == step_ ? &contacts_ : nullptr};
+            state_.boundary,
+            contacts_step_ == state_.step ? &contacts_ : nullptr};
 }
 
 void Engine::compute_forces() {
@@ -474,8 +435,8 @@ void Engine::compute_forces() {
 
 // Gravity on the thread's block (kick_drift does the same).
 void Engine::reset_loads(int thread) {
-    const KickArrays k(p_);
-    for (std::size_t i = block_[thread]; i < block_[thread + 1]; ++i)
+    const KickArrays k(state_.particles);
+    for (std::size_t i = state_.block[thread]; i < state_.block[thread + 1]; ++i)
         k.reset_loads(i, params_.gravity);
 }
 
@@ -502,26 +463,26 @@ void Engine::force_pass(int t, double kick, bool drift) {
     for (std::size_t s = shared * share / threads; s < shared * (share + 1) / threads; ++s)
         finish_shared_chunk(shared_chunks_[s], kick, drift);
     if (kick == 0.0) return; // no second half kick (see step_once)
-    kick_grains(shared_end(t), block_[t + 1], kick);
+    kick_grains(shared_end(t), state_.block[t + 1], kick);
 }
 
 // What earlier threads' rows put on the chunk (always in thread order: bitwise
 // reproducible), then its kick-drift (`drift`) or its second half kick.
 void Engine::finish_shared_chunk(SharedChunk chunk, double kick, bool drift) {
     const std::size_t first = chunk.first,
-                      last = std::min(first + kChunk, block_[chunk.thread + 1]);
+                      last = std::min(first + kChunk, state_.block[chunk.thread + 1]);
     for (int u = 0; u < chunk.thread; ++u) {
         const ThreadLoads& o = loads_[u];
         const std::size_t begin = std::max(first, o.first);
         const std::size_t end = std::min(last, o.first + o.fx.size());
         for (std::size_t i = begin; i < end; ++i) {
             const std::size_t q = i - o.first;
-            p_.fx[i] += o.fx[q];
-            p_.fy[i] += o.fy[q];
-            p_.fz[i] += o.fz[q];
-            p_.tx[i] += o.tx[q];
-            p_.ty[i] += o.ty[q];
-            p_.tz[i] += o.tz[q];
+            state_.particles.fx[i] += o.fx[q];
+            state_.particles.fy[i] += o.fy[q];
+            state_.particles.fz[i] += o.fz[q];
+            state_.particles.tx[i] += o.tx[q];
+            state_.particles.ty[i] += o.ty[q];
+            state_.particles.tz[i] += o.tz[q];
         }
     }
     if (drift) drift_chunks<true>(chunk.thread, first, last);
@@ -529,17 +490,17 @@ void Engine::finish_shared_chunk(SharedChunk chunk, double kick, bool drift) {
 }
 
 void Engine::kick_grains(std::size_t first, std::size_t last, double kick) {
-    const KickArrays k(p_);
+    const KickArrays k(state_.particles);
 #pragma omp simd
     for (std::size_t i = first; i < last; ++i) k.kick(i, kick);
 }
 
 void Engine::gather_forces() {
-    boundary_ = {};
-    max_overlap_ = 0.0;
+    state_.boundary = {};
+    state_.max_overlap = 0.0;
     for (const ThreadLoads& l : loads_) {
-        boundary_ += l.boundary;
-        max_overlap_ = std::max(max_overlap_, l.max_overlap);
+        state_.boundary += l.boundary;
+        state_.max_overlap = std::max(state_.max_overlap, l.max_overlap);
     }
     if (record_contacts_) {
         contacts_.clear();
@@ -548,7 +509,7 @@ void Engine::gather_forces() {
             l.contacts.clear();
         }
     }
-    check_overlap(max_overlap_, step_);
+    check_overlap(state_.max_overlap, state_.step);
 }
 
 void Engine::check_overlap(double max_overlap, std::uint64_t step) const {
@@ -564,17 +525,17 @@ void Engine::check_overlap(double max_overlap, std::uint64_t step) const {
 
 // The first grain of the thread's block that no earlier thread's rows reach.
 std::size_t Engine::unshared_begin(int thread) const {
-    std::size_t end = block_[thread];
+    std::size_t end = state_.block[thread];
     for (int u = 0; u < thread; ++u) end = std::max(end, loads_[u].first + loads_[u].fx.size());
-    return std::min(end, block_[thread + 1]);
+    return std::min(end, state_.block[thread + 1]);
 }
 
 // The start of the thread's first chunk that no earlier thread's rows reach (chunks count
 // from the block's start).
 std::size_t Engine::shared_end(int thread) const {
-    const std::size_t first = block_[thread];
+    const std::size_t first = state_.block[thread];
     const std::size_t chunks = (unshared_begin(thread) - first + kChunk - 1) / kChunk;
-    return std::min(first + chunks * kChunk, block_[thread + 1]);
+    return std::min(first + chunks * kChunk, state_.block[thread + 1]);
 }
 
 // Grain-grain contacts row by row, each row followed by its grain's wall contacts: the
@@ -586,9 +547,9 @@ std::size_t Engine::shared_end(int thread) const {
 // wait for the barrier, see force_pass).
 void Engine::contact_forces(int thread, bool drift) {
     ThreadLoads& l = loads_[thread];
-    const std::size_t end = block_[thread + 1];
+    const std::size_t end = state_.block[thread + 1];
     const std::size_t first_unshared = shared_end(thread);
-    for (std::size_t c = block_[thread]; c < end; c += kChunk) {
+    for (std::size_t c = state_.block[thread]; c < end; c += kChunk) {
         const std::size_t c_end = std::min(c + kChunk, end);
         contact_rows(c, c_end, end, l);
         if (drift && c >= first_unshared) drift_chunks<true>(thread, c, c_end);
@@ -617,22 +578,22 @@ template <class Law>
 void Engine::gather_contacts(std::size_t first, std::size_t last, ContactBatch& batch) {
     // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the
     // compiler need not reload them for every pair.
-    const double* __restrict x = p_.x.data();
-    const double* __restrict y = p_.y.data();
-    const double* __restrict z = p_.z.data();
-    const double* __restrict vx = p_.vx.data();
-    const double* __restrict vy = p_.vy.data();
-    const double* __restrict vz = p_.vz.data();
-    const double* __restrict wx = p_.wx.data();
-    const double* __restrict wy = p_.wy.data();
-    const double* __restrict wz = p_.wz.data();
-    const double* __restrict radius = p_.radius.data();
-    const double* __restrict mass = p_.mass.data();
-    const std::uint32_t* __restrict partner = list_.partners().data();
-    const std::uint32_t* __restrict row_start = list_.row_starts().data();
+    const double* __restrict x = state_.particles.x.data();
+    const double* __restrict y = state_.particles.y.data();
+    const double* __restrict z = state_.particles.z.data();
+    const double* __restrict vx = state_.particles.vx.data();
+    const double* __restrict vy = state_.particles.vy.data();
+    const double* __restrict vz = state_.particles.vz.data();
+    const double* __restrict wx = state_.particles.wx.data();
+    const double* __restrict wy = state_.particles.wy.data();
+    const double* __restrict wz = state_.particles.wz.data();
+    const double* __restrict radius = state_.particles.radius.data();
+    const double* __restrict mass = state_.particles.mass.data();
+    const std::uint32_t* __restrict partner = state_.list.partners().data();
+    const std::uint32_t* __restrict row_start = state_.list.row_starts().data();
     constexpr int kHistory = Law::kHistory;
     std::array<double* __restrict, kHistory> history;
-    for (int h = 0; h < kHistory; ++h) history[h] = list_.history().component(h);
+    for (int h = 0; h < kHistory; ++h) history[h] = state_.list.history().component(h);
     const Channel ch = params_.channel;
     using B = ContactBatch;
     constexpr std::size_t w = B::kWidth;
@@ -687,18 +648,18 @@ void Engine::add_contact_loads(const Law& boundary_law, std::size_t first, std::
                                std::size_t end, ThreadLoads& l) {
     const ContactBatch& batch = l.batch;
     using B = ContactBatch;
-    const double* __restrict radius = p_.radius.data();
+    const double* __restrict radius = state_.particles.radius.data();
     constexpr int kHistory = Law::kHistory;
     std::array<double* __restrict, kHistory> history;
-    for (int h = 0; h < kHistory; ++h) history[h] = list_.history().component(h);
+    for (int h = 0; h < kHistory; ++h) history[h] = state_.list.history().component(h);
     constexpr int kRolling = B::Layout<Law>::kRollingField;
     // Loads on the block's own grains, and on the interface past it (index grain - end).
-    double* __restrict fx = p_.fx.data();
-    double* __restrict fy = p_.fy.data();
-    double* __restrict fz = p_.fz.data();
-    double* __restrict tx = p_.tx.data();
-    double* __restrict ty = p_.ty.data();
-    double* __restrict tz = p_.tz.data();
+    double* __restrict fx = state_.particles.fx.data();
+    double* __restrict fy = state_.particles.fy.data();
+    double* __restrict fz = state_.particles.fz.data();
+    double* __restrict tx = state_.particles.tx.data();
+    double* __restrict ty = state_.particles.ty.data();
+    double* __restrict tz = state_.particles.tz.data();
     double* __restrict lfx = l.fx.data();
     double* __restrict lfy = l.fy.data();
     double* __restrict lfz = l.fz.data();
@@ -751,14 +712,18 @@ void Engine::add_contact_loads(const Law& boundary_law, std::size_t first, std::
             else
                 react(lfx, lfy, lfz, ltx, lty, ltz, j - end);
         }
-        const bool boundaries = near_boundaries(i);
+        const bool boundaries = boundaries_.may_touch(state_.particles, i, state_.boundary_history);
         if (!touched && !boundaries) continue; // the grain's loads stay as they are
         Vec3 force{fx[i], fy[i], fz[i]}, torque{tx[i], ty[i], tz[i]};
         if (touched) {
             force += fi;
             torque += ti;
         }
-        if (boundaries) boundary_contacts(boundary_law, i, l, force, torque, max_overlap);
+        if (boundaries) {
+            BoundaryLoads out{force, torque, l.boundary, max_overlap,
+                              record ? &l.contacts : nullptr};
+            boundaries_.contacts(boundary_law, state_.particles, i, state_.boundary_history, out);
+        }
         fx[i] = force.x;
         fy[i] = force.y;
         fz[i] = force.z;
@@ -769,146 +734,17 @@ void Engine::add_contact_loads(const Law& boundary_law, std::size_t first, std::
     l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
 
-// Contact i's history in a store, as law Law's (the store has its layout), and back.
-template <class Law>
-inline LawHistory<Law> load_history(const ContactHistory& store, std::size_t i) {
-    LawHistory<Law> h;
-    for (int c = 0; c < Law::kHistory; ++c) h[c] = store.values(c)[i];
-    return h;
-}
-template <class Law>
-inline void store_history(const LawHistory<Law>& h, ContactHistory& store, std::size_t i) {
-    for (int c = 0; c < Law::kHistory; ++c) store.values(c)[i] = h[c];
-}
-
-// Whether grain i may touch a boundary (a plane or a glued base grain), or still holds the
-// history of such a contact.
-inline bool Engine::near_boundaries(std::size_t i) const {
-    return boundary_history_.touching[i] != 0 ||
-           !planes_.clear_of_all(p_.y[i], p_.z[i], p_.radius[i], base_top_);
-}
-
-// The glued grains' lookup and the wall slots they need (nothing for a flat base).
-void Engine::set_up_base() {
-    const BaseGrains& base = params_.base;
-    if (base.empty()) return;
-    if (!(base.radius > 0.0) || base.x.size() != base.y.size() || base.x.size() >= UINT32_MAX)
-        throw std::invalid_argument("inconsistent bumpy base");
-    slots_ = BoundaryHistory::kSlots;
-    base_top_ = 2.0 * base.radius;
-    base_lookup_ = BaseLookup(params_.channel, base, max_radius_ + base.radius);
-}
-
-// Grain i's contacts with the boundaries (the planes in slot order, then the glued grains),
-// added to its loads.
-template <class Law>
-inline void Engine::boundary_contacts(const Law& law, std::size_t i, ThreadLoads& l, Vec3& force,
-                                      Vec3& torque, double& max_overlap) {
-    const Particles& p = p_;
-    const double r = p.radius[i];
-    std::uint8_t& touching = boundary_history_.touching[i];
-    for (std::size_t w = 0; w < planes_.count; ++w) { // the plane's history slot: w
-        const PlaneWall& plane = planes_.plane[w];
-        const double distance = plane.distance(p.x[i], p.y[i], p.z[i]);
-        const std::uint8_t bit = static_cast<std::uint8_t>(1u << w);
-        ContactHistory& store = boundary_history_.slot[w];
-        if (distance >= r) {
-            if (touching & bit) {
-                store.clear(i); // contact open: history forgotten
-                touching &= static_cast<std::uint8_t>(~bit);
-            }
-            continue;
-        }
-        LawHistory<Law> history = load_history<Law>(store, i);
-        const ContactLoad c =
-            plane_load(law, plane.normal, distance, r, {p.vx[i], p.vy[i], p.vz[i]},
-                       {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
-        store_history<Law>(history, store, i);
-        touching |= bit;
-        force += c.force;
-        torque += r * c.torque_per_radius;
-        if constexpr (Law::kRolling) torque += c.rolling_torque;
-        l.boundary.on(plane.body) += -c.force;
-        if (record_contacts_) // to the contact point on the wall's plane
-            l.contacts.push_back({static_cast<std::uint32_t>(i), ContactForce::of(plane.body),
-                                  c.force, -distance * plane.normal});
-        max_overlap = std::max(max_overlap, (r - distance) / (2.0 * r));
-    }
-    if (slots_ > BoundaryHistory::kPlanes)
-        base_grain_contacts(law, i, l, force, torque, max_overlap);
-}
-
-// Grain i's contacts with the glued base grains: those its slots hold first (in slot order;
-// a slot whose contact opened is freed), then the new ones the lookup finds, each into a free
-// slot. A contact beyond kBaseSlots at once (never seen with glued grains of the grains'
-// size) is computed without a history. The forces on the glued grains are the base force.
-template <class Law>
-void Engine::base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& l, Vec3& force,
-                                 Vec3& torque, double& max_overlap) {
-    const Particles& p = p_;
-    const BaseGrains& base = params_.base;
-    const double r = p.radius[i], rb = base.radius, reach = r + rb;
-    const Vec3 v{p.vx[i], p.vy[i], p.vz[i]}, w{p.wx[i], p.wy[i], p.wz[i]};
-    std::uint8_t& touching = boundary_history_.touching[i];
-    // The contact with glued grain b, history in slot s (or none): false if it is open.
-    const auto contact = [&](std::uint32_t b, int s) {
-        const Vec3 sep = glued_separation(params_.channel, base, b, p.x[i], p.y[i], p.z[i]);
-        const double d2 = norm2(sep);
-        if (d2 >= reach * reach) return false;
-        const double d = std::sqrt(d2);
-        LawHistory<Law> history{};
-        ContactHistory* store =
-            s >= 0 ? &boundary_history_.slot[BoundaryHistory::kPlanes + s] : nullptr;
-        if (store) history = load_history<Law>(*store, i);
-        const ContactLoad c = glued_sphere_load(law, sep, d, r, rb, v, w, p.mass[i], history);
-        if (store) store_history<Law>(history, *store, i);
-        force += c.force;
-        torque += r * c.torque_per_radius;
-        if constexpr (Law::kRolling) torque += c.rolling_torque;
-        l.boundary.base += -c.force;
-        if (record_contacts_) // to the contact point on the glued grain's surface
-            l.contacts.push_back({static_cast<std::uint32_t>(i), ContactForce::kBase, c.force,
-                                  -((d - rb) / d) * sep});
-        max_overlap = std::max(max_overlap, (reach - d) / (2.0 * std::min(r, rb)));
-        return true;
-    };
-    const auto bit = [](int s) {
-        return static_cast<std::uint8_t>(1u << (BoundaryHistory::kPlanes + s));
-    };
-    for (int s = 0; s < BoundaryHistory::kBaseSlots; ++s) {
-        if (!(touching & bit(s))) continue;
-        if (!contact(boundary_history_.base_grain[s][i], s)) {
-            boundary_history_.slot[BoundaryHistory::kPlanes + s].clear(i);
-            touching &= static_cast<std::uint8_t>(~bit(s));
-        }
-    }
-    if (p.z[i] >= r + base_top_) return;
-    base_lookup_.for_each_candidate(p.x[i], p.y[i], [&](std::uint32_t b) {
-        int free = -1;
-        for (int s = 0; s < BoundaryHistory::kBaseSlots; ++s) {
-            if (!(touching & bit(s))) {
-                if (free < 0) free = s;
-            } else if (boundary_history_.base_grain[s][i] == b) {
-                return; // already done, from its slot
-            }
-        }
-        if (contact(b, free) && free >= 0) {
-            boundary_history_.base_grain[free][i] = b;
-            touching |= bit(free);
-        }
-    });
-}
-
 std::vector<std::uint32_t> Engine::contact_counts() const {
-    std::vector<std::uint32_t> count(p_.size(), 0);
+    std::vector<std::uint32_t> count(state_.particles.size(), 0);
     // Every touching pair is in the list: it holds all pairs within the skin.
-    for (std::size_t i = 0; i < p_.size(); ++i)
-        for (std::uint32_t k = list_.row_begin(i); k < list_.row_end(i); ++k) {
-            const std::uint32_t j = list_.partner(k);
-            double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
-            const double dz = p_.z[j] - p_.z[i];
+    for (std::size_t i = 0; i < state_.particles.size(); ++i)
+        for (std::uint32_t k = state_.list.row_begin(i); k < state_.list.row_end(i); ++k) {
+            const std::uint32_t j = state_.list.partner(k);
+            double dx = state_.particles.x[j] - state_.particles.x[i],
+                   dy = state_.particles.y[j] - state_.particles.y[i];
+            const double dz = state_.particles.z[j] - state_.particles.z[i];
             params_.channel.minimum_image(dx, dy);
-            const double reach = p_.radius[i] + p_.radius[j];
+            const double reach = state_.particles.radius[i] + state_.particles.radius[j];
             if (dx * dx + dy * dy + dz * dz < reach * reach) {
                 ++count[i];
                 ++count[j];

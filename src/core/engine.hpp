@@ -1,17 +1,18 @@
 #pragma once
 // The step loop: velocity Verlet on translations and rotations, soft-sphere contacts
 // between grains (Verlet list with skin) and with the flat base and side walls.
+#include "core/boundaries.hpp"
+#include "core/boundary_history.hpp"
 #include "core/cell_grid.hpp"
 #include "core/channel.hpp"
 #include "core/contact_batch.hpp"
 #include "core/contact_history.hpp"
 #include "core/contact_laws.hpp"
 #include "core/engine_params.hpp"
-#include "core/glued_bed.hpp"
+#include "core/engine_state.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/observer.hpp"
 #include "core/particles.hpp"
-#include "core/plane_wall.hpp"
 #include "core/skin_choice.hpp"
 #include "core/vec3.hpp"
 
@@ -23,37 +24,6 @@
 #include <vector>
 
 namespace chuteflow::core {
-
-// The contact history (the law's, core/contact_history.hpp) of each grain against each
-// boundary: the flat planes (slots 0 .. 2: the base, y = 0, y = W; core/plane_wall.hpp) and,
-// with a bumpy base, up to kBaseSlots glued base grains at once (slot s holds the contact with
-// glued grain base_grain[s]); a bit per slot tells whether it is in use (most grains touch no
-// boundary: they are skipped cheaply). Without a bumpy base the base slots' arrays are empty.
-struct BoundaryHistory {
-    static constexpr int kPlanes = static_cast<int>(ChannelPlanes::kMax);
-    static constexpr int kBaseSlots = 5; // a grain on equal glued grains touches at most 3-4
-    static constexpr int kSlots = kPlanes + kBaseSlots; // one bit each in `touching`
-    std::array<ContactHistory, kSlots> slot; // grain i's contact in slot s: index i of slot[s]
-    std::array<GrainVector<std::uint32_t>, kBaseSlots> base_grain;
-    GrainVector<std::uint8_t> touching;
-};
-
-// Everything the step loop carries from one step to the next: a checkpoint of it continues
-// the run bitwise identically (with the same thread count).
-struct EngineState {
-    std::uint64_t step = 0, rebuilds = 0;
-    Particles particles;
-    BoundaryHistory boundary_history;
-    GrainVector<std::uint32_t> row_start, partner; // the neighbour list
-    ContactHistory pair_history;                   // its pairs' histories
-    GrainVector<double> x0, y0, z0;                // positions at the last rebuild
-    Vec3 mean_displacement;                        // of the grains since the last rebuild
-    double list_skin = 0;                          // the list's skin (0: unknown, rebuilt)
-    std::uint64_t built_at = 0;                    // the step the list was built at
-    BoundaryForces boundary;
-    double max_overlap = 0;
-    std::vector<std::size_t> block; // rows per thread
-};
 
 class Engine {
 public:
@@ -71,25 +41,27 @@ public:
     // Takes `steps` steps, calling each observer after each step.
     void advance(std::uint64_t steps, std::span<Observer* const> observers = {});
 
-    const Particles& particles() const { return p_; }
+    const Particles& particles() const { return state_.particles; }
     const EngineParams& params() const { return params_; }
-    std::uint64_t step() const { return step_; }
-    double time() const { return static_cast<double>(step_) * params_.dt; }
+    std::uint64_t step() const { return state_.step; }
+    double time() const { return static_cast<double>(state_.step) * params_.dt; }
     // Boundary forces at the current state (the last force evaluation).
-    const BoundaryForces& boundary_forces() const { return boundary_; }
+    const BoundaryForces& boundary_forces() const { return state_.boundary; }
     // The state as an observer sees it between steps (boundary forces instantaneous).
     StepView view() const;
-    std::uint64_t rebuilds() const { return rebuilds_; }
+    std::uint64_t rebuilds() const { return state_.rebuilds; }
     // Steps taken inside multi-step sweeps, and sweeps discarded (see multi_step).
     std::uint64_t multi_steps() const { return multi_steps_; }
     std::uint64_t multi_step_rollbacks() const { return rollbacks_; }
-    std::size_t neighbor_pairs() const { return list_.pairs(); }
-    double list_skin() const { return list_skin_; } // the current list's (see EngineParams::skin)
+    std::size_t neighbor_pairs() const { return state_.list.pairs(); }
+    double list_skin() const {
+        return state_.list_skin;
+    } // the current list's (see EngineParams::skin)
     // Grain-grain contacts (overlapping pairs) of each grain at the current positions: the
     // coordination number of snapshots. Walls are not counted.
     std::vector<std::uint32_t> contact_counts() const;
     // Largest overlap / smaller diameter seen at the last force evaluation.
-    double max_overlap_fraction() const { return max_overlap_; }
+    double max_overlap_fraction() const { return state_.max_overlap; }
 
 private:
     void rebuild();
@@ -161,14 +133,6 @@ private:
     void add_contact_loads(const Law& boundary_law, std::size_t first, std::size_t last,
                            std::size_t end, ThreadLoads& l);
     std::size_t row_reach(std::size_t first, std::size_t last) const;
-    bool near_boundaries(std::size_t i) const;
-    void set_up_base();
-    template <class Law>
-    void boundary_contacts(const Law& law, std::size_t i, ThreadLoads& loads, Vec3& force,
-                           Vec3& torque, double& max_overlap);
-    template <class Law>
-    void base_grain_contacts(const Law& law, std::size_t i, ThreadLoads& loads, Vec3& force,
-                             Vec3& torque, double& max_overlap);
 
     // Several steps in one sweep over the grains (engine_multi_step.cpp): K fronts follow
     // each other through the rows, front m computing step s + m's forces and drifting to
@@ -192,28 +156,22 @@ private:
     struct Rollback {
         std::array<GrainVector<double>, 9> grain; // x, y, z, v, w
         ContactHistory pairs;                     // the list's histories
-        std::array<ContactHistory, BoundaryHistory::kSlots> boundary;
-        std::array<GrainVector<std::uint32_t>, BoundaryHistory::kBaseSlots> base_grain;
-        GrainVector<std::uint8_t> touching;
+        BoundaryHistory boundary;                 // of the grains touching a boundary
     };
     Rollback rollback_;
-    Vec3 previous_mean_displacement_{}; // mean_displacement_ one step earlier (predicts the next
-                                        // steps' c)
+    Vec3 previous_mean_displacement_{}; // state_.mean_displacement one step earlier (predicts the
+                                        // next steps' c)
     std::uint64_t multi_steps_ = 0, rollbacks_ = 0;
     // No sweep before this step: after an undone one, the steps it could not take are taken
     // one at a time (a performance choice only: a kept sweep is bitwise the single steps).
     std::uint64_t multi_from_ = 0;
 
     EngineParams params_;
-    Particles p_;
-    ContactLaws laws_; // chosen once (params' materials); the loops visit it per chunk
+    EngineState state_; // what a checkpoint saves (see state()); the rest derives from it
+    ContactLaws laws_;  // chosen once (params' materials); the loops visit it per chunk
     CellGrid grid_;
-    NeighborList list_;
-    ChannelPlanes planes_; // the flat boundaries (their history slots: 0, 1, ...)
-    BoundaryHistory boundary_history_;
-    BaseLookup base_lookup_;               // the glued grains by cell (bumpy base only)
-    int slots_ = BoundaryHistory::kPlanes; // wall slots in use: kSlots with a bumpy base
-    double base_top_ = 0.0;                // the glued grains' tops (0: a flat base)
+    NeighborList list_builder_; // rebuilds state_.list
+    Boundaries boundaries_;     // the planes and a bumpy base's glued bed
     std::vector<ThreadLoads> loads_;
     // Each thread's displacement sum and list test: its chunks' (kChunk grains each, from
     // the block's start), folded in chunk order, then the threads' in thread order, so the
@@ -224,28 +182,19 @@ private:
         std::vector<DisplacementSum> chunks;
     };
     std::vector<DriftPart> displacement_parts_;
-    std::vector<std::size_t> block_;         // thread t owns rows [block_[t], block_[t + 1])
     std::vector<SharedChunk> shared_chunks_; // every block's, in block order
     std::vector<double> work_;               // cumulative work estimate (balance_threads)
-    GrainVector<double> x0_, y0_, z0_;       // positions at the last rebuild
-    double list_skin_ = 0.0;                 // the skin the list was built with
-    std::uint64_t built_at_ = 0;             // the step the list was built at
     bool list_unknown_ = false;              // a restored list of unknown skin: rebuild it
-    Vec3 mean_displacement_{};               // mean displacement since then (see kick_drift)
     bool stale_ = false;
     // Within `advance`: the grains were already kicked and drifted past the last force
     // evaluation (by the fused pass), so the next step starts with its forces.
     bool drifted_ = false;
-    BoundaryForces boundary_;
     // The step being taken records its contacts (an observer reads them after it); they are
     // kept, in thread order, for the view of the step they were recorded at.
     bool record_contacts_ = false;
     std::vector<ContactForce> contacts_;
     std::uint64_t contacts_step_ = UINT64_MAX;
-    double max_overlap_ = 0.0;
     double max_radius_ = 0.0;
-    std::uint64_t step_ = 0;
-    std::uint64_t rebuilds_ = 0;
 };
 
 } // namespace chuteflow::core

@@ -27,13 +27,14 @@ namespace chuteflow::core {
 
 int Engine::fronts_for(std::uint64_t s, std::uint64_t steps,
                        std::span<Observer* const> observers) const {
-    if (params_.threads != 1 || !drifted_ || stale_ || list_unknown_ || step_ < multi_from_)
+    if (params_.threads != 1 || !drifted_ || stale_ || list_unknown_ || state_.step < multi_from_)
         return 1;
     int fronts = 0;
     // Every step of the sweep must be one nobody looks at (see advance).
     while (fronts < kMaxFronts && s + fronts + 1 < steps) {
         for (Observer* o : observers)
-            if (o->reads_grains(step_ + fronts + 1) || o->reads_contacts(step_ + fronts + 1))
+            if (o->reads_grains(state_.step + fronts + 1) ||
+                o->reads_contacts(state_.step + fronts + 1))
                 return fronts;
         ++fronts;
     }
@@ -41,7 +42,7 @@ int Engine::fronts_for(std::uint64_t s, std::uint64_t steps,
 }
 
 void Engine::update_reach() {
-    const std::size_t n = p_.size(), chunks = (n + kChunk - 1) / kChunk;
+    const std::size_t n = state_.particles.size(), chunks = (n + kChunk - 1) / kChunk;
     reach_.assign(chunks, 0);
     std::size_t reach = 0;
     for (std::size_t q = 0; q < chunks; ++q) {
@@ -61,69 +62,41 @@ std::array<double*, 9> grain_arrays(Particles& p) {
 // What front 0 changes in grains [first, last) and their rows: kinematics, the rows' shear
 // histories, the wall histories (only where a wall bit is set: elsewhere they are zero).
 void Engine::save_chunk(std::size_t first, std::size_t last) {
-    const auto grain = grain_arrays(p_);
+    const auto grain = grain_arrays(state_.particles);
     for (std::size_t a = 0; a < grain.size(); ++a)
         std::copy(grain[a] + first, grain[a] + last, rollback_.grain[a].data() + first);
-    rollback_.pairs.copy_range(list_.history(), list_.row_begin(first), list_.row_begin(last));
-    for (std::size_t i = first; i < last; ++i) {
-        const std::uint8_t bits = boundary_history_.touching[i];
-        rollback_.touching[i] = bits;
-        if (bits == 0) continue;
-        for (int w = 0; w < slots_; ++w)
-            rollback_.boundary[w].copy_range(boundary_history_.slot[w], i, i + 1);
-        if (slots_ > BoundaryHistory::kPlanes)
-            for (int b = 0; b < BoundaryHistory::kBaseSlots; ++b)
-                rollback_.base_grain[b][i] = boundary_history_.base_grain[b][i];
-    }
+    rollback_.pairs.copy_range(state_.list.history(), state_.list.row_begin(first),
+                               state_.list.row_begin(last));
+    rollback_.boundary.save(state_.boundary_history, first, last, boundaries_.slots());
 }
 
 void Engine::roll_back() {
-    const std::size_t n = p_.size();
-    const auto grain = grain_arrays(p_);
+    const std::size_t n = state_.particles.size();
+    const auto grain = grain_arrays(state_.particles);
     for (std::size_t a = 0; a < grain.size(); ++a)
         std::copy(rollback_.grain[a].begin(), rollback_.grain[a].begin() + n, grain[a]);
-    list_.history().copy_range(rollback_.pairs, 0, list_.pairs());
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint8_t bits = rollback_.touching[i];
-        boundary_history_.touching[i] = bits;
-        for (int w = 0; w < slots_; ++w) {
-            if ((bits >> w) & 1u)
-                boundary_history_.slot[w].copy_range(rollback_.boundary[w], i, i + 1);
-            else
-                boundary_history_.slot[w].clear(i);
-        }
-        // A free slot's glued-grain index is never read: only those in use are restored.
-        for (int b = 0; b < slots_ - BoundaryHistory::kPlanes; ++b)
-            if ((bits >> (BoundaryHistory::kPlanes + b)) & 1u)
-                boundary_history_.base_grain[b][i] = rollback_.base_grain[b][i];
-    }
+    state_.list.history().copy_range(rollback_.pairs, 0, state_.list.pairs());
+    state_.boundary_history.restore(rollback_.boundary, n, boundaries_.slots());
     // A sweep starts on loads reset to gravity (the previous drift did it).
     reset_loads(0);
 }
 
 int Engine::multi_step(int fronts) {
-    const std::size_t n = p_.size(), chunks = reach_.size();
+    const std::size_t n = state_.particles.size(), chunks = reach_.size();
     for (auto& a : rollback_.grain) a.resize(n);
-    if (rollback_.pairs.layout() != list_.history().layout())
-        rollback_.pairs = ContactHistory(list_.history().layout());
-    rollback_.pairs.resize(list_.pairs());
-    for (int w = 0; w < slots_; ++w) {
-        if (rollback_.boundary[w].layout() != boundary_history_.slot[w].layout())
-            rollback_.boundary[w] = ContactHistory(boundary_history_.slot[w].layout());
-        rollback_.boundary[w].resize(n);
-    }
-    if (slots_ > BoundaryHistory::kPlanes)
-        for (auto& a : rollback_.base_grain) a.resize(n);
-    rollback_.touching.resize(n);
-    const Vec3 per_step = mean_displacement_ - previous_mean_displacement_;
+    if (rollback_.pairs.layout() != state_.list.history().layout())
+        rollback_.pairs = ContactHistory(state_.list.history().layout());
+    rollback_.pairs.resize(state_.list.pairs());
+    rollback_.boundary.size_as(state_.boundary_history, n, boundaries_.slots());
+    const Vec3 per_step = state_.mean_displacement - previous_mean_displacement_;
     for (int m = 0; m < fronts; ++m) {
         Front& f = fronts_[m];
         f.loads.boundary = {};
         f.loads.max_overlap = 0.0;
         f.total = {};
         // Front 0's c is the single step's own; the others' a prediction.
-        f.reference =
-            m == 0 ? mean_displacement_ : mean_displacement_ + static_cast<double>(m) * per_step;
+        f.reference = m == 0 ? state_.mean_displacement
+                             : state_.mean_displacement + static_cast<double>(m) * per_step;
     }
 
     std::array<std::size_t, kMaxFronts> done{}; // chunks each front has drifted
@@ -143,7 +116,7 @@ int Engine::multi_step(int fronts) {
     }
 
     // The single steps' decisions, where they can be told.
-    const double limit = 0.5 * list_skin_;
+    const double limit = 0.5 * state_.list_skin;
     constexpr double kRounding = 1e-9; // relative margin for the rounding of |d - c|
     // The mean drift after each front's drift, summed and rounded as combine_displacements does.
     std::array<Vec3, kMaxFronts> after{};
@@ -157,7 +130,7 @@ int Engine::multi_step(int fronts) {
     for (int m = 0; m < fronts && keep; ++m) {
         const Front& f = fronts_[m];
         // The single step tests front m's drift against the mean drift before it.
-        const Vec3 c = m == 0 ? mean_displacement_ : after[m - 1];
+        const Vec3 c = m == 0 ? state_.mean_displacement : after[m - 1];
         const bool drifted_far =
             !(norm2(after[m]) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
         const double error = std::sqrt(norm2(c - f.reference));
@@ -174,21 +147,21 @@ int Engine::multi_step(int fronts) {
         roll_back();
         ++rollbacks_;
         if (good < 2) {
-            multi_from_ = step_ + static_cast<std::uint64_t>(fronts);
+            multi_from_ = state_.step + static_cast<std::uint64_t>(fronts);
             return 0;
         }
         // The good fronts make a sweep of their own; the step that failed is taken alone.
         const int taken = multi_step(good);
-        multi_from_ = step_ + static_cast<std::uint64_t>(taken) + 1;
+        multi_from_ = state_.step + static_cast<std::uint64_t>(taken) + 1;
         return taken;
     }
     const Front& last = fronts_[fronts - 1];
     displacement_parts_[0].total = last.total;
-    combine_displacements(); // mean_displacement_ from the last front's sums
+    combine_displacements(); // state_.mean_displacement from the last front's sums
     previous_mean_displacement_ = after[fronts - 2];
     stale_ = stale;
-    boundary_ = last.loads.boundary;
-    max_overlap_ = last.loads.max_overlap;
+    state_.boundary = last.loads.boundary;
+    state_.max_overlap = last.loads.max_overlap;
     multi_steps_ += static_cast<std::uint64_t>(fronts);
     return fronts;
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 namespace chuteflow::core {
 
@@ -20,6 +22,15 @@ BaseLookup::BaseLookup(const Channel& channel, const BaseGrains& base, double re
     members_.resize(base.x.size());
     for (std::size_t b = 0; b < base.x.size(); ++b)
         members_[count[cell[b]]++] = static_cast<std::uint32_t>(b);
+}
+
+GluedBed::GluedBed(const Channel& channel, BaseGrains grains, double max_radius)
+    : channel_(channel), grains_(std::move(grains)) {
+    if (empty()) return;
+    if (!(grains_.radius > 0.0) || grains_.x.size() != grains_.y.size() ||
+        grains_.x.size() >= UINT32_MAX)
+        throw std::invalid_argument("inconsistent bumpy base");
+    lookup_ = BaseLookup(channel_, grains_, max_radius + grains_.radius);
 }
 
 int BaseLookup::cell_x(double x) const {

@@ -3,10 +3,16 @@
 // touching the flow through the wall law. They are part of the base, not grains: they never
 // move, and the forces on them are the base force. Looked up through a 2-D grid of cells at
 // least one contact reach (r_max + r_b) wide, so that a grain's candidates are in the 3 x 3
-// cells around it.
+// cells around it. Its contacts keep their histories in BoundaryHistory's glued-grain slots.
+#include "core/boundary_history.hpp"
+#include "core/boundary_loads.hpp"
 #include "core/channel.hpp"
+#include "core/contact_kinematics.hpp"
+#include "core/particles.hpp"
 #include "core/vec3.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -64,5 +70,85 @@ private:
     int nx_ = 0, ny_ = 0;
     std::vector<std::uint32_t> start_, members_;
 };
+
+// The glued bed as a boundary of the run: its grains, their lookup and its contacts with the
+// flow (none for a flat base: `empty`).
+class GluedBed {
+public:
+    static constexpr int kFirstSlot = BoundaryHistory::kPlanes; // its slots follow the planes'
+    static constexpr int kSlots = BoundaryHistory::kBaseSlots;
+
+    GluedBed() = default; // a flat base: no bed
+    // `max_radius`: the flow's largest grain. Throws std::invalid_argument for an
+    // inconsistent set of glued grains.
+    GluedBed(const Channel& channel, BaseGrains grains, double max_radius);
+
+    bool empty() const { return grains_.empty(); }
+    const BaseGrains& grains() const { return grains_; }
+    // The height of the glued grains' tops above the base plane (0 without a bed).
+    double top() const { return empty() ? 0.0 : 2.0 * grains_.radius; }
+
+    // Grain i's contacts with the glued grains, with the wall law: those its slots hold first
+    // (in slot order; a slot whose contact opened is freed), then the new ones the lookup
+    // finds, each into a free slot. A contact beyond kSlots at once (never seen with glued
+    // grains of the grains' size) is computed without a history. Their reactions go to the
+    // base.
+    template <class Law>
+    void contacts(const Law& law, const Particles& p, std::size_t i, BoundaryHistory& history,
+                  BoundaryLoads& out) const;
+
+private:
+    Channel channel_;
+    BaseGrains grains_;
+    BaseLookup lookup_;
+};
+
+template <class Law>
+void GluedBed::contacts(const Law& law, const Particles& p, std::size_t i, BoundaryHistory& history,
+                        BoundaryLoads& out) const {
+    using Mask = BoundaryHistory::Mask;
+    const double r = p.radius[i], rb = grains_.radius, reach = r + rb;
+    const Vec3 v{p.vx[i], p.vy[i], p.vz[i]}, w{p.wx[i], p.wy[i], p.wz[i]};
+    Mask& touching = history.touching[i];
+    // The contact with glued grain b, history in slot s (or none): false if it is open.
+    const auto contact = [&](std::uint32_t b, int s) {
+        const Vec3 sep = glued_separation(channel_, grains_, b, p.x[i], p.y[i], p.z[i]);
+        const double d2 = norm2(sep);
+        if (d2 >= reach * reach) return false;
+        const double d = std::sqrt(d2);
+        LawHistory<Law> h{};
+        ContactHistory* store = s >= 0 ? &history.slot[kFirstSlot + s] : nullptr;
+        if (store) h = load_history<Law>(*store, i);
+        const ContactLoad c = glued_sphere_load(law, sep, d, r, rb, v, w, p.mass[i], h);
+        if (store) store_history<Law>(h, *store, i);
+        // The branch: to the contact point on the glued grain's surface.
+        out.add<Law>(i, r, c, Body::base, (reach - d) / (2.0 * std::min(r, rb)),
+                     [&] { return -((d - rb) / d) * sep; });
+        return true;
+    };
+    const auto bit = [](int s) { return BoundaryHistory::bit(kFirstSlot + s); };
+    for (int s = 0; s < kSlots; ++s) {
+        if (!(touching & bit(s))) continue;
+        if (!contact(history.base_grain[s][i], s)) {
+            history.slot[kFirstSlot + s].clear(i);
+            touching &= static_cast<Mask>(~bit(s));
+        }
+    }
+    if (p.z[i] >= r + top()) return;
+    lookup_.for_each_candidate(p.x[i], p.y[i], [&](std::uint32_t b) {
+        int free = -1;
+        for (int s = 0; s < kSlots; ++s) {
+            if (!(touching & bit(s))) {
+                if (free < 0) free = s;
+            } else if (history.base_grain[s][i] == b) {
+                return; // already done, from its slot
+            }
+        }
+        if (contact(b, free) && free >= 0) {
+            history.base_grain[free][i] = b;
+            touching |= bit(free);
+        }
+    });
+}
 
 } // namespace chuteflow::core

@@ -34,16 +34,24 @@ void build_row(std::uint32_t i, const Particles& p, const CellGrid& grid, const 
 }
 } // namespace
 
-void NeighborList::rebuild(const Particles& p, const CellGrid& grid, const Channel& channel,
-                           double skin, const std::vector<std::uint32_t>& previous_index,
-                           int threads) {
-    old_row_start_.swap(row_start_);
-    old_partner_.swap(partner_);
-    old_history_.swap(history_); // (of the same layout: set together)
-    const bool carry = old_row_start_.size() == p.size() + 1;
+void NeighborList::rebuild(PairList& list, const Particles& p, const CellGrid& grid,
+                           const Channel& channel, double skin,
+                           const std::vector<std::uint32_t>& previous_index, int threads) {
+    old_.row_start_.swap(list.row_start_);
+    old_.partner_.swap(list.partner_);
+    if (old_.history_.layout() != list.history_.layout())
+        old_.history_ = ContactHistory(list.history_.layout());
+    old_.history_.swap(list.history_);
+    const bool carry = old_.row_start_.size() == p.size() + 1;
+    GrainVector<std::uint32_t>& row_start = list.row_start_;
+    GrainVector<std::uint32_t>& partner = list.partner_;
+    ContactHistory& history = list.history_;
+    const GrainVector<std::uint32_t>& old_row_start = old_.row_start_;
+    const GrainVector<std::uint32_t>& old_partner = old_.partner_;
+    const ContactHistory& old_history = old_.history_;
 
     const std::size_t n = p.size();
-    row_start_.assign(n + 1, 0);
+    row_start.assign(n + 1, 0);
     if (local_.size() < static_cast<std::size_t>(threads)) local_.resize(threads);
 #pragma omp parallel num_threads(threads)
     {
@@ -54,29 +62,29 @@ void NeighborList::rebuild(const Particles& p, const CellGrid& grid, const Chann
         for (std::size_t i = a; i < b; ++i) {
             const std::size_t before = out.size();
             build_row(static_cast<std::uint32_t>(i), p, grid, channel, skin, out);
-            row_start_[i + 1] = static_cast<std::uint32_t>(out.size() - before);
+            row_start[i + 1] = static_cast<std::uint32_t>(out.size() - before);
         }
 #pragma omp barrier
 #pragma omp single
         {
-            for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-            partner_.resize(row_start_[n]);
-            history_.resize(row_start_[n]);
+            for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
+            partner.resize(row_start[n]);
+            history.resize(row_start[n]);
         }
-        std::copy(out.begin(), out.end(), partner_.begin() + row_start_[a]);
+        std::copy(out.begin(), out.end(), partner.begin() + row_start[a]);
         // Carry the history of pairs that were already listed. A history is that of the
         // row's grain against its partner: a pair whose grains swapped rows (the re-sort put
         // the old partner first) carries it with its components' swap signs.
         for (std::size_t i = a; i < b; ++i) {
-            for (std::uint32_t k = row_start_[i]; k < row_start_[i + 1]; ++k) {
-                history_.clear(k);
+            for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+                history.clear(k);
                 if (!carry) continue;
-                std::uint32_t u = previous_index[i], v = previous_index[partner_[k]];
+                std::uint32_t u = previous_index[i], v = previous_index[partner[k]];
                 const bool swapped = u > v;
                 if (swapped) std::swap(u, v);
-                for (std::uint32_t q = old_row_start_[u]; q < old_row_start_[u + 1]; ++q) {
-                    if (old_partner_[q] == v) {
-                        history_.carry(k, old_history_, q, swapped);
+                for (std::uint32_t q = old_row_start[u]; q < old_row_start[u + 1]; ++q) {
+                    if (old_partner[q] == v) {
+                        history.carry(k, old_history, q, swapped);
                         break;
                     }
                 }

@@ -1,6 +1,9 @@
 #include "core/reference_stepper.hpp"
 
+#include "core/boundary_history.hpp"
 #include "core/contact_kinematics.hpp"
+#include "core/glued_bed.hpp"
+#include "core/plane_wall.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -117,19 +120,18 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
     const BaseGrains& base = params_.base;
     for (std::size_t i = 0; i < n; ++i) {
         const double r = p.radius[i], rb = base.radius;
-        for (std::size_t b = 0; b < base.x.size(); ++b) {
-            double dx = p.x[i] - base.x[b], dy = p.y[i] - base.y[b];
-            const double dz = p.z[i] - rb;
-            params_.channel.minimum_image(dx, dy);
-            const double d2 = dx * dx + dy * dy + dz * dz;
+        for (std::uint32_t b = 0; b < base.x.size(); ++b) {
+            const Vec3 sep = glued_separation(params_.channel, base, b, p.x[i], p.y[i], p.z[i]);
+            const double d2 = norm2(sep);
             if (d2 >= (r + rb) * (r + rb)) continue;
             const double d = std::sqrt(d2);
             // Keys 3, 4, ...: after the three walls.
-            auto [kept, history] = carried(wall_history_, wall_pairs,
-                                           std::make_pair(p.id[i], 3 + static_cast<int>(b)));
-            const ContactLoad c = glued_sphere_load(
-                laws.boundary, {dx, dy, dz}, d, r, rb, {p.vx[i], p.vy[i], p.vz[i]},
-                {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
+            auto [kept, history] =
+                carried(wall_history_, wall_pairs,
+                        std::make_pair(p.id[i], BoundaryHistory::kPlanes + static_cast<int>(b)));
+            const ContactLoad c =
+                glued_sphere_load(laws.boundary, sep, d, r, rb, {p.vx[i], p.vy[i], p.vz[i]},
+                                  {p.wx[i], p.wy[i], p.wz[i]}, p.mass[i], history);
             keep(kept, history);
             add(i, c.force, r * c.torque_per_radius + c.rolling_torque);
             boundary_.base += -c.force;

@@ -55,7 +55,7 @@ core::HistoryLayout get_history_layout(io::BinaryReader& r) {
 }
 // The state's stores laid out as `l`, empty (before they are read).
 void set_history_layout(core::EngineState& e, const core::HistoryLayout& l) {
-    e.pair_history = core::ContactHistory(l);
+    e.list = core::PairList(l);
     for (auto& slot : e.boundary_history.slot) slot = core::ContactHistory(l);
 }
 
@@ -190,9 +190,11 @@ void for_each_engine_array(State& e, F&& f, std::uint32_t version = kCheckpointV
             f(e.boundary_history.slot[k].values(h));
     if (version >= 4)
         for (auto& b : e.boundary_history.base_grain) f(b);
+    static_assert(sizeof(core::BoundaryHistory::Mask) == 1,
+                  "the slot mask is written as bytes: a wider one needs a version that reads them");
     f(e.boundary_history.touching);
-    for (auto* a : {&e.row_start, &e.partner}) f(*a);
-    for (int h = 0; h < e.pair_history.components(); ++h) f(e.pair_history.values(h));
+    for (auto* a : {&e.list.row_starts(), &e.list.partners()}) f(*a);
+    for (int h = 0; h < e.list.history().components(); ++h) f(e.list.history().values(h));
     for (auto* a : {&e.x0, &e.y0, &e.z0}) f(*a);
 }
 } // namespace
@@ -207,8 +209,8 @@ std::string encode_checkpoint(const RunCheckpoint& c, std::uint32_t version) {
     w.value(e.step);
     w.value(e.rebuilds);
     if (version >= kHistoryLayoutVersion) {
-        put(w, e.pair_history.layout());
-    } else if (e.pair_history.components() != 3) {
+        put(w, e.list.history().layout());
+    } else if (e.list.history().components() != 3) {
         throw CheckpointError("version " + std::to_string(version) +
                               " holds 3 history components per contact");
     }

@@ -64,8 +64,9 @@ void check_pair_overlaps(const core::Particles& grains, const core::Channel& cha
     core::CellGrid grid;
     grid.bin(p, channel, 2.0 * r_max);
     p.permute(grid.order());
-    core::NeighborList list;
-    list.rebuild(p, grid, channel, 0.0, grid.order());
+    core::PairList list;
+    core::NeighborList builder;
+    builder.rebuild(list, p, grid, channel, 0.0, grid.order());
     for (std::size_t i = 0; i < p.size(); ++i) {
         for (std::uint32_t k = list.row_begin(i); k < list.row_end(i); ++k) {
             const std::uint32_t j = list.partner(k);
