@@ -4,6 +4,7 @@ add_library(chuteflow_core
   core/glued_bed.cpp
   core/cell_grid.cpp
   core/contact_laws.cpp
+  core/contact_pass.cpp
   core/hertz_mindlin.cpp
   core/linear_spring_dashpot.cpp
   core/engine.cpp

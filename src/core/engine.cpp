@@ -55,20 +55,24 @@ struct KickArrays {
     }
 };
 
+// The largest grain's radius (0 for none).
+double largest_radius(const Particles& p) {
+    return p.size() > 0 ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
+}
+
 } // namespace
 
 Engine::Engine(const EngineParams& params, Particles initial)
-    : params_(params),
-      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)) {
+    : params_(params), interactions_(params, largest_radius(initial)) {
     state_.particles = std::move(initial);
-    state_.list = PairList(history_layout(laws_));
+    state_.list = PairList(history_layout(interactions_.laws()));
     if (params_.threads < 1) throw std::invalid_argument("threads must be at least 1");
     if (!(params_.dt > 0.0)) throw std::invalid_argument("dt must be positive");
     if (!(params_.skin >= 0.0))
         throw std::invalid_argument("skin must be positive (or 0: automatic)");
     if (state_.particles.size() == 0) throw std::invalid_argument("no grains");
     if (state_.particles.size() >= UINT32_MAX) throw std::invalid_argument("too many grains");
-    max_radius_ = *std::max_element(state_.particles.radius.begin(), state_.particles.radius.end());
+    max_radius_ = largest_radius(state_.particles);
     // A pair must see a single periodic image of its partner (an automatic skin needs room
     // for its smallest).
     const bool automatic = params_.skin == 0.0;
@@ -81,8 +85,7 @@ Engine::Engine(const EngineParams& params, Particles initial)
                                     "diameter plus skin");
     state_.list_skin = automatic ? std::min(SkinBounds::kInitial, widest_skin()) : params_.skin;
 
-    boundaries_ = Boundaries(params_, max_radius_);
-    state_.boundary_history.reset(state_.particles.size(), boundaries_.slots(),
+    state_.boundary_history.reset(state_.particles.size(), interactions_.boundaries().slots(),
                                   state_.list.history().layout());
     loads_.resize(params_.threads);
     displacement_parts_.resize(params_.threads);
@@ -108,7 +111,7 @@ void Engine::check_positions() const {
             throw SimulationFault("grain " + std::to_string(state_.particles.id[i]) +
                                   " has a non-finite position or velocity: the integration "
                                   "blew up (time step too long for the contacts)");
-        for (const PlaneWall& plane : boundaries_.planes)
+        for (const PlaneWall& plane : interactions_.boundaries().planes)
             if (plane.distance(state_.particles.x[i], state_.particles.y[i],
                                state_.particles.z[i]) < 0.0)
                 throw SimulationFault(
@@ -135,7 +138,7 @@ void Engine::rebuild() {
     grid_.bin(state_.particles, params_.channel, 2.0 * max_radius_ + state_.list_skin);
     const auto& order = grid_.order();
     state_.particles.permute(order);
-    state_.boundary_history.permute(order, boundaries_.slots());
+    state_.boundary_history.permute(order, interactions_.boundaries().slots());
     list_builder_.rebuild(state_.list, state_.particles, grid_, params_.channel, state_.list_skin,
                           order, params_.threads);
     state_.x0 = state_.particles.x;
@@ -163,7 +166,7 @@ void Engine::balance_threads() {
     for (std::size_t i = 0; i < n; ++i) {
         const double r = state_.particles.radius[i];
         bool wall = false;
-        for (const PlaneWall& plane : boundaries_.planes)
+        for (const PlaneWall& plane : interactions_.boundaries().planes)
             wall = wall || plane.distance(state_.particles.x[i], state_.particles.y[i],
                                           state_.particles.z[i]) < r;
         double w = kGrainCost + (wall ? kWallCost : 0.0);
@@ -384,15 +387,14 @@ EngineState Engine::state() const {
 
 Engine::Engine(const EngineParams& params, EngineState s)
     : params_(params), state_(std::move(s)),
-      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)) {
+      interactions_(params, largest_radius(state_.particles)) {
     EngineState& e = state_;
     const std::size_t n = e.particles.size();
     const auto sized = [n](std::size_t size) { return size == n; };
-    const HistoryLayout layout = history_layout(laws_);
+    const HistoryLayout layout = history_layout(interactions_.laws());
     bool ok = n > 0 && e.list_skin >= 0.0 && e.built_at <= e.step && sized(e.x0.size()) &&
               sized(e.y0.size()) && sized(e.z0.size()) && e.list.fits(n, layout);
-    max_radius_ =
-        n > 0 ? *std::max_element(e.particles.radius.begin(), e.particles.radius.end()) : 0.0;
+    max_radius_ = largest_radius(e.particles);
     if (!(e.list_skin > 0.0)) {
         // A state that does not say its list's skin (checkpoints before version 5): the
         // list is rebuilt before the first step, so that no test relies on a guessed skin.
@@ -400,8 +402,8 @@ Engine::Engine(const EngineParams& params, EngineState s)
         list_unknown_ = true;
     }
     ok = ok && e.list_skin <= widest_skin();
-    boundaries_ = Boundaries(params_, max_radius_);
-    ok = ok && e.boundary_history.fits(n, boundaries_.slots(), layout, params_.base.x.size());
+    ok = ok && e.boundary_history.fits(n, interactions_.boundaries().slots(), layout,
+                                       params_.base.x.size());
     if (!ok) throw std::invalid_argument("inconsistent engine state");
     loads_.resize(params_.threads);
     displacement_parts_.resize(params_.threads);
@@ -551,187 +553,9 @@ void Engine::contact_forces(int thread, bool drift) {
     const std::size_t first_unshared = shared_end(thread);
     for (std::size_t c = state_.block[thread]; c < end; c += kChunk) {
         const std::size_t c_end = std::min(c + kChunk, end);
-        contact_rows(c, c_end, end, l);
+        interactions_.rows(state_, c, c_end, end, l, record_contacts_);
         if (drift && c >= first_unshared) drift_chunks<true>(thread, c, c_end);
     }
-}
-
-// Rows [first, last) (then each grain's wall contacts): the loads on grains below `end`
-// go to the particles, those past it to `l`'s interface. The run's law is looked up here,
-// once per chunk of rows; the loops below are compiled for each law.
-void Engine::contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l) {
-    std::visit([&](const auto& laws) { contact_rows(laws, first, last, end, l); }, laws_);
-}
-
-template <class Law>
-void Engine::contact_rows(const LawPair<Law>& laws, std::size_t first, std::size_t last,
-                          std::size_t end, ThreadLoads& l) {
-    ContactBatch& batch = l.batch;
-    gather_contacts<Law>(first, last, batch);
-    l.max_overlap = std::max(l.max_overlap, batch.evaluate(laws.grain));
-    add_contact_loads(laws.boundary, first, last, end, l);
-}
-
-// Pass 1 of the rows [first, last): the touching pairs' states into the batch (row by row,
-// in list order), the open pairs' histories forgotten.
-template <class Law>
-void Engine::gather_contacts(std::size_t first, std::size_t last, ContactBatch& batch) {
-    // Local restrict pointers: the stores below cannot alias the arrays' own pointers, so the
-    // compiler need not reload them for every pair.
-    const double* __restrict x = state_.particles.x.data();
-    const double* __restrict y = state_.particles.y.data();
-    const double* __restrict z = state_.particles.z.data();
-    const double* __restrict vx = state_.particles.vx.data();
-    const double* __restrict vy = state_.particles.vy.data();
-    const double* __restrict vz = state_.particles.vz.data();
-    const double* __restrict wx = state_.particles.wx.data();
-    const double* __restrict wy = state_.particles.wy.data();
-    const double* __restrict wz = state_.particles.wz.data();
-    const double* __restrict radius = state_.particles.radius.data();
-    const double* __restrict mass = state_.particles.mass.data();
-    const std::uint32_t* __restrict partner = state_.list.partners().data();
-    const std::uint32_t* __restrict row_start = state_.list.row_starts().data();
-    constexpr int kHistory = Law::kHistory;
-    std::array<double* __restrict, kHistory> history;
-    for (int h = 0; h < kHistory; ++h) history[h] = state_.list.history().component(h);
-    const Channel ch = params_.channel;
-    using B = ContactBatch;
-    constexpr std::size_t w = B::kWidth;
-    batch.reset<Law>(row_start[last] - row_start[first], last - first);
-    std::uint32_t* __restrict pair = batch.pair.data();
-    std::uint32_t* __restrict other = batch.partner.data();
-    // The count lives in a register (not the batch) while the rows are scanned.
-    std::size_t n = 0;
-    for (std::size_t i = first; i < last; ++i) {
-        const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i], mi = mass[i];
-        const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
-        const std::uint32_t row_end = row_start[i + 1];
-        for (std::uint32_t k = row_start[i]; k < row_end; ++k) {
-            const std::uint32_t j = partner[k];
-            double dx = xi - x[j], dy = yi - y[j];
-            const double dz = zi - z[j];
-            ch.minimum_image(dx, dy);
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            const double rj = radius[j], contact = ri + rj;
-            if (r2 >= contact * contact) {
-                // Contact open: history forgotten, stored only if it is not already +0 (bit
-                // patterns: a -0 is reset too), so that the lines of a gas's open pairs are
-                // not written back every step.
-                std::uint64_t bits = 0;
-                for (int h = 0; h < kHistory; ++h)
-                    bits |= std::bit_cast<std::uint64_t>(history[h][k]);
-                if (bits != 0)
-                    for (int h = 0; h < kHistory; ++h) history[h][k] = 0.0;
-                continue;
-            }
-            pair[n] = k;
-            other[n] = j;
-            double* __restrict c = batch.at<Law>(n++);
-            c[B::dx * w] = dx, c[B::dy * w] = dy, c[B::dz * w] = dz, c[B::r2 * w] = r2;
-            c[B::ri * w] = ri, c[B::rj * w] = rj, c[B::mi * w] = mi, c[B::mj * w] = mass[j];
-            c[B::vix * w] = vi.x, c[B::viy * w] = vi.y, c[B::viz * w] = vi.z;
-            c[B::wix * w] = wi.x, c[B::wiy * w] = wi.y, c[B::wiz * w] = wi.z;
-            c[B::vjx * w] = vx[j], c[B::vjy * w] = vy[j], c[B::vjz * w] = vz[j];
-            c[B::wjx * w] = wx[j], c[B::wjy * w] = wy[j], c[B::wjz * w] = wz[j];
-            for (int h = 0; h < kHistory; ++h) c[(B::kHistoryField + h) * w] = history[h][k];
-        }
-        batch.end_row(n);
-    }
-}
-
-// Pass 3 of the rows [first, last): the batch's loads added row by row in list order (each
-// row followed by its grain's wall contacts: the grain's loads are complete for this thread
-// once its row is done, a half list's later rows never reaching it), the histories stored.
-// The loads on grains below `end` go to the particles, those past it to `l`'s interface.
-template <class Law>
-void Engine::add_contact_loads(const Law& boundary_law, std::size_t first, std::size_t last,
-                               std::size_t end, ThreadLoads& l) {
-    const ContactBatch& batch = l.batch;
-    using B = ContactBatch;
-    const double* __restrict radius = state_.particles.radius.data();
-    constexpr int kHistory = Law::kHistory;
-    std::array<double* __restrict, kHistory> history;
-    for (int h = 0; h < kHistory; ++h) history[h] = state_.list.history().component(h);
-    constexpr int kRolling = B::Layout<Law>::kRollingField;
-    // Loads on the block's own grains, and on the interface past it (index grain - end).
-    double* __restrict fx = state_.particles.fx.data();
-    double* __restrict fy = state_.particles.fy.data();
-    double* __restrict fz = state_.particles.fz.data();
-    double* __restrict tx = state_.particles.tx.data();
-    double* __restrict ty = state_.particles.ty.data();
-    double* __restrict tz = state_.particles.tz.data();
-    double* __restrict lfx = l.fx.data();
-    double* __restrict lfy = l.fy.data();
-    double* __restrict lfz = l.fz.data();
-    double* __restrict ltx = l.tx.data();
-    double* __restrict lty = l.ty.data();
-    double* __restrict ltz = l.tz.data();
-    constexpr std::size_t w = B::kWidth;
-    const std::uint32_t* __restrict pair = batch.pair.data();
-    const std::uint32_t* __restrict other = batch.partner.data();
-    double max_overlap = 0.0; // the walls'
-    const bool record = record_contacts_;
-    std::size_t e = 0;
-    for (std::size_t i = first; i < last; ++i) {
-        const double ri = radius[i];
-        const std::size_t row_end = batch.row_end(i - first);
-        // A row without contacts leaves its grain's loads as they are.
-        const bool touched = e < row_end;
-        Vec3 fi{}, ti{};
-        for (; e < row_end; ++e) {
-            const std::uint32_t k = pair[e], j = other[e];
-            const double* __restrict c = batch.at<Law>(e);
-            for (int h = 0; h < kHistory; ++h) history[h][k] = c[(B::kHistoryField + h) * w];
-            const Vec3 force{c[B::fx * w], c[B::fy * w], c[B::fz * w]};
-            const Vec3 torque_per_radius{c[B::tx * w], c[B::ty * w], c[B::tz * w]};
-            fi += force;
-            ti += ri * torque_per_radius;
-            Vec3 tj = c[B::rj * w] * torque_per_radius;
-            if constexpr (Law::kRolling) { // the couple: on i, and minus it on j
-                const Vec3 couple{c[kRolling * w], c[(kRolling + 1) * w], c[(kRolling + 2) * w]};
-                ti += couple;
-                tj = tj - couple;
-            }
-            if (record) // the branch from i to j: minus the separation i - j
-                l.contacts.push_back({static_cast<std::uint32_t>(i),
-                                      j,
-                                      force,
-                                      {-c[B::dx * w], -c[B::dy * w], -c[B::dz * w]}});
-            // The reaction on j: into the block's loads, or past it into the interface.
-            const auto react = [&](double* ax, double* ay, double* az, double* bx, double* by,
-                                   double* bz, std::size_t q) {
-                ax[q] -= force.x;
-                ay[q] -= force.y;
-                az[q] -= force.z;
-                bx[q] += tj.x;
-                by[q] += tj.y;
-                bz[q] += tj.z;
-            };
-            if (j < end)
-                react(fx, fy, fz, tx, ty, tz, j);
-            else
-                react(lfx, lfy, lfz, ltx, lty, ltz, j - end);
-        }
-        const bool boundaries = boundaries_.may_touch(state_.particles, i, state_.boundary_history);
-        if (!touched && !boundaries) continue; // the grain's loads stay as they are
-        Vec3 force{fx[i], fy[i], fz[i]}, torque{tx[i], ty[i], tz[i]};
-        if (touched) {
-            force += fi;
-            torque += ti;
-        }
-        if (boundaries) {
-            BoundaryLoads out{force, torque, l.boundary, max_overlap,
-                              record ? &l.contacts : nullptr};
-            boundaries_.contacts(boundary_law, state_.particles, i, state_.boundary_history, out);
-        }
-        fx[i] = force.x;
-        fy[i] = force.y;
-        fz[i] = force.z;
-        tx[i] = torque.x;
-        ty[i] = torque.y;
-        tz[i] = torque.z;
-    }
-    l.max_overlap = std::max(l.max_overlap, max_overlap);
 }
 
 std::vector<std::uint32_t> Engine::contact_counts() const {

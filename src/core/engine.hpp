@@ -8,6 +8,7 @@
 #include "core/contact_batch.hpp"
 #include "core/contact_history.hpp"
 #include "core/contact_laws.hpp"
+#include "core/contact_pass.hpp"
 #include "core/engine_params.hpp"
 #include "core/engine_state.hpp"
 #include "core/neighbor_list.hpp"
@@ -54,9 +55,8 @@ public:
     std::uint64_t multi_steps() const { return multi_steps_; }
     std::uint64_t multi_step_rollbacks() const { return rollbacks_; }
     std::size_t neighbor_pairs() const { return state_.list.pairs(); }
-    double list_skin() const {
-        return state_.list_skin;
-    } // the current list's (see EngineParams::skin)
+    // The current list's skin (see EngineParams::skin).
+    double list_skin() const { return state_.list_skin; }
     // Grain-grain contacts (overlapping pairs) of each grain at the current positions: the
     // coordination number of snapshots. Walls are not counted.
     std::vector<std::uint32_t> contact_counts() const;
@@ -109,29 +109,6 @@ private:
     void kick_grains(std::size_t first, std::size_t last, double kick);
     void check_positions() const;
 
-    // What one thread accumulates besides its own block's loads: those on the grains
-    // [first, first + fx.size()) past its block that its rows reach (an interface one cell
-    // slab thick), and its share of the boundary forces.
-    struct alignas(64) ThreadLoads { // a line of its own: threads update theirs side by side
-        std::size_t first = 0;
-        std::vector<double> fx, fy, fz, tx, ty, tz;
-        BoundaryForces boundary;
-        double max_overlap = 0.0;
-        ContactBatch batch;                 // the closed contacts of the rows in progress
-        std::vector<ContactForce> contacts; // recorded ones (record_contacts_), in row order
-    };
-    void contact_rows(std::size_t first, std::size_t last, std::size_t end, ThreadLoads& l);
-    // The rows' scheduling in three passes (gather the touching pairs, the law in lanes on
-    // the batch, add the loads where each reaction goes); the physics of each contact is
-    // core/contact_kinematics.hpp's and the law's.
-    template <class Law>
-    void contact_rows(const LawPair<Law>& laws, std::size_t first, std::size_t last,
-                      std::size_t end, ThreadLoads& l);
-    template <class Law>
-    void gather_contacts(std::size_t first, std::size_t last, ContactBatch& batch);
-    template <class Law>
-    void add_contact_loads(const Law& boundary_law, std::size_t first, std::size_t last,
-                           std::size_t end, ThreadLoads& l);
     std::size_t row_reach(std::size_t first, std::size_t last) const;
 
     // Several steps in one sweep over the grains (engine_multi_step.cpp): K fronts follow
@@ -167,11 +144,10 @@ private:
     std::uint64_t multi_from_ = 0;
 
     EngineParams params_;
-    EngineState state_; // what a checkpoint saves (see state()); the rest derives from it
-    ContactLaws laws_;  // chosen once (params' materials); the loops visit it per chunk
+    EngineState state_;        // what a checkpoint saves (see state()); the rest derives from it
+    ContactPass interactions_; // the laws and the boundaries: a step's interactions
     CellGrid grid_;
     NeighborList list_builder_; // rebuilds state_.list
-    Boundaries boundaries_;     // the planes and a bumpy base's glued bed
     std::vector<ThreadLoads> loads_;
     // Each thread's displacement sum and list test: its chunks' (kChunk grains each, from
     // the block's start), folded in chunk order, then the threads' in thread order, so the

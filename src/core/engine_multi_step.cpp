@@ -67,7 +67,8 @@ void Engine::save_chunk(std::size_t first, std::size_t last) {
         std::copy(grain[a] + first, grain[a] + last, rollback_.grain[a].data() + first);
     rollback_.pairs.copy_range(state_.list.history(), state_.list.row_begin(first),
                                state_.list.row_begin(last));
-    rollback_.boundary.save(state_.boundary_history, first, last, boundaries_.slots());
+    rollback_.boundary.save(state_.boundary_history, first, last,
+                            interactions_.boundaries().slots());
 }
 
 void Engine::roll_back() {
@@ -76,7 +77,7 @@ void Engine::roll_back() {
     for (std::size_t a = 0; a < grain.size(); ++a)
         std::copy(rollback_.grain[a].begin(), rollback_.grain[a].begin() + n, grain[a]);
     state_.list.history().copy_range(rollback_.pairs, 0, state_.list.pairs());
-    state_.boundary_history.restore(rollback_.boundary, n, boundaries_.slots());
+    state_.boundary_history.restore(rollback_.boundary, n, interactions_.boundaries().slots());
     // A sweep starts on loads reset to gravity (the previous drift did it).
     reset_loads(0);
 }
@@ -87,7 +88,7 @@ int Engine::multi_step(int fronts) {
     if (rollback_.pairs.layout() != state_.list.history().layout())
         rollback_.pairs = ContactHistory(state_.list.history().layout());
     rollback_.pairs.resize(state_.list.pairs());
-    rollback_.boundary.size_as(state_.boundary_history, n, boundaries_.slots());
+    rollback_.boundary.size_as(state_.boundary_history, n, interactions_.boundaries().slots());
     const Vec3 per_step = state_.mean_displacement - previous_mean_displacement_;
     for (int m = 0; m < fronts; ++m) {
         Front& f = fronts_[m];
@@ -104,7 +105,7 @@ int Engine::multi_step(int fronts) {
         const std::size_t q = done[m]++, first = q * kChunk, last = std::min(first + kChunk, n);
         Front& f = fronts_[m];
         if (m == 0) save_chunk(first, last);
-        contact_rows(first, last, n, f.loads);
+        interactions_.rows(state_, first, last, n, f.loads, record_contacts_);
         fold(f.total, kick_drift<true, true>(first, last, f.reference));
     };
     while (done[fronts - 1] < chunks) {
