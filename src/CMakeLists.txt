@@ -5,6 +5,7 @@ add_library(chuteflow_core
   core/cell_grid.cpp
   core/contact_laws.cpp
   core/contact_pass.cpp
+  core/verlet_integrator.cpp
   core/hertz_mindlin.cpp
   core/linear_spring_dashpot.cpp
   core/engine.cpp

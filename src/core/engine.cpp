@@ -18,43 +18,6 @@ std::string describe_grain(const Particles& p, std::size_t i) {
     return s.str();
 }
 
-// The grains' velocities, spins and loads, with the masses and inertias a kick reads: the
-// element operations shared by the kick-drift pass, the finishing half kick and the load
-// reset. (The loops using them are `omp simd`: they vectorise whatever the aliasing.)
-struct KickArrays {
-    double *vx, *vy, *vz, *wx, *wy, *wz;
-    double *fx, *fy, *fz, *tx, *ty, *tz;
-    const double *inv_mass, *inv_inertia, *mass;
-
-    explicit KickArrays(Particles& p)
-        : vx(p.vx.data()), vy(p.vy.data()), vz(p.vz.data()), wx(p.wx.data()), wy(p.wy.data()),
-          wz(p.wz.data()), fx(p.fx.data()), fy(p.fy.data()), fz(p.fz.data()), tx(p.tx.data()),
-          ty(p.ty.data()), tz(p.tz.data()), inv_mass(p.inv_mass.data()),
-          inv_inertia(p.inv_inertia.data()), mass(p.mass.data()) {}
-
-    // A half kick of grain i over time h: v += h F / m, w += h T / I. Always inlined: the
-    // `omp simd` loops vectorise only with it in their body (left to the inliner's budget,
-    // which the laws' instantiations in this file use up, it was called per grain: measured
-    // 1.3-1.5x slower steps).
-    [[gnu::always_inline]] void kick(std::size_t i, double h) const {
-        const double hm = h * inv_mass[i], hi = h * inv_inertia[i];
-        vx[i] += hm * fx[i];
-        vy[i] += hm * fy[i];
-        vz[i] += hm * fz[i];
-        wx[i] += hi * tx[i];
-        wy[i] += hi * ty[i];
-        wz[i] += hi * tz[i];
-    }
-
-    // Grain i's loads back to its weight alone.
-    [[gnu::always_inline]] void reset_loads(std::size_t i, Vec3 g) const {
-        fx[i] = mass[i] * g.x;
-        fy[i] = mass[i] * g.y;
-        fz[i] = mass[i] * g.z;
-        tx[i] = ty[i] = tz[i] = 0.0;
-    }
-};
-
 // The largest grain's radius (0 for none).
 double largest_radius(const Particles& p) {
     return p.size() > 0 ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
@@ -63,7 +26,8 @@ double largest_radius(const Particles& p) {
 } // namespace
 
 Engine::Engine(const EngineParams& params, Particles initial)
-    : params_(params), interactions_(params, largest_radius(initial)) {
+    : params_(params), interactions_(params, largest_radius(initial)),
+      integrator_(params.dt, params.gravity) {
     state_.particles = std::move(initial);
     state_.list = PairList(history_layout(interactions_.laws()));
     if (params_.threads < 1) throw std::invalid_argument("threads must be at least 1");
@@ -291,50 +255,6 @@ void Engine::step_once(bool finish) {
     combine_displacements();
 }
 
-// Kicks (with kPendingKick, the previous step's second half kick first), drift, loads
-// reset and share of the list's validity test of grains [first, last). Two grains cannot
-// have come closer by more than |d_i - c| + |d_j - c| for their displacements d since the
-// last build and any common vector c; with c the mean displacement (one step old), a flow
-// that moves as a whole does not wear the skin out (a multi-step front passes its prediction
-// of it, and with kExcursion gets the largest |d - c|^2 back). A NaN also marks the list
-// stale (and is reported at the rebuild). Not inlined: both passes run the same code on the same
-// chunks, so the displacement sums round alike.
-template <bool kPendingKick, bool kExcursion>
-[[gnu::noinline]] Engine::DisplacementSum Engine::kick_drift(std::size_t first, std::size_t last,
-                                                             Vec3 c) {
-    const double dt = params_.dt, half = 0.5 * dt;
-    const double limit2 = 0.25 * state_.list_skin * state_.list_skin;
-    const Vec3 g = params_.gravity;
-    const KickArrays k(state_.particles);
-    double* __restrict x = state_.particles.x.data();
-    double* __restrict y = state_.particles.y.data();
-    double* __restrict z = state_.particles.z.data();
-    const double* __restrict x0 = state_.x0.data();
-    const double* __restrict y0 = state_.y0.data();
-    const double* __restrict z0 = state_.z0.data();
-    int stale = 0;
-    double sx = 0.0, sy = 0.0, sz = 0.0, excursion = 0.0;
-#pragma omp simd reduction(| : stale) reduction(+ : sx, sy, sz) reduction(max : excursion)
-    for (std::size_t i = first; i < last; ++i) {
-        if constexpr (kPendingKick) k.kick(i, half);
-        k.kick(i, half);
-        // The loads are used up: start the next ones from gravity while the lines are in cache.
-        k.reset_loads(i, g);
-        x[i] += dt * k.vx[i];
-        y[i] += dt * k.vy[i];
-        z[i] += dt * k.vz[i];
-        const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
-        sx += dx;
-        sy += dy;
-        sz += dz;
-        const double ex = dx - c.x, ey = dy - c.y, ez = dz - c.z;
-        const double e2 = ex * ex + ey * ey + ez * ez;
-        stale |= !(e2 <= limit2);
-        if constexpr (kExcursion) excursion = std::max(excursion, e2);
-    }
-    return {{sx, sy, sz}, excursion, stale != 0};
-}
-
 // The kick-drift of the chunks of the thread's block that start in [from, to), each sum
 // into the chunk's slot.
 template <bool kPendingKick>
@@ -342,8 +262,8 @@ void Engine::drift_chunks(int thread, std::size_t from, std::size_t to) {
     const std::size_t first = state_.block[thread], last = state_.block[thread + 1];
     auto& chunks = displacement_parts_[thread].chunks;
     for (std::size_t c = from; c < to; c += kChunk)
-        chunks[(c - first) / kChunk] =
-            kick_drift<kPendingKick>(c, std::min(c + kChunk, last), state_.mean_displacement);
+        chunks[(c - first) / kChunk] = integrator_.kick_drift<kPendingKick>(
+            state_, c, std::min(c + kChunk, last), state_.mean_displacement);
 }
 
 void Engine::kick_drift_pass(int thread) {
@@ -355,12 +275,6 @@ void Engine::fold_displacements(int thread) {
     DriftPart& d = displacement_parts_[thread];
     d.total = {};
     for (const DisplacementSum& c : d.chunks) fold(d.total, c);
-}
-
-void Engine::fold(DisplacementSum& total, const DisplacementSum& chunk) {
-    total.sum += chunk.sum;
-    total.excursion = std::max(total.excursion, chunk.excursion);
-    total.stale = total.stale || chunk.stale;
 }
 
 // The grains' mean displacement from their sum (one rounding, wherever it is taken).
@@ -387,7 +301,8 @@ EngineState Engine::state() const {
 
 Engine::Engine(const EngineParams& params, EngineState s)
     : params_(params), state_(std::move(s)),
-      interactions_(params, largest_radius(state_.particles)) {
+      interactions_(params, largest_radius(state_.particles)),
+      integrator_(params.dt, params.gravity) {
     EngineState& e = state_;
     const std::size_t n = e.particles.size();
     const auto sized = [n](std::size_t size) { return size == n; };
@@ -437,9 +352,7 @@ void Engine::compute_forces() {
 
 // Gravity on the thread's block (kick_drift does the same).
 void Engine::reset_loads(int thread) {
-    const KickArrays k(state_.particles);
-    for (std::size_t i = state_.block[thread]; i < state_.block[thread + 1]; ++i)
-        k.reset_loads(i, params_.gravity);
+    integrator_.reset_loads(state_.particles, state_.block[thread], state_.block[thread + 1]);
 }
 
 // The loads of one thread's rows (its block's own loads start from gravity, see
@@ -465,7 +378,7 @@ void Engine::force_pass(int t, double kick, bool drift) {
     for (std::size_t s = shared * share / threads; s < shared * (share + 1) / threads; ++s)
         finish_shared_chunk(shared_chunks_[s], kick, drift);
     if (kick == 0.0) return; // no second half kick (see step_once)
-    kick_grains(shared_end(t), state_.block[t + 1], kick);
+    integrator_.kick(state_.particles, shared_end(t), state_.block[t + 1], kick);
 }
 
 // What earlier threads' rows put on the chunk (always in thread order: bitwise
@@ -488,13 +401,7 @@ void Engine::finish_shared_chunk(SharedChunk chunk, double kick, bool drift) {
         }
     }
     if (drift) drift_chunks<true>(chunk.thread, first, last);
-    if (kick != 0.0) kick_grains(first, last, kick);
-}
-
-void Engine::kick_grains(std::size_t first, std::size_t last, double kick) {
-    const KickArrays k(state_.particles);
-#pragma omp simd
-    for (std::size_t i = first; i < last; ++i) k.kick(i, kick);
+    if (kick != 0.0) integrator_.kick(state_.particles, first, last, kick);
 }
 
 void Engine::gather_forces() {
@@ -576,8 +483,5 @@ std::vector<std::uint32_t> Engine::contact_counts() const {
         }
     return count;
 }
-
-// Used by the multi-step sweep (engine_multi_step.cpp).
-template Engine::DisplacementSum Engine::kick_drift<true, true>(std::size_t, std::size_t, Vec3);
 
 } // namespace chuteflow::core

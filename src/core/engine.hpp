@@ -16,6 +16,7 @@
 #include "core/particles.hpp"
 #include "core/skin_choice.hpp"
 #include "core/vec3.hpp"
+#include "core/verlet_integrator.hpp"
 
 #include <array>
 #include <cstdint>
@@ -69,19 +70,10 @@ private:
     void balance_threads();
     void size_thread_buffers();
     void step_once(bool finish); // finish: end on whole-step velocities (see advance)
-    // A grain range's kick(s) and drift (see kick_drift_pass), with its displacement sum.
-    struct DisplacementSum {
-        Vec3 sum;             // of the displacements since the last rebuild
-        double excursion = 0; // largest |displacement - c|^2 (with kExcursion)
-        bool stale = false;   // some |displacement - c| > skin / 2, or NaN
-    };
-    template <bool kPendingKick, bool kExcursion = false>
-    DisplacementSum kick_drift(std::size_t first, std::size_t last, Vec3 c);
     template <bool kPendingKick>
     void drift_chunks(int thread, std::size_t from, std::size_t to);
     void kick_drift_pass(int thread);    // first half kick and drift of the thread's block
     void fold_displacements(int thread); // the block's chunk sums, in chunk order
-    static void fold(DisplacementSum& total, const DisplacementSum& chunk);
     Vec3 mean_displacement(Vec3 sum) const;
     void combine_displacements(); // the threads' sums, in thread order
     void compute_forces();        // loads at the current positions (construction)
@@ -106,7 +98,6 @@ private:
         std::size_t first; // its first grain
     };
     void finish_shared_chunk(SharedChunk chunk, double kick, bool drift);
-    void kick_grains(std::size_t first, std::size_t last, double kick);
     void check_positions() const;
 
     std::size_t row_reach(std::size_t first, std::size_t last) const;
@@ -144,8 +135,9 @@ private:
     std::uint64_t multi_from_ = 0;
 
     EngineParams params_;
-    EngineState state_;        // what a checkpoint saves (see state()); the rest derives from it
-    ContactPass interactions_; // the laws and the boundaries: a step's interactions
+    EngineState state_;           // what a checkpoint saves (see state()); the rest derives from it
+    ContactPass interactions_;    // the laws and the boundaries: a step's interactions
+    VerletIntegrator integrator_; // the kicks and drifts of grain ranges
     CellGrid grid_;
     NeighborList list_builder_; // rebuilds state_.list
     std::vector<ThreadLoads> loads_;

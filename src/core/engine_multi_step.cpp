@@ -106,7 +106,7 @@ int Engine::multi_step(int fronts) {
         Front& f = fronts_[m];
         if (m == 0) save_chunk(first, last);
         interactions_.rows(state_, first, last, n, f.loads, record_contacts_);
-        fold(f.total, kick_drift<true, true>(first, last, f.reference));
+        fold(f.total, integrator_.kick_drift<true, true>(state_, first, last, f.reference));
     };
     while (done[fronts - 1] < chunks) {
         if (done[0] < chunks) sweep(0);
