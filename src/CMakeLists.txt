@@ -9,7 +9,8 @@ add_library(chuteflow_core
   core/hertz_mindlin.cpp
   core/linear_spring_dashpot.cpp
   core/engine.cpp
-  core/engine_multi_step.cpp
+  core/multi_front_schedule.cpp
+  core/single_step_schedule.cpp
   core/neighbor_list.cpp
   core/particles.cpp
   core/reference_stepper.cpp

@@ -225,7 +225,7 @@ bool same_bits(const std::vector<core::Vec3>& a, const std::vector<core::Vec3>& 
 }
 } // namespace
 
-// On one thread, steps nobody looks at go several to a sweep (engine_multi_step.cpp): the
+// On one thread, steps nobody looks at go several to a sweep (multi_front_schedule.cpp): the
 // sweeps kept must be bitwise the single steps, those whose list decisions differ (a rebuild
 // due inside the sweep) undone. Over 3000 steps of a collapsing packing both happen; the
 // boundary forces of every step must be those of single steps too.

@@ -2,10 +2,7 @@
 
 #include "core/contact_kinematics.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <sstream>
 
@@ -27,7 +24,7 @@ double largest_radius(const Particles& p) {
 
 Engine::Engine(const EngineParams& params, Particles initial)
     : params_(params), interactions_(params, largest_radius(initial)),
-      integrator_(params.dt, params.gravity) {
+      integrator_(params.dt, params.gravity), single_(std::max(1, params.threads)) {
     state_.particles = std::move(initial);
     state_.list = PairList(history_layout(interactions_.laws()));
     if (params_.threads < 1) throw std::invalid_argument("threads must be at least 1");
@@ -51,8 +48,6 @@ Engine::Engine(const EngineParams& params, Particles initial)
 
     state_.boundary_history.reset(state_.particles.size(), interactions_.boundaries().slots(),
                                   state_.list.history().layout());
-    loads_.resize(params_.threads);
-    displacement_parts_.resize(params_.threads);
     rebuild();
     compute_forces();
 }
@@ -157,34 +152,36 @@ void Engine::balance_threads() {
             std::lower_bound(work_.begin(), work_.end(), work_[n] * t / threads) - work_.begin());
         state_.block[t] = split / kGrainsPerLine * kGrainsPerLine;
     }
-    size_thread_buffers();
+    prepare_schedules();
 }
 
-void Engine::size_thread_buffers() {
-    if (params_.threads == 1) update_reach();
-    for (int u = 0; u < params_.threads; ++u) {
-        displacement_parts_[u].chunks.resize((state_.block[u + 1] - state_.block[u] + kChunk - 1) /
-                                             kChunk);
-        ThreadLoads& l = loads_[u];
-        const std::size_t last =
-            std::max(state_.block[u + 1], row_reach(state_.block[u], state_.block[u + 1]));
-        l.first = state_.block[u + 1]; // the interface: grains past the block that its rows reach
-        for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) a->resize(last - l.first);
-    }
-    shared_chunks_.clear();
-    for (int u = 1; u < params_.threads; ++u)
-        for (std::size_t c = state_.block[u], end = shared_end(u); c < end; c += kChunk)
-            shared_chunks_.push_back({u, c});
+void Engine::prepare_schedules() {
+    single_.prepare(state_);
+    if (params_.threads == 1) multi_.prepare(state_);
 }
 
-// 1 + the largest partner of rows [first, last) (0 for none).
-std::size_t Engine::row_reach(std::size_t first, std::size_t last) const {
-    std::size_t reach = 0;
-    if (first >= last) return reach;
-    const auto& partners = state_.list.partners();
-    for (std::uint32_t k = state_.list.row_begin(first); k < state_.list.row_end(last - 1); ++k)
-        reach = std::max<std::size_t>(reach, partners[k] + 1);
-    return reach;
+int Engine::fronts_for(std::uint64_t s, std::uint64_t steps,
+                       std::span<Observer* const> observers) const {
+    if (params_.threads != 1 || !drifted_ || stale_ || list_unknown_) return 1;
+    return multi_.fronts_for(state_.step, s, steps, observers);
+}
+
+int Engine::multi_step(int fronts) {
+    const MultiFrontSchedule::Sweep r =
+        multi_.sweep(fronts, state_, previous_mean_displacement_, interactions_, integrator_,
+                     params_.overlap_limit, interactions_.boundaries().slots(), record_contacts_);
+    if (r.taken == 0) return 0;
+    // The list test as the single steps left it: the mean displacement from the last step's
+    // sums, and the one before it; the list's state after the last step.
+    DisplacementSum last;
+    last.sum += r.last.sum;
+    last.stale = r.last.stale;
+    accept_displacements(last);
+    previous_mean_displacement_ = r.mean_before_last;
+    stale_ = r.stale;
+    state_.boundary = multi_.front_loads(r.taken - 1).boundary;
+    state_.max_overlap = multi_.front_loads(r.taken - 1).max_overlap;
+    return r.taken;
 }
 
 void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) {
@@ -204,7 +201,7 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
                 BoundaryForces previous = before;
                 for (int m = 0; m < taken; ++m) {
                     ++state_.step;
-                    state_.boundary = fronts_[m].loads.boundary;
+                    state_.boundary = multi_.front_loads(m).boundary;
                     notify(previous);
                     previous = state_.boundary;
                 }
@@ -239,59 +236,21 @@ void Engine::advance(std::uint64_t steps, std::span<Observer* const> observers) 
 // same trajectory. A stale list is rebuilt between the drift and the forces.
 void Engine::step_once(bool finish) {
     if (!drifted_) {
-#pragma omp parallel num_threads(params_.threads)
-        kick_drift_pass(omp_get_thread_num());
-        combine_displacements();
+        single_.kick_drift(state_, integrator_);
+        accept_displacements(single_.displacements());
     }
     if (stale_ || list_unknown_) rebuild();
     const double kick = finish ? 0.5 * params_.dt : 0.0;
-#pragma omp parallel num_threads(params_.threads)
-    force_pass(omp_get_thread_num(), kick, !finish);
+    single_.forces(state_, interactions_, integrator_, kick, !finish, record_contacts_);
     gather_forces();
     drifted_ = !finish;
-    if (!drifted_) return;
-    // After the region: a block's shared chunks may have been drifted by another thread.
-    for (int t = 0; t < params_.threads; ++t) fold_displacements(t);
-    combine_displacements();
+    if (drifted_) accept_displacements(single_.displacements());
 }
 
-// The kick-drift of the chunks of the thread's block that start in [from, to), each sum
-// into the chunk's slot.
-template <bool kPendingKick>
-void Engine::drift_chunks(int thread, std::size_t from, std::size_t to) {
-    const std::size_t first = state_.block[thread], last = state_.block[thread + 1];
-    auto& chunks = displacement_parts_[thread].chunks;
-    for (std::size_t c = from; c < to; c += kChunk)
-        chunks[(c - first) / kChunk] = integrator_.kick_drift<kPendingKick>(
-            state_, c, std::min(c + kChunk, last), state_.mean_displacement);
-}
-
-void Engine::kick_drift_pass(int thread) {
-    drift_chunks<false>(thread, state_.block[thread], state_.block[thread + 1]);
-    fold_displacements(thread);
-}
-
-void Engine::fold_displacements(int thread) {
-    DriftPart& d = displacement_parts_[thread];
-    d.total = {};
-    for (const DisplacementSum& c : d.chunks) fold(d.total, c);
-}
-
-// The grains' mean displacement from their sum (one rounding, wherever it is taken).
-Vec3 Engine::mean_displacement(Vec3 sum) const {
-    return (1.0 / static_cast<double>(state_.particles.size())) * sum;
-}
-
-void Engine::combine_displacements() {
-    Vec3 sum{};
-    bool stale = false;
-    for (const DriftPart& d : displacement_parts_) {
-        sum += d.total.sum;
-        stale = stale || d.total.stale;
-    }
+void Engine::accept_displacements(const DisplacementSum& total) {
     previous_mean_displacement_ = state_.mean_displacement;
-    state_.mean_displacement = mean_displacement(sum);
-    stale_ = stale ||
+    state_.mean_displacement = mean_displacement(total.sum, state_.particles.size());
+    stale_ = total.stale ||
              !(norm2(state_.mean_displacement) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
 }
 
@@ -302,7 +261,7 @@ EngineState Engine::state() const {
 Engine::Engine(const EngineParams& params, EngineState s)
     : params_(params), state_(std::move(s)),
       interactions_(params, largest_radius(state_.particles)),
-      integrator_(params.dt, params.gravity) {
+      integrator_(params.dt, params.gravity), single_(std::max(1, params.threads)) {
     EngineState& e = state_;
     const std::size_t n = e.particles.size();
     const auto sized = [n](std::size_t size) { return size == n; };
@@ -320,12 +279,10 @@ Engine::Engine(const EngineParams& params, EngineState s)
     ok = ok && e.boundary_history.fits(n, interactions_.boundaries().slots(), layout,
                                        params_.base.x.size());
     if (!ok) throw std::invalid_argument("inconsistent engine state");
-    loads_.resize(params_.threads);
-    displacement_parts_.resize(params_.threads);
     // The row split is kept when the thread count is the same (bitwise-identical
     // continuation); otherwise it is recomputed.
     if (e.block.size() == static_cast<std::size_t>(params_.threads) + 1 && e.block.back() == n)
-        size_thread_buffers();
+        prepare_schedules();
     else
         balance_threads();
 }
@@ -341,83 +298,12 @@ StepView Engine::view() const {
 }
 
 void Engine::compute_forces() {
-#pragma omp parallel num_threads(params_.threads)
-    {
-        const int t = omp_get_thread_num();
-        reset_loads(t);
-        force_pass(t, 0.0, false);
-    }
+    single_.forces(state_, interactions_, integrator_, 0.0, false, record_contacts_, true);
     gather_forces();
 }
 
-// Gravity on the thread's block (kick_drift does the same).
-void Engine::reset_loads(int thread) {
-    integrator_.reset_loads(state_.particles, state_.block[thread], state_.block[thread + 1]);
-}
-
-// The loads of one thread's rows (its block's own loads start from gravity, see
-// reset_loads), then (after a barrier of the enclosing parallel region) its share of the
-// chunks earlier threads' rows reach (their interface loads added, then their kick-drift
-// with `drift`) and the second half kick of its block's other grains.
-void Engine::force_pass(int t, double kick, bool drift) {
-    ThreadLoads& l = loads_[t];
-    // A thread writes the loads of its own block directly, and those it puts on grains past
-    // its block into its interface buffer.
-    for (auto* a : {&l.fx, &l.fy, &l.fz, &l.tx, &l.ty, &l.tz}) std::fill(a->begin(), a->end(), 0.0);
-    l.boundary = {};
-    l.max_overlap = 0.0;
-    contact_forces(t, drift);
-#pragma omp barrier
-    // The chunks earlier threads' rows reach are complete only now: each thread finishes an
-    // equal share of them, whichever block they are in (the operations on a grain are the
-    // same whoever does them; left to their owner, they kept the others waiting: measured
-    // 0.2 s of 3 s on the second of two threads).
-    const std::size_t shared = shared_chunks_.size();
-    const auto threads = static_cast<std::size_t>(params_.threads);
-    const auto share = static_cast<std::size_t>(t);
-    for (std::size_t s = shared * share / threads; s < shared * (share + 1) / threads; ++s)
-        finish_shared_chunk(shared_chunks_[s], kick, drift);
-    if (kick == 0.0) return; // no second half kick (see step_once)
-    integrator_.kick(state_.particles, shared_end(t), state_.block[t + 1], kick);
-}
-
-// What earlier threads' rows put on the chunk (always in thread order: bitwise
-// reproducible), then its kick-drift (`drift`) or its second half kick.
-void Engine::finish_shared_chunk(SharedChunk chunk, double kick, bool drift) {
-    const std::size_t first = chunk.first,
-                      last = std::min(first + kChunk, state_.block[chunk.thread + 1]);
-    for (int u = 0; u < chunk.thread; ++u) {
-        const ThreadLoads& o = loads_[u];
-        const std::size_t begin = std::max(first, o.first);
-        const std::size_t end = std::min(last, o.first + o.fx.size());
-        for (std::size_t i = begin; i < end; ++i) {
-            const std::size_t q = i - o.first;
-            state_.particles.fx[i] += o.fx[q];
-            state_.particles.fy[i] += o.fy[q];
-            state_.particles.fz[i] += o.fz[q];
-            state_.particles.tx[i] += o.tx[q];
-            state_.particles.ty[i] += o.ty[q];
-            state_.particles.tz[i] += o.tz[q];
-        }
-    }
-    if (drift) drift_chunks<true>(chunk.thread, first, last);
-    if (kick != 0.0) integrator_.kick(state_.particles, first, last, kick);
-}
-
 void Engine::gather_forces() {
-    state_.boundary = {};
-    state_.max_overlap = 0.0;
-    for (const ThreadLoads& l : loads_) {
-        state_.boundary += l.boundary;
-        state_.max_overlap = std::max(state_.max_overlap, l.max_overlap);
-    }
-    if (record_contacts_) {
-        contacts_.clear();
-        for (ThreadLoads& l : loads_) {
-            contacts_.insert(contacts_.end(), l.contacts.begin(), l.contacts.end());
-            l.contacts.clear();
-        }
-    }
+    single_.gather(state_.boundary, state_.max_overlap, record_contacts_ ? &contacts_ : nullptr);
     check_overlap(state_.max_overlap, state_.step);
 }
 
@@ -429,39 +315,6 @@ void Engine::check_overlap(double max_overlap, std::uint64_t step) const {
           << params_.overlap_limit
           << "): contacts are too soft for these impacts, or the time step too long";
         throw SimulationFault(s.str());
-    }
-}
-
-// The first grain of the thread's block that no earlier thread's rows reach.
-std::size_t Engine::unshared_begin(int thread) const {
-    std::size_t end = state_.block[thread];
-    for (int u = 0; u < thread; ++u) end = std::max(end, loads_[u].first + loads_[u].fx.size());
-    return std::min(end, state_.block[thread + 1]);
-}
-
-// The start of the thread's first chunk that no earlier thread's rows reach (chunks count
-// from the block's start).
-std::size_t Engine::shared_end(int thread) const {
-    const std::size_t first = state_.block[thread];
-    const std::size_t chunks = (unshared_begin(thread) - first + kChunk - 1) / kChunk;
-    return std::min(first + chunks * kChunk, state_.block[thread + 1]);
-}
-
-// Grain-grain contacts row by row, each row followed by its grain's wall contacts: the
-// grain's loads are complete for this thread once its row is done (a half list: later rows
-// never reach it), so the walls add theirs in the same order as a separate pass would, while
-// the grain's data are in cache. Each chunk of rows is followed, with `drift`, by its grains'
-// kick-drift once no row left reads or loads them: rows only reach later grains, so after the
-// chunk's rows its grains' loads are complete, unless an earlier thread's rows reach them (those
-// wait for the barrier, see force_pass).
-void Engine::contact_forces(int thread, bool drift) {
-    ThreadLoads& l = loads_[thread];
-    const std::size_t end = state_.block[thread + 1];
-    const std::size_t first_unshared = shared_end(thread);
-    for (std::size_t c = state_.block[thread]; c < end; c += kChunk) {
-        const std::size_t c_end = std::min(c + kChunk, end);
-        interactions_.rows(state_, c, c_end, end, l, record_contacts_);
-        if (drift && c >= first_unshared) drift_chunks<true>(thread, c, c_end);
     }
 }
 

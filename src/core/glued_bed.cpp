@@ -31,6 +31,7 @@ GluedBed::GluedBed(const Channel& channel, BaseGrains grains, double max_radius)
         grains_.x.size() >= UINT32_MAX)
         throw std::invalid_argument("inconsistent bumpy base");
     lookup_ = BaseLookup(channel_, grains_, max_radius + grains_.radius);
+    top_ = 2.0 * grains_.radius;
 }
 
 int BaseLookup::cell_x(double x) const {

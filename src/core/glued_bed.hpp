@@ -85,8 +85,12 @@ public:
 
     bool empty() const { return grains_.empty(); }
     const BaseGrains& grains() const { return grains_; }
+    // A point's separation from glued grain b's centre (see glued_separation).
+    Vec3 separation(std::uint32_t b, double x, double y, double z) const {
+        return glued_separation(channel_, grains_, b, x, y, z);
+    }
     // The height of the glued grains' tops above the base plane (0 without a bed).
-    double top() const { return empty() ? 0.0 : 2.0 * grains_.radius; }
+    double top() const { return top_; }
 
     // Grain i's contacts with the glued grains, with the wall law: those its slots hold first
     // (in slot order; a slot whose contact opened is freed), then the new ones the lookup
@@ -101,6 +105,7 @@ private:
     Channel channel_;
     BaseGrains grains_;
     BaseLookup lookup_;
+    double top_ = 0.0; // (a member: the boundary test reads it for every grain near a wall)
 };
 
 template <class Law>
@@ -112,7 +117,7 @@ void GluedBed::contacts(const Law& law, const Particles& p, std::size_t i, Bound
     Mask& touching = history.touching[i];
     // The contact with glued grain b, history in slot s (or none): false if it is open.
     const auto contact = [&](std::uint32_t b, int s) {
-        const Vec3 sep = glued_separation(channel_, grains_, b, p.x[i], p.y[i], p.z[i]);
+        const Vec3 sep = separation(b, p.x[i], p.y[i], p.z[i]);
         const double d2 = norm2(sep);
         if (d2 >= reach * reach) return false;
         const double d = std::sqrt(d2);

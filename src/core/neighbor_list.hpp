@@ -8,6 +8,8 @@
 #include "core/contact_history.hpp"
 #include "core/particles.hpp"
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -38,6 +40,15 @@ public:
     // For a reader of saved lists, which fills them in place.
     GrainVector<std::uint32_t>& partners() { return partner_; }
     GrainVector<std::uint32_t>& row_starts() { return row_start_; }
+
+    // 1 + the largest partner of rows [first, last) (0 for none): the grains they reach.
+    std::size_t reach(std::size_t first, std::size_t last) const {
+        std::size_t r = 0;
+        if (first >= last) return r;
+        for (std::uint32_t k = row_begin(first); k < row_end(last - 1); ++k)
+            r = std::max<std::size_t>(r, partner_[k] + 1);
+        return r;
+    }
 
     // Whether it is a list of n grains whose histories are laid out as `layout`.
     bool fits(std::size_t n, const HistoryLayout& layout) const {

@@ -12,7 +12,9 @@ namespace chuteflow::core {
 
 ReferenceStepper::ReferenceStepper(const EngineParams& params, Particles initial)
     : params_(params), p_(std::move(initial)),
-      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)) {
+      laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)),
+      boundaries_(params,
+                  p_.size() > 0 ? *std::max_element(p_.radius.begin(), p_.radius.end()) : 0.0) {
     compute_loads();
 }
 
@@ -100,7 +102,7 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
     }
     // The base and the side walls (the engine's planes, in its slot order).
     boundary_ = {};
-    const ChannelPlanes planes = channel_planes(params_.channel);
+    const ChannelPlanes& planes = boundaries_.planes;
     for (std::size_t i = 0; i < n; ++i) {
         const double r = p.radius[i];
         for (int w = 0; w < static_cast<int>(planes.count); ++w) {
@@ -117,11 +119,12 @@ void ReferenceStepper::compute_loads(const LawPair<Law>& laws) {
         }
     }
     // The glued grains of a bumpy base (every one tested), with the wall law.
-    const BaseGrains& base = params_.base;
+    const GluedBed& bed = boundaries_.bed;
+    const BaseGrains& base = bed.grains();
     for (std::size_t i = 0; i < n; ++i) {
         const double r = p.radius[i], rb = base.radius;
         for (std::uint32_t b = 0; b < base.x.size(); ++b) {
-            const Vec3 sep = glued_separation(params_.channel, base, b, p.x[i], p.y[i], p.z[i]);
+            const Vec3 sep = bed.separation(b, p.x[i], p.y[i], p.z[i]);
             const double d2 = norm2(sep);
             if (d2 >= (r + rb) * (r + rb)) continue;
             const double d = std::sqrt(d2);

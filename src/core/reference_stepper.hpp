@@ -5,6 +5,7 @@
 // grain tested) and the side walls. Slow (N^2 per step) and plainly right: the tests check
 // Engine's fast path against it over short runs, to round-off, for every law and base; a new
 // law or base is tried here first.
+#include "core/boundaries.hpp"
 #include "core/contact_laws.hpp"
 #include "core/engine.hpp"
 #include "core/observer.hpp"
@@ -35,6 +36,7 @@ private:
     EngineParams params_;
     Particles p_;
     ContactLaws laws_;
+    Boundaries boundaries_; // the engine's types; every plane and glued grain tested
     // Contact history (the law's components) of each touching pair (lower id, higher id), as
     // seen from the lower id's grain, and of each grain (id) against each wall (0 base,
     // 1 y = 0, 2 y = W) and each glued base grain (3 + its index).

@@ -99,10 +99,4 @@ void VerletIntegrator::reset_loads(Particles& p, std::size_t first, std::size_t 
     for (std::size_t i = first; i < last; ++i) k.reset_loads(i, gravity_);
 }
 
-void fold(DisplacementSum& total, const DisplacementSum& chunk) {
-    total.sum += chunk.sum;
-    total.excursion = std::max(total.excursion, chunk.excursion);
-    total.stale = total.stale || chunk.stale;
-}
-
 } // namespace chuteflow::core

@@ -8,6 +8,7 @@
 #include "core/particles.hpp"
 #include "core/vec3.hpp"
 
+#include <algorithm>
 #include <cstddef>
 
 namespace chuteflow::core {
@@ -18,9 +19,22 @@ struct DisplacementSum {
     double excursion = 0; // largest |displacement - c|^2 (kick_drift with kExcursion)
     bool stale = false;   // some |displacement - c| > skin / 2, or NaN
 };
+// Above this common displacement of the grains since the last rebuild, positions are wrapped
+// back into the primary cell (a rebuild) even though the list is still valid.
+inline constexpr double kMaxCommonDisplacement = 2.0;
+
+// The grains' mean displacement from their sum (one rounding, wherever it is taken).
+inline Vec3 mean_displacement(Vec3 sum, std::size_t grains) {
+    return (1.0 / static_cast<double>(grains)) * sum;
+}
+
 // `chunk`'s into `total` (the schedules fold chunks in chunk order, then threads in thread
 // order, so the sum rounds the same whichever pass drifted the grains).
-void fold(DisplacementSum& total, const DisplacementSum& chunk);
+inline void fold(DisplacementSum& total, const DisplacementSum& chunk) {
+    total.sum += chunk.sum;
+    total.excursion = std::max(total.excursion, chunk.excursion);
+    total.stale = total.stale || chunk.stale;
+}
 
 class VerletIntegrator {
 public:

@@ -18,120 +18,121 @@
 // step, or when an overlap passes the bound, the sweep is undone from a snapshot front 0
 // takes chunk by chunk; the fronts before the first that failed are swept again on their
 // own and the failed step taken alone (with fewer than two, the steps one at a time).
-#include "core/engine.hpp"
+#include "core/multi_front_schedule.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace chuteflow::core {
 
-int Engine::fronts_for(std::uint64_t s, std::uint64_t steps,
-                       std::span<Observer* const> observers) const {
-    if (params_.threads != 1 || !drifted_ || stale_ || list_unknown_ || state_.step < multi_from_)
-        return 1;
+void MultiFrontSchedule::prepare(const EngineState& s) {
+    const std::size_t n = s.particles.size(), chunks = (n + kChunk - 1) / kChunk;
+    reach_.assign(chunks, 0);
+    std::size_t reach = 0;
+    for (std::size_t q = 0; q < chunks; ++q) {
+        const std::size_t first = q * kChunk, last = std::min(first + kChunk, n);
+        reach = std::max({reach, s.list.reach(first, last), last});
+        reach_[q] = static_cast<std::uint32_t>(reach);
+    }
+}
+
+int MultiFrontSchedule::fronts_for(std::uint64_t step, std::uint64_t s, std::uint64_t steps,
+                                   std::span<Observer* const> observers) const {
+    if (step < multi_from_) return 1;
     int fronts = 0;
-    // Every step of the sweep must be one nobody looks at (see advance).
     while (fronts < kMaxFronts && s + fronts + 1 < steps) {
         for (Observer* o : observers)
-            if (o->reads_grains(state_.step + fronts + 1) ||
-                o->reads_contacts(state_.step + fronts + 1))
+            if (o->reads_grains(step + fronts + 1) || o->reads_contacts(step + fronts + 1))
                 return fronts;
         ++fronts;
     }
     return fronts;
 }
 
-void Engine::update_reach() {
-    const std::size_t n = state_.particles.size(), chunks = (n + kChunk - 1) / kChunk;
-    reach_.assign(chunks, 0);
-    std::size_t reach = 0;
-    for (std::size_t q = 0; q < chunks; ++q) {
-        const std::size_t first = q * kChunk, last = std::min(first + kChunk, n);
-        reach = std::max({reach, row_reach(first, last), last});
-        reach_[q] = static_cast<std::uint32_t>(reach);
-    }
-}
-
 namespace {
-std::array<double*, 9> grain_arrays(Particles& p) {
-    return {p.x.data(),  p.y.data(),  p.z.data(),  p.vx.data(), p.vy.data(),
-            p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data()};
+// x, y, z, v, w of the grains (const or not, as the particles).
+template <class P>
+auto grain_arrays(P& p) {
+    return std::array{p.x.data(),  p.y.data(),  p.z.data(),  p.vx.data(), p.vy.data(),
+                      p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data()};
 }
 } // namespace
 
 // What front 0 changes in grains [first, last) and their rows: kinematics, the rows' shear
 // histories, the wall histories (only where a wall bit is set: elsewhere they are zero).
-void Engine::save_chunk(std::size_t first, std::size_t last) {
-    const auto grain = grain_arrays(state_.particles);
+void MultiFrontSchedule::save_chunk(const EngineState& s, std::size_t first, std::size_t last,
+                                    int slots) {
+    const auto grain = grain_arrays(s.particles);
     for (std::size_t a = 0; a < grain.size(); ++a)
         std::copy(grain[a] + first, grain[a] + last, rollback_.grain[a].data() + first);
-    rollback_.pairs.copy_range(state_.list.history(), state_.list.row_begin(first),
-                               state_.list.row_begin(last));
-    rollback_.boundary.save(state_.boundary_history, first, last,
-                            interactions_.boundaries().slots());
+    rollback_.pairs.copy_range(s.list.history(), s.list.row_begin(first), s.list.row_begin(last));
+    rollback_.boundary.save(s.boundary_history, first, last, slots);
 }
 
-void Engine::roll_back() {
-    const std::size_t n = state_.particles.size();
-    const auto grain = grain_arrays(state_.particles);
+void MultiFrontSchedule::roll_back(EngineState& s, const VerletIntegrator& integrator, int slots) {
+    const std::size_t n = s.particles.size();
+    const auto grain = grain_arrays(s.particles);
     for (std::size_t a = 0; a < grain.size(); ++a)
         std::copy(rollback_.grain[a].begin(), rollback_.grain[a].begin() + n, grain[a]);
-    state_.list.history().copy_range(rollback_.pairs, 0, state_.list.pairs());
-    state_.boundary_history.restore(rollback_.boundary, n, interactions_.boundaries().slots());
+    s.list.history().copy_range(rollback_.pairs, 0, s.list.pairs());
+    s.boundary_history.restore(rollback_.boundary, n, slots);
     // A sweep starts on loads reset to gravity (the previous drift did it).
-    reset_loads(0);
+    integrator.reset_loads(s.particles, 0, n);
 }
 
-int Engine::multi_step(int fronts) {
-    const std::size_t n = state_.particles.size(), chunks = reach_.size();
+MultiFrontSchedule::Sweep MultiFrontSchedule::sweep(int fronts, EngineState& s, Vec3 previous_mean,
+                                                    const ContactPass& interactions,
+                                                    const VerletIntegrator& integrator,
+                                                    double overlap_limit, int slots, bool record) {
+    const std::size_t n = s.particles.size(), chunks = reach_.size();
     for (auto& a : rollback_.grain) a.resize(n);
-    if (rollback_.pairs.layout() != state_.list.history().layout())
-        rollback_.pairs = ContactHistory(state_.list.history().layout());
-    rollback_.pairs.resize(state_.list.pairs());
-    rollback_.boundary.size_as(state_.boundary_history, n, interactions_.boundaries().slots());
-    const Vec3 per_step = state_.mean_displacement - previous_mean_displacement_;
+    if (rollback_.pairs.layout() != s.list.history().layout())
+        rollback_.pairs = ContactHistory(s.list.history().layout());
+    rollback_.pairs.resize(s.list.pairs());
+    rollback_.boundary.size_as(s.boundary_history, n, slots);
+    const Vec3 per_step = s.mean_displacement - previous_mean;
     for (int m = 0; m < fronts; ++m) {
         Front& f = fronts_[m];
         f.loads.boundary = {};
         f.loads.max_overlap = 0.0;
         f.total = {};
         // Front 0's c is the single step's own; the others' a prediction.
-        f.reference = m == 0 ? state_.mean_displacement
-                             : state_.mean_displacement + static_cast<double>(m) * per_step;
+        f.reference =
+            m == 0 ? s.mean_displacement : s.mean_displacement + static_cast<double>(m) * per_step;
     }
 
     std::array<std::size_t, kMaxFronts> done{}; // chunks each front has drifted
-    const auto sweep = [&](int m) {
+    const auto advance = [&](int m) {
         const std::size_t q = done[m]++, first = q * kChunk, last = std::min(first + kChunk, n);
         Front& f = fronts_[m];
-        if (m == 0) save_chunk(first, last);
-        interactions_.rows(state_, first, last, n, f.loads, record_contacts_);
-        fold(f.total, integrator_.kick_drift<true, true>(state_, first, last, f.reference));
+        if (m == 0) save_chunk(s, first, last, slots);
+        interactions.rows(s, first, last, n, f.loads, record);
+        fold(f.total, integrator.kick_drift<true, true>(s, first, last, f.reference));
     };
     while (done[fronts - 1] < chunks) {
-        if (done[0] < chunks) sweep(0);
+        if (done[0] < chunks) advance(0);
         for (int m = 1; m < fronts; ++m)
             while (done[m] < done[m - 1] &&
                    (done[m - 1] == chunks || reach_[done[m]] <= done[m - 1] * kChunk))
-                sweep(m);
+                advance(m);
     }
 
     // The single steps' decisions, where they can be told.
-    const double limit = 0.5 * state_.list_skin;
+    const double limit = 0.5 * s.list_skin;
     constexpr double kRounding = 1e-9; // relative margin for the rounding of |d - c|
-    // The mean drift after each front's drift, summed and rounded as combine_displacements does.
+    // The mean drift after each front's drift, summed and rounded as the single step's is.
     std::array<Vec3, kMaxFronts> after{};
     for (int m = 0; m < fronts; ++m) {
         Vec3 sum{};
         sum += fronts_[m].total.sum;
-        after[m] = mean_displacement(sum);
+        after[m] = mean_displacement(sum, n);
     }
     bool keep = true, stale = false;
     int good = 0; // fronts before the first that failed
     for (int m = 0; m < fronts && keep; ++m) {
         const Front& f = fronts_[m];
         // The single step tests front m's drift against the mean drift before it.
-        const Vec3 c = m == 0 ? state_.mean_displacement : after[m - 1];
+        const Vec3 c = m == 0 ? s.mean_displacement : after[m - 1];
         const bool drifted_far =
             !(norm2(after[m]) <= kMaxCommonDisplacement * kMaxCommonDisplacement);
         const double error = std::sqrt(norm2(c - f.reference));
@@ -139,32 +140,26 @@ int Engine::multi_step(int fronts) {
         const bool passed =
             m == 0 ? !f.total.stale : !f.total.stale && (largest + error) * (1 + kRounding) < limit;
         const bool failed = m == 0 ? f.total.stale : (largest - error) > limit * (1 + kRounding);
-        keep = f.loads.max_overlap <= params_.overlap_limit &&
+        keep = f.loads.max_overlap <= overlap_limit &&
                (m + 1 < fronts ? passed && !drifted_far : passed || failed || drifted_far);
         stale = !passed || drifted_far;
         if (keep) good = m + 1;
     }
     if (!keep) {
-        roll_back();
+        roll_back(s, integrator, slots);
         ++rollbacks_;
         if (good < 2) {
-            multi_from_ = state_.step + static_cast<std::uint64_t>(fronts);
-            return 0;
+            multi_from_ = s.step + static_cast<std::uint64_t>(fronts);
+            return {};
         }
         // The good fronts make a sweep of their own; the step that failed is taken alone.
-        const int taken = multi_step(good);
-        multi_from_ = state_.step + static_cast<std::uint64_t>(taken) + 1;
-        return taken;
+        const Sweep kept =
+            sweep(good, s, previous_mean, interactions, integrator, overlap_limit, slots, record);
+        multi_from_ = s.step + static_cast<std::uint64_t>(kept.taken) + 1;
+        return kept;
     }
-    const Front& last = fronts_[fronts - 1];
-    displacement_parts_[0].total = last.total;
-    combine_displacements(); // state_.mean_displacement from the last front's sums
-    previous_mean_displacement_ = after[fronts - 2];
-    stale_ = stale;
-    state_.boundary = last.loads.boundary;
-    state_.max_overlap = last.loads.max_overlap;
-    multi_steps_ += static_cast<std::uint64_t>(fronts);
-    return fronts;
+    steps_ += static_cast<std::uint64_t>(fronts);
+    return {fronts, fronts_[fronts - 1].total, after[fronts - 2], stale};
 }
 
 } // namespace chuteflow::core
