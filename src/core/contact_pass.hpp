@@ -1,9 +1,10 @@
 #pragma once
 // The interactions of a step: the grain-grain contacts of a range of the list's rows and each
-// row's grain's boundary contacts, their loads added where each reaction goes. The engine's
-// schedules (core/engine*.cpp) decide which rows are computed when, by which thread, and
-// what is done with the grains between; this computes them, the same way for every schedule.
-// The physics of each contact is core/contact_kinematics.hpp's and the law's.
+// row's grain's boundary contacts, their loads added where each reaction goes. The schedules
+// (core/single_step_schedule.*, core/multi_front_schedule.*) decide which rows are computed
+// when, by which thread, and what is done with the grains between; this computes them, the
+// same way for every schedule. The physics of each contact is core/contact_kinematics.hpp's
+// and the law's.
 #include "core/boundaries.hpp"
 #include "core/boundary_forces.hpp"
 #include "core/channel.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // Velocity Verlet on translations and rotations, over ranges of grains: the half kicks, the
 // drift with its share of the neighbour list's validity test, and the loads' reset to the
-// weights. The engine's schedules (core/engine*.cpp) decide which range gets what, and when;
+// weights. The schedules (core/*_schedule.*) decide which range gets what, and when;
 // the operations on a grain are always these, in this order, so every schedule gives the same
 // trajectory to the bit.
 #include "core/engine_state.hpp"
