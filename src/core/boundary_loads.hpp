@@ -32,10 +32,18 @@ struct BoundaryLoads {
         torque += r * c.torque_per_radius;
         if constexpr (Law::kRolling) torque += c.rolling_torque;
         bodies.on(body) += -c.force;
-        if (recorded)
-            recorded->push_back(
-                {static_cast<std::uint32_t>(i), ContactForce::of(body), c.force, branch()});
+        if (recorded) [[unlikely]]
+            record(*recorded,
+                   {static_cast<std::uint32_t>(i), ContactForce::of(body), c.force, branch()});
         max_overlap = std::max(max_overlap, overlap);
+    }
+
+private:
+    // Out of the loops' way: inlined there, the vector's growth path cost the two-thread
+    // flowing protocol 4-5 % (measured in turns); the steps that record contacts are few.
+    [[gnu::noinline, gnu::cold]] static void record(std::vector<ContactForce>& to,
+                                                    const ContactForce& c) {
+        to.push_back(c);
     }
 };
 
