@@ -15,11 +15,6 @@ std::string describe_grain(const Particles& p, std::size_t i) {
     return s.str();
 }
 
-// The largest grain's radius (0 for none).
-double largest_radius(const Particles& p) {
-    return p.size() > 0 ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
-}
-
 } // namespace
 
 Engine::Engine(const EngineParams& params, Particles initial)

@@ -3,6 +3,7 @@
 // and the compiler can vectorise the per-grain loops (integrator, wall contacts).
 #include "core/staggered_allocator.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -41,5 +42,10 @@ struct Particles {
     // Applies `order` (new index -> old index) to every per-grain array.
     void permute(const std::vector<std::uint32_t>& order);
 };
+
+// The largest grain's radius (0 for none).
+inline double largest_radius(const Particles& p) {
+    return p.size() > 0 ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
+}
 
 } // namespace chuteflow::core

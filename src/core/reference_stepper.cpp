@@ -13,8 +13,7 @@ namespace chuteflow::core {
 ReferenceStepper::ReferenceStepper(const EngineParams& params, Particles initial)
     : params_(params), p_(std::move(initial)),
       laws_(make_contact_laws(params.grain_contact, params.boundary_contact, params.dt)),
-      boundaries_(params,
-                  p_.size() > 0 ? *std::max_element(p_.radius.begin(), p_.radius.end()) : 0.0) {
+      boundaries_(params, largest_radius(p_)) {
     compute_loads();
 }
 
