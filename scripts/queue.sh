@@ -22,7 +22,7 @@ QUEUE=(
   "reduced_refine|examples/reduced_refine_sweep.toml|1|15" # refinement on the reduced sweep
   "stress_points|examples/stress_sweep.toml|1|19"          # docs/rheology.md's (26, 4)
   "vl_sensitivity|examples/vl_sensitivity.points|1|10"     # docs/validation.md's V_L offset
-  "regime_search|examples/regime_search.points|1|15"       # A, S, B and (18, 5) at random
+  "regime_search|examples/regime_search.points|1|10"       # A, S, B and (18, 5) at random
   "continuation_check|examples/continuation_check.points|1|12" # chained vs lattice starts
 )
 

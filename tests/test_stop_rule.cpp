@@ -233,6 +233,44 @@ TEST(StopRule, TheWindowDoublesUntilKnownAndTheCapEndsIt) {
     EXPECT_EQ(state.reason, StopReason::saturated);
 }
 
+// The log's lines name what was decided, and why a window doubled.
+TEST(StopRule, EachDecisionIsDescribedOnceAndWhyAWindowDoubled) {
+    StopState before;
+    StopState after = before;
+    EXPECT_EQ(describe_change(before, after), "");
+    after.averaging = true;
+    after.saturated_at = 237;
+    after.half = kFirstHalfWindow;
+    after.remaining = 0.2921;
+    after.tolerance = 0.2946;
+    EXPECT_EQ(describe_change(before, after),
+              "saturated at t = 237 (transient left 0.292, below 0.295): window [237, 337]");
+    before = after;
+    WindowVerdict v;
+    v.unmet = "vx_halves, oscillation_periods";
+    v.least_window = 256.8;
+    v.first_half = "C";
+    v.second_half = "R";
+    judge(after, v);
+    EXPECT_EQ(describe_change(before, after),
+              "window [237, 337] not known (vx_halves, oscillation_periods; the oscillations ask "
+              "a window of 256.8; halves C, R): doubled to [237, 437]");
+    before = after;
+    judge(after, judge_window(evidence_within_targets()));
+    EXPECT_EQ(describe_change(before, after), "window [237, 437] known: stop (saturated)");
+    EXPECT_EQ(describe_change(after, after), "");
+    StopState never;
+    StopState capped = never;
+    reach_cap(capped);
+    EXPECT_EQ(describe_change(never, capped),
+              "the cap reached, not yet known (not saturated): stop");
+    StopState resting = never;
+    resting.averaging = resting.at_rest = true;
+    resting.saturated_at = 60;
+    resting.half = 0.5 * kRestAveraging;
+    EXPECT_EQ(describe_change(never, resting), "at rest at t = 60: averaging to 110");
+}
+
 TEST(StopRecord, RoundTripsEveryFieldAndRefusesABadOne) {
     StopState s;
     s.averaging = true;
@@ -289,8 +327,14 @@ TEST(KnownStop, ARunStopsAtItsVerdictAndResumesAndAnalyzesToTheSameFiles) {
     const fs::path root = fs::temp_directory_path() / "chuteflow_known_stop";
     fs::remove_all(root);
     const fs::path ref = root / "reference", cut = root / "cut", copy = root / "copy";
-    ASSERT_EQ(shell(rest_bed_cmd(ref)).status, 0);
+    const chuteflow::testing::Result run = shell(rest_bed_cmd(ref));
+    ASSERT_EQ(run.status, 0);
     const StopState s = io::parse_stop_record(slurp(ref / "stop.toml"), "stop.toml");
+    // Its log says where it saturated and why it stopped.
+    EXPECT_NE(run.output.find(fmt::format("chuteflow: saturated at t = {:g}", s.saturated_at)),
+              std::string::npos)
+        << run.output;
+    EXPECT_NE(run.output.find("known: stop (rest)"), std::string::npos) << run.output;
     EXPECT_EQ(s.reason, StopReason::rest) << slurp(ref / "stop.toml");
     EXPECT_TRUE(s.at_rest);
     EXPECT_GE(s.saturated_at, kSaturationTrendWindow);

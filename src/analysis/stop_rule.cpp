@@ -1,5 +1,7 @@
 #include "analysis/stop_rule.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -127,6 +129,35 @@ void judge(StopState& state, const WindowVerdict& v) {
 
 void reach_cap(StopState& state) {
     if (!state.done()) state.reason = StopReason::cap;
+}
+
+std::string describe_change(const StopState& before, const StopState& after) {
+    if (after.averaging && !before.averaging) {
+        if (after.at_rest)
+            return fmt::format("at rest at t = {:g}: averaging to {:g}", after.saturated_at,
+                               after.window_end());
+        return fmt::format("saturated at t = {:g} (transient left {:.3g}, below {:.3g}): "
+                           "window [{:g}, {:g}]",
+                           after.saturated_at, after.remaining, after.tolerance, after.saturated_at,
+                           after.window_end());
+    }
+    if (after.done() && !before.done()) {
+        if (after.reason == StopReason::cap)
+            return fmt::format("the cap reached, not yet known ({}): stop",
+                               after.unmet.empty() ? "not saturated" : after.unmet);
+        return fmt::format("window [{:g}, {:g}] known: stop ({})", after.saturated_at,
+                           after.window_end(), stop_reason_name(after.reason));
+    }
+    if (after.averaging && after.half > before.half) {
+        std::string why = after.unmet;
+        if (after.least_window > 0)
+            why += fmt::format("; the oscillations ask a window of {:.4g}", after.least_window);
+        return fmt::format("window [{:g}, {:g}] not known ({}; halves {}, {}): doubled to "
+                           "[{:g}, {:g}]",
+                           after.saturated_at, after.midpoint(), why, after.first_half,
+                           after.second_half, after.saturated_at, after.window_end());
+    }
+    return {};
 }
 
 } // namespace chuteflow::analysis

@@ -127,4 +127,10 @@ void judge(StopState& state, const WindowVerdict& v);
 // At the cap, not yet known: stop there.
 void reach_cap(StopState& state);
 
+// What the rule decided between two of its states, for a run's log (one line, no newline):
+// saturation or rest seen and the window planned, a window judged not yet known and why (so
+// that a long window can be traced to the tests that asked it), the stop. Empty where
+// nothing changed.
+std::string describe_change(const StopState& before, const StopState& after);
+
 } // namespace chuteflow::analysis

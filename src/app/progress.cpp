@@ -58,6 +58,11 @@ void ProgressReporter::report(const core::StepView& view) {
         out_ << line << '\n' << std::flush;
 }
 
+void ProgressReporter::note(const std::string& line) {
+    if (terminal_) out_ << '\r';
+    out_ << line << (terminal_ ? "\x1b[K\n" : "\n") << std::flush;
+}
+
 void ProgressReporter::finish(const core::StepView& view) {
     report(view);
     if (terminal_) out_ << '\n' << std::flush;

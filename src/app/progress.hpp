@@ -23,6 +23,9 @@ public:
     static constexpr double kTerminalInterval = 1.0, kPlainInterval = 30.0;
     void on_step(const core::StepView& view) override;
     bool reads_grains(std::uint64_t) const override { return false; } // time only
+    // A line of its own between the progress lines (on a terminal over the bar, which the
+    // next report draws again below it).
+    void note(const std::string& line);
     // Ends the in-place line (a terminal) once the run is over.
     void finish(const core::StepView& view);
     double elapsed_s() const;

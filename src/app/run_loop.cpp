@@ -175,7 +175,12 @@ void RunLoop::after_sample(std::uint64_t step) {
         field_observer_.set_window(engine_.time(), engine_.time() + c.output.field_window);
         end_step_ = std::min(run_.total_steps, step + steps_of(c.output.field_window));
     }
-    if (known_) end_step_ = known_->after_sample(step, sink_.columns(), end_step_);
+    if (known_) {
+        const analysis::StopState before = known_->state();
+        end_step_ = known_->after_sample(step, sink_.columns(), end_step_);
+        const std::string change = analysis::describe_change(before, known_->state());
+        if (options_.log && !change.empty()) progress_.note("chuteflow: " + change);
+    }
     progress_.set_end(end_step_);
     if (snapshots_ && step % run_.snapshot_every == 0) snapshots_->write(engine_);
     if (frames_ && step % run_.frame_every == 0) {
