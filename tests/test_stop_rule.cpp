@@ -196,13 +196,24 @@ TEST(StopRule, AnOscillatingFlowAveragesThreeWholePeriods) {
     EXPECT_DOUBLE_EQ(v.least_window, 240);
     e.window = 400;
     EXPECT_TRUE(judge_window(e).known);
-    // A coherent lateral swing of the core (com_y) counts likewise; an incoherent one not.
+    // A coherent lateral swing (com_y's, or the core's own) counts likewise; an incoherent
+    // one not, nor one whose return is within two Bartlett standard errors of zero (the
+    // slow wander of (44, 4)'s com_y: 0.336 +- 0.223 at a "period" of 168 in a 400-window,
+    // 0.384 +- 0.296 at 86 in a 200-window).
     whole.features.energy_oscillates = false;
-    whole.features.lateral.period = 202;
-    whole.features.lateral.coherence = 0.85;
-    EXPECT_EQ(judge_window(e).unmet, "oscillation_periods");
-    whole.features.lateral.coherence = 0.1;
-    EXPECT_TRUE(judge_window(e).known);
+    for (Oscillation* swing : {&whole.features.lateral, &whole.features.core_swing}) {
+        swing->period = 202;
+        swing->coherence = 0.85;
+        swing->coherence_error = 0.2;
+        EXPECT_EQ(judge_window(e).unmet, "oscillation_periods");
+        EXPECT_DOUBLE_EQ(judge_window(e).least_window, 606);
+        swing->coherence = 0.1;
+        EXPECT_TRUE(judge_window(e).known);
+        swing->coherence = 0.336;
+        swing->coherence_error = 0.223;
+        EXPECT_TRUE(judge_window(e).known);
+        *swing = Oscillation{};
+    }
 }
 
 TEST(StopRule, TheWindowDoublesUntilKnownAndTheCapEndsIt) {

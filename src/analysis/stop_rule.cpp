@@ -75,10 +75,15 @@ WindowVerdict judge_window(const WindowEvidence& e) {
     if (e.first_half != e.second_half) add(v.unmet, "regime_halves");
     if (e.whole) {
         const RegimeFeatures& f = e.whole->features;
+        // The oscillations the classifier counts: the kinetic energy's, and a lateral swing
+        // (com_y's, or the core's own) whose return stands two Bartlett standard errors
+        // above zero. A return within them is the slow wander of a window's last lags,
+        // whose "period" grows with the window (~0.4 of it): asked three of them, the
+        // window would double to the cap.
         double period = 0;
         if (f.energy_oscillates) period = std::max(period, f.energy.period);
-        if (f.lateral.period > 0 && f.lateral.coherence >= kOscillationCoherence)
-            period = std::max(period, f.lateral.period);
+        for (const Oscillation* o : {&f.lateral, &f.core_swing})
+            if (o->returns(kOscillationCoherence)) period = std::max(period, o->period);
         v.least_window = kOscillationPeriods * period;
         if (e.window < v.least_window) add(v.unmet, "oscillation_periods");
     }

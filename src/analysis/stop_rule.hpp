@@ -17,7 +17,8 @@
 //    grow with slow fluctuations: no separate test of the energy's trend is needed once
 //    saturated), the halves' mean velocities within the vx_mean target of each other and
 //    their regime labels the same, and, for an
-//    oscillating flow (a coherent oscillation of the kinetic energy or of com_y), at least
+//    oscillating flow (an oscillation of the kinetic energy, of com_y or of the core's own
+//    lateral position that the classifier counts: Oscillation::returns), at least
 //    kOscillationPeriods whole periods. Doubling keeps the halves cheap: the first half of
 //    the next window is the whole of this one.
 // run.duration stays the cap: a run that reaches it stops there (`cap`).
