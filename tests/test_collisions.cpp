@@ -1,11 +1,12 @@
 // Binary collisions through the whole engine, against the linear spring-dashpot solution.
 //
 // Tolerances: the automatic step resolves a contact with 50 steps. Velocity Verlet's own
-// error on the rebound is second order, (pi/50)^2/24 ~ 2e-4; the dashpot, which sees the
-// half-step velocity, lags by dt/2 and adds a first-order error ~ zeta omega dt (zeta the
-// damping ratio): 6e-4 for e = 0.972, 5e-3 for e = 0.8, 1.4e-2 for e = 0.5. Restitution is
-// checked to e (2e-4 + zeta omega dt). Contact durations (steps with a non-zero force) are
-// read off whole steps: +-1.5 dt.
+// error on the rebound is second order, (omega dt)^2/24 ((pi/50)^2/24 ~ 2e-4 at 50 steps);
+// the dashpot, which sees the half-step velocity, lags by dt/2 and adds a first-order error
+// ~ zeta omega dt (zeta the damping ratio): 6e-4 for e = 0.972, 5e-3 for e = 0.8, 1.4e-2 for
+// e = 0.5. Restitution is checked to e ((omega dt)^2/24 + zeta omega dt), omega =
+// sqrt(k_n / m_eff). Contact durations (steps with a non-zero force) are read off whole
+// steps: +-1.5 dt.
 #include "core/engine.hpp"
 #include "fixtures.hpp"
 
@@ -70,7 +71,8 @@ Collision grain_wall(const core::EngineParams& params) {
 
 double restitution_tolerance(double e, double dt, double kn, double m_eff) {
     const double zeta = core::LinearSpringDashpot::damping_ratio(e);
-    return e * (2e-4 + zeta * std::sqrt(kn / m_eff) * dt);
+    const double omega_dt = std::sqrt(kn / m_eff) * dt;
+    return e * (omega_dt * omega_dt / 24.0 + zeta * omega_dt);
 }
 
 } // namespace
@@ -153,4 +155,23 @@ TEST(ObliqueImpact, SlowTangentialImpactIsNotCoulombLimited) {
     const double jn = q.vz[0] + vn, jt = vt - q.vx[0];
     EXPECT_LT(jt / jn, 0.596 * 0.999); // below the Coulomb bound: sticking part of the time
     EXPECT_NEAR(q.wy[0], 5.0 * jt, 1e-9 * std::abs(q.wy[0]));
+}
+
+// Coarser explicit steps (run.dt) than the automatic 50 a contact, 25 and 12.5 (docs/
+// validation.md's dt check at (33, 5)): the rebound still within the error model's bound,
+// which grows with the step (measured: e_g 0.97199 and 0.97115 against 0.97216, e_m 0.8062
+// and 0.8019 against 0.8081).
+TEST(BinaryCollision, CoarserStepsKeepTheRestitutionWithinTheErrorModel) {
+    for (double steps : {25.0, 12.5}) {
+        auto params = paper_params();
+        params.dt *= core::kAutoStepsPerContact / steps;
+        EXPECT_NEAR(grain_grain(params).restitution,
+                    core::LinearSpringDashpot::clamped_restitution(0.972),
+                    restitution_tolerance(0.972, params.dt, 2e5, 0.5))
+            << steps << " steps";
+        EXPECT_NEAR(grain_wall(params).restitution,
+                    core::LinearSpringDashpot::clamped_restitution(0.8),
+                    restitution_tolerance(0.8, params.dt, 2e5, 1.0))
+            << steps << " steps";
+    }
 }

@@ -232,6 +232,19 @@ TEST(Config, AutomaticTimeStepIsAFiftiethOfTheContactAndDividesTheSampleInterval
     EXPECT_NEAR(r.sample_every * r.params.dt, 0.1, 1e-15);
 }
 
+// run.steps_per_contact: a coarser automatic step (docs/validation.md's dt check), still
+// dividing the sample interval; below kMinStepsPerContact it is refused.
+TEST(Config, StepsPerContactSetsTheAutomaticTimeStep) {
+    const app::PreparedRun r =
+        app::prepare_run(parse("[flow]\nparticles = 10\n[run]\nsteps_per_contact = 25\n"));
+    EXPECT_LE(r.params.dt, r.contact_time / 25.0);
+    EXPECT_GT(r.params.dt, 0.1 / (0.1 * 25.0 / r.contact_time + 1.0)); // one step more a sample
+    EXPECT_NEAR(r.sample_every * r.params.dt, 0.1, 1e-15);
+    EXPECT_EQ(r.sample_every, 504u); // 0.1 over the paper's contact (0.004967) / 25
+    EXPECT_EQ(refusal("[run]\nsteps_per_contact = 5\n"),
+              "run.steps_per_contact: must be at least 10 steps, got 5");
+}
+
 TEST(Config, HoldupGivesThePapersGrainCount) {
     const app::PreparedRun r = app::prepare_run(parse("[flow]\nmass_holdup = 5\n"));
     EXPECT_EQ(r.particles.size(), 12987u); // round(5 * 6 * 20 * 68 / pi)

@@ -128,7 +128,8 @@ PreparedRun prepare_run(const io::Config& config) {
     r.contact_time =
         core::shortest_contact_time(p.grain_contact, p.boundary_contact, lightest, smallest);
     if (c.run.dt == 0.0) {
-        c.run.dt = core::automatic_time_step(r.contact_time, c.output.sample_interval);
+        c.run.dt = core::automatic_time_step(r.contact_time, c.output.sample_interval,
+                                             c.run.steps_per_contact);
     } else if (!core::resolves_contact(c.run.dt, r.contact_time)) {
         throw io::ConfigError(fmt::format(
             "run.dt: {} cannot resolve a binary contact lasting {:.4g}; use at most {:.4g} "

@@ -24,10 +24,11 @@ inline constexpr double kHertzImpactSpeed = 20.0;
 double shortest_contact_time(const ContactMaterial& grain, const ContactMaterial& wall,
                              double lightest_mass, double smallest_radius);
 
-// The largest step not above contact_time / kAutoStepsPerContact that divides `period`
-// (the sampling interval) into a whole number of steps, so samples fall on whole steps.
-inline double automatic_time_step(double contact_time, double period) {
-    return period / std::ceil(period * kAutoStepsPerContact / contact_time);
+// The largest step not above contact_time / steps_per_contact that divides `period` (the
+// sampling interval) into a whole number of steps, so samples fall on whole steps.
+inline double automatic_time_step(double contact_time, double period,
+                                  double steps_per_contact = kAutoStepsPerContact) {
+    return period / std::ceil(period * steps_per_contact / contact_time);
 }
 inline bool resolves_contact(double dt, double contact_time) {
     return dt > 0.0 && dt <= contact_time / kMinStepsPerContact;

@@ -1,6 +1,7 @@
 #include "io/config.hpp"
 
 #include "core/skin_choice.hpp"
+#include "core/time_step.hpp"
 
 #include "io/toml_document.hpp"
 
@@ -104,6 +105,8 @@ std::vector<Binding> bindings(Config& c) {
         {"wall", "rolling_friction", &c.wall.rolling_friction, non_negative()},
         {"run", "duration", &c.run.duration, positive()},
         {"run", "dt", &c.run.dt, non_negative()},
+        {"run", "steps_per_contact", &c.run.steps_per_contact,
+         at_least(core::kMinStepsPerContact, "steps")},
         {"run", "skin", &c.run.skin, non_negative()},
         {"run", "seed", &c.run.seed, non_negative()},
         {"run", "threads", &c.run.threads, non_negative()},

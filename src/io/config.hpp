@@ -1,6 +1,8 @@
 #pragma once
 // The run configuration (DESIGN.md, "Configuration"): parsing, --set overrides, validation
 // and the resolved config.toml. Every key is optional; the defaults are the paper's.
+#include "core/time_step.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -57,7 +59,10 @@ struct Config {
     } wall;
     struct Run {
         double duration = 2000.0;
-        double dt = 0.0;   // 0: automatic
+        double dt = 0.0; // 0: automatic
+        // ext: the automatic dt resolves the shortest binary contact with this many steps
+        // (core/time_step.hpp; at least kMinStepsPerContact); an explicit dt ignores it.
+        double steps_per_contact = core::kAutoStepsPerContact;
         double skin = 0.0; // Verlet skin (D); 0: automatic (core/skin_choice.hpp)
         std::int64_t seed = 1;
         std::int64_t threads = 0; // 0: all cores
