@@ -167,6 +167,24 @@ TEST(StopRule, AWindowIsKnownWhenEveryTargetIsMetAndBothHalvesAgree) {
     EXPECT_EQ(judge_window(e).unmet, "vx_halves");
 }
 
+// A creep the halves miss: the lattice start of (24, 4) (docs/sweeps.md) crept at 0.00184 a
+// unit through its 100-window, its halves 0.09 apart (target 0.17), with tau 131: 0.24 still
+// to go. The drift test asks for more; without a tau (no saturation fit) it is not made.
+TEST(StopRule, AWindowStillCreepingIsNotKnown) {
+    WindowEvidence e = evidence_within_targets(); // vx 30: target 0.3
+    e.tau = 131;
+    e.vx_slope = 0.0005; // 0.066 to go
+    EXPECT_TRUE(judge_window(e).known);
+    e.vx_slope = -0.0025; // 0.33 to go, downwards
+    EXPECT_EQ(judge_window(e).unmet, "vx_drift");
+    e.tau = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(judge_window(e).known);
+    // The slope of the window's rows only: a line from t = 10 on, a step before it.
+    const std::vector<double> t{0, 5, 10, 11, 12, 13}, v{-50, 70, 3.0, 3.5, 4.0, 4.5};
+    EXPECT_DOUBLE_EQ(window_drift(t, v, 10), 0.5);
+    EXPECT_TRUE(std::isnan(window_drift(t, v, 13))); // one row: no slope
+}
+
 TEST(StopRule, AWindowAtRestIsKnownWhateverElseItSays) {
     WindowEvidence e = evidence_within_targets();
     e.wall_weight_ratio.error = NAN;
@@ -467,6 +485,8 @@ TEST(StopRule, OnTheValidationRunsTheWindowsAgreeWithTheCommittedOnes) {
             second_half.window_start = state.midpoint();
             e.vx_first_half = summarize(first_half).vx_mean.value;
             e.vx_second_half = summarize(second_half).vx_mean.value;
+            e.vx_slope = window_drift(ts.at("t"), ts.at("vx_mean"), state.saturated_at);
+            e.tau = s.if_saturation_seen(s.fit.tau);
             const WindowVerdict v = judge_window(e);
             if (v.known || state.window_end() >= all.t.back()) break;
             judge(state, v);

@@ -1,6 +1,7 @@
 #include "analysis/statistics.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -21,6 +22,20 @@ double weighted_median(std::span<const double> values, std::span<const double> w
         if (below >= 0.5 * total) return values[k];
     }
     return values[idx.back()];
+}
+
+double least_squares_slope(std::span<const double> t, std::span<const double> x) {
+    const std::size_t n = t.size();
+    if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+    const double nd = static_cast<double>(n);
+    const double t_mean = std::accumulate(t.begin(), t.end(), 0.0) / nd;
+    const double x_mean = std::accumulate(x.begin(), x.end(), 0.0) / nd;
+    double cov = 0.0, var = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        cov += (t[i] - t_mean) * (x[i] - x_mean);
+        var += (t[i] - t_mean) * (t[i] - t_mean);
+    }
+    return var > 0.0 ? cov / var : std::numeric_limits<double>::quiet_NaN();
 }
 
 } // namespace chuteflow::analysis

@@ -1,5 +1,7 @@
 #include "analysis/stop_rule.hpp"
 
+#include "analysis/statistics.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -54,6 +56,13 @@ SaturationTest test_saturation(const EnergySeries& s) {
     return r;
 }
 
+double window_drift(std::span<const double> t, std::span<const double> vx_mean,
+                    double window_start) {
+    const auto from = static_cast<std::size_t>(
+        std::lower_bound(t.begin(), t.end(), window_start - 1e-9) - t.begin());
+    return least_squares_slope(t.subspan(from), vx_mean.subspan(from));
+}
+
 WindowVerdict judge_window(const WindowEvidence& e) {
     WindowVerdict v;
     v.first_half = e.first_half;
@@ -72,6 +81,9 @@ WindowVerdict judge_window(const WindowEvidence& e) {
         add(v.unmet, "com_z");
     if (!(std::abs(e.vx_second_half - e.vx_first_half) <= vx_target(e.vx_mean.value)))
         add(v.unmet, "vx_halves");
+    if (std::isfinite(e.vx_slope) && std::isfinite(e.tau) &&
+        !(std::abs(e.vx_slope) * e.tau <= vx_target(e.vx_mean.value)))
+        add(v.unmet, "vx_drift");
     if (e.first_half != e.second_half) add(v.unmet, "regime_halves");
     if (e.whole) {
         const RegimeFeatures& f = e.whole->features;

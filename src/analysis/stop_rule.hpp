@@ -15,8 +15,9 @@
 //    answers are known (judge_window): the block-averaging standard errors of vx_mean, mu_b,
 //    mu_w, the wall-weight ratio and C_M within the targets below (the blocking errors
 //    grow with slow fluctuations: no separate test of the energy's trend is needed once
-//    saturated), the halves' mean velocities within the vx_mean target of each other and
-//    their regime labels the same, and, for an
+//    saturated), the halves' mean velocities within the vx_mean target of each other, the
+//    window's drift of vx_mean times the fit's tau (what a relaxation at that rate has still
+//    to go) within it too, their regime labels the same, and, for an
 //    oscillating flow (an oscillation of the kinetic energy, of com_y or of the core's own
 //    lateral position that the classifier counts: Oscillation::returns), at least
 //    kOscillationPeriods whole periods. Doubling keeps the halves cheap: the first half of
@@ -31,6 +32,7 @@
 #include "analysis/steady_state.hpp"
 
 #include <limits>
+#include <span>
 #include <string>
 
 namespace chuteflow::analysis {
@@ -80,6 +82,13 @@ struct WindowEvidence {
     // The halves' mean velocities: the window's answer must not depend on the half (a slow
     // creep the single-exponential fit missed shows here).
     double vx_first_half = 0, vx_second_half = 0;
+    // The window's drift of vx_mean (least-squares slope, per sqrt(D/g)) and the saturation
+    // fit's tau (NaN where the fit saw none): a flow relaxing with time constant tau and
+    // moving at that slope has slope x tau still to go, which must be within the vx_mean
+    // target. Where tau exceeds half the window this asks more than the halves do (a creep of
+    // 0.002 a unit with tau 131 passes a 100-window's halves, 0.09 apart, but has 0.24 to go).
+    double vx_slope = std::numeric_limits<double>::quiet_NaN();
+    double tau = std::numeric_limits<double>::quiet_NaN();
     // The bed at rest through the window (at_rest_through): nothing moves, so everything is
     // known (a bed that settled after it saturated as a flow; its vanishing energy's relative
     // fluctuations would otherwise read as an oscillation).
@@ -95,6 +104,10 @@ struct WindowVerdict {
 };
 
 WindowVerdict judge_window(const WindowEvidence& e);
+
+// vx_mean's least-squares slope over the rows of t >= window_start (WindowEvidence::vx_slope).
+double window_drift(std::span<const double> t, std::span<const double> vx_mean,
+                    double window_start);
 
 enum class StopReason { none, saturated, rest, cap };
 const char* stop_reason_name(StopReason r); // "", "saturated", "rest", "cap"

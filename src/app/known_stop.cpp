@@ -75,6 +75,8 @@ analysis::WindowVerdict KnownStop::verdict(const analysis::Columns& ts) const {
     e.second_half = label(second_summary);
     e.vx_first_half = first_summary.vx_mean.value;
     e.vx_second_half = second_summary.vx_mean.value;
+    e.vx_slope = analysis::window_drift(t, ts.at("vx_mean"), state_.saturated_at);
+    e.tau = s.if_saturation_seen(s.fit.tau);
     return analysis::judge_window(e);
 }
 
