@@ -30,7 +30,8 @@ import chuteflow as cd  # noqa: E402
 import time_to_solution as tts  # noqa: E402
 
 SMALL_FILES = ["config.toml", "summary.json", "stop.toml", "performance.json", "timeseries.csv",
-               "profile.csv", "fields.csv", "fields_final.csv"]
+               "profile.csv", "base_profile.csv", "wall_profile.csv", "fields.csv",
+               "fields_final.csv"]
 # The resolution the bands are refined to, and the paper's.
 ANGLE_STEP = 2.0
 
