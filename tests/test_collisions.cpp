@@ -157,7 +157,7 @@ TEST(ObliqueImpact, SlowTangentialImpactIsNotCoulombLimited) {
     EXPECT_NEAR(q.wy[0], 5.0 * jt, 1e-9 * std::abs(q.wy[0]));
 }
 
-// Coarser explicit steps (run.dt) than the automatic 50 a contact, 25 and 12.5 (docs/
+// Coarser steps than the automatic 50 a contact (run.steps_per_contact), 25 and 12.5 (docs/
 // validation.md's dt check at (33, 5)): the rebound still within the error model's bound,
 // which grows with the step (measured: e_g 0.97199 and 0.97115 against 0.97216, e_m 0.8062
 // and 0.8019 against 0.8081).
