@@ -486,6 +486,7 @@ TEST(StopRule, OnTheValidationRunsTheWindowsAgreeWithTheCommittedOnes) {
             e.vx_first_half = summarize(first_half).vx_mean.value;
             e.vx_second_half = summarize(second_half).vx_mean.value;
             e.vx_slope = window_drift(ts.at("t"), ts.at("vx_mean"), state.saturated_at);
+            // tau from the whole committed series' fit (a run fits its series so far).
             e.tau = s.if_saturation_seen(s.fit.tau);
             const WindowVerdict v = judge_window(e);
             if (v.known || state.window_end() >= all.t.back()) break;
