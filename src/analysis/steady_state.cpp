@@ -27,13 +27,14 @@ EnergySeries EnergySeries::first(std::size_t rows) const {
     return {t.first(rows), kinetic_energy.first(rows), vx_mean.first(rows), grains};
 }
 
-namespace {
-// The first row of the last `window` of time.
 std::size_t first_row_of_last(std::span<const double> t, double window) {
     return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - window) -
                                     t.begin());
 }
-} // namespace
+
+std::size_t first_row_at(std::span<const double> t, double time) {
+    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), time - 1e-9) - t.begin());
+}
 
 namespace {
 // Every sample from row `first` on below the rest bound, and the centre of mass moving less

@@ -51,6 +51,11 @@ struct EnergySeries {
 // Needs at least 32 samples; fewer are never steady.
 SteadyState kinetic_energy_steady(std::span<const double> kinetic_energy);
 
+// Rows of a sampled series' times `t` (ascending): the first of the last `window` of time,
+// and the first at or after `time` (a sample's own time, kept as a double: 1e-9 of slack).
+std::size_t first_row_of_last(std::span<const double> t, double window);
+std::size_t first_row_at(std::span<const double> t, double time);
+
 // Whether the bed was at rest over the last kRestWindow of the series (above); never before
 // t reaches kRestWindow.
 bool at_rest_over_last(const EnergySeries& s);

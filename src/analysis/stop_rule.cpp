@@ -14,12 +14,6 @@ double vx_target(double v) {
 }
 
 namespace {
-// The first row of the last `window` of time.
-std::size_t first_row_of_last(std::span<const double> t, double window) {
-    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - window) -
-                                    t.begin());
-}
-
 // An error bar within its target (an unknown error, too few samples, is not).
 bool within(const Estimate& e, double target) {
     return std::isfinite(e.error) && e.error <= target;
@@ -58,8 +52,7 @@ SaturationTest test_saturation(const EnergySeries& s) {
 
 double window_drift(std::span<const double> t, std::span<const double> vx_mean,
                     double window_start) {
-    const auto from = static_cast<std::size_t>(
-        std::lower_bound(t.begin(), t.end(), window_start - 1e-9) - t.begin());
+    const std::size_t from = first_row_at(t, window_start);
     return least_squares_slope(t.subspan(from), vx_mean.subspan(from));
 }
 

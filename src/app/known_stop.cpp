@@ -68,9 +68,7 @@ analysis::WindowVerdict KnownStop::verdict(const analysis::Columns& ts) const {
     e.whole = s.regime ? &*s.regime : nullptr;
     const analysis::EnergySeries series = series_of(ts, run_.particles.size());
     const auto& t = ts.at("t");
-    const auto window_row =
-        std::lower_bound(t.begin(), t.end(), state_.saturated_at - 1e-9) - t.begin();
-    e.at_rest = analysis::at_rest_through(series, static_cast<std::size_t>(window_row));
+    e.at_rest = analysis::at_rest_through(series, analysis::first_row_at(t, state_.saturated_at));
     e.first_half = label(first_summary);
     e.second_half = label(second_summary);
     e.vx_first_half = first_summary.vx_mean.value;
