@@ -24,6 +24,7 @@ QUEUE=(
   "vl_sensitivity|examples/vl_sensitivity.points|1|10"     # docs/validation.md's V_L offset
   "regime_search|examples/regime_search.points|1|10"       # A, S, B and (18, 5) at random
   "continuation_check|examples/continuation_check.points|1|12" # chained vs lattice starts
+  "chain_velocity|examples/chain_velocity.points|1|10"   # chained starts at the law's speed
 )
 
 running() { [ -f "runs/$1.pid" ] && kill -0 "$(cat "runs/$1.pid")" 2>/dev/null; }

@@ -80,6 +80,36 @@ TEST(Config, InitFileGrainsInsideTheBumpyBaseAreRefused) {
     EXPECT_EQ(refusal(base), "");
 }
 
+// init.velocity_scale: the file's grains in the same places, every velocity and spin
+// multiplied (a chained sweep point's start at its predicted speed); without a file, refused.
+TEST(Config, InitVelocityScaleMultipliesTheFilesMotion) {
+    const std::string file =
+        (std::filesystem::temp_directory_path() / "chuteflow_test_scaled_init.csv").string();
+    std::ofstream(file) << "x,y,z,vx,vy,vz,wx,wy,wz\n5,5,2,3,-1,0.5,0.2,-4,1\n"
+                           "2,7,3.5,-2,0.25,1,0,0.5,-1\n";
+    const std::string base =
+        "[geometry]\nlength = 10\nwidth = 10\n[init]\nfile = \"" + file + "\"\n";
+    const app::PreparedRun one = app::prepare_run(parse(base));
+    const app::PreparedRun scaled = app::prepare_run(parse(base + "velocity_scale = 1.5\n"));
+    EXPECT_EQ(scaled.particles.x, one.particles.x);
+    EXPECT_EQ(scaled.particles.z, one.particles.z);
+    ASSERT_EQ(scaled.particles.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+        EXPECT_EQ(scaled.particles.vx[i], 1.5 * one.particles.vx[i]);
+        EXPECT_EQ(scaled.particles.vy[i], 1.5 * one.particles.vy[i]);
+        EXPECT_EQ(scaled.particles.vz[i], 1.5 * one.particles.vz[i]);
+        EXPECT_EQ(scaled.particles.wx[i], 1.5 * one.particles.wx[i]);
+        EXPECT_EQ(scaled.particles.wy[i], 1.5 * one.particles.wy[i]);
+        EXPECT_EQ(scaled.particles.wz[i], 1.5 * one.particles.wz[i]);
+    }
+    EXPECT_EQ(one.particles.vx[0], 3.0);
+    EXPECT_EQ(refusal("[init]\nvelocity_scale = 2\n"),
+              "init.velocity_scale: scales the grains of an init.file; set init.file or "
+              "remove it");
+    EXPECT_EQ(refusal(base + "velocity_scale = 0\n"),
+              "init.velocity_scale: must be positive, got 0");
+}
+
 TEST(Config, EachContactLawTakesItsOwnKeysAndRefusesTheOthers) {
     const io::Config h = parse("[contact]\nlaw = \"hertz\"\n");
     EXPECT_EQ(h.contact.youngs_modulus, 1e7);

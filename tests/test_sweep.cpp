@@ -10,11 +10,13 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -105,9 +107,11 @@ TEST(SweepFile, RefusalsNameTheKey) {
                   " cannot be read: File name too long");
     EXPECT_EQ(error("base = \"base.toml\"\nangles = [30]\n" + ok_lists),
               "s.toml: angles: unknown key (base, angles_deg, mass_holdups, threads_per_point, "
-              "overrides, scaling_angles_deg, chain, refine, points)");
+              "overrides, scaling_angles_deg, chain, chain_velocity, refine, points)");
     EXPECT_EQ(error("base = \"base.toml\"\nchain = \"up\"\n" + ok_lists),
               "s.toml: chain: must be \"none\", \"ascending\", \"descending\" or \"both\"");
+    EXPECT_EQ(error("base = \"base.toml\"\nchain_velocity = \"law\"\n" + ok_lists),
+              "s.toml: chain_velocity: must be \"kept\" or \"paper_law\"");
     EXPECT_EQ(error("base = \"base.toml\"\nrefine = { angle_step = 0 }\n" + ok_lists),
               "s.toml: refine.angle_step: must be positive");
     EXPECT_EQ(error("base = \"base.toml\"\npoints = [[30]]\n" + ok_lists),
@@ -459,6 +463,40 @@ TEST(Sweep, AddedPointsContinueFromTheirLowerNeighbourAndLeaveTheGridsChainAlone
     EXPECT_EQ(
         io::parse_sweep(io::sweep_to_toml(angles_only), "r.toml", dir.string()).refine_angle_step,
         2);
+}
+
+// chain_velocity = "paper_law": each chained point starts with its predecessor's motion
+// scaled by the paper's V_L(theta) = H^1/4 (122 sin theta - 37) from the predecessor's angle
+// to its own (down a descending chain, slower); a lattice start is not scaled, nor a point
+// below the law's onset (~17.7 deg), where it predicts no flow.
+TEST(Sweep, PaperLawChainVelocityStartsEachChainedPointAtTheLawsSpeed) {
+    const fs::path dir = make_sweep("chain_velocity");
+    const auto law = [](double deg) { return 122.0 * std::sin(deg * std::numbers::pi / 180) - 37; };
+    const io::SweepSpec spec =
+        io::parse_sweep("base = \"base.toml\"\nangles_deg = [16, 25, 40]\nmass_holdups = [4]\n"
+                        "chain = \"both\"\nchain_velocity = \"paper_law\"\n",
+                        "s.toml", dir.string());
+    EXPECT_EQ(spec.chain_velocity, "paper_law");
+    EXPECT_EQ(io::parse_sweep(io::sweep_to_toml(spec), "r.toml", dir.string()).chain_velocity,
+              "paper_law");
+    const sweep::SweepPlan plan = sweep::plan_sweep(spec, 1);
+    std::map<std::string, double> scale;
+    for (const auto& p : plan.points) scale[p.name] = plan.run_config("out", p).init.velocity_scale;
+    EXPECT_EQ(scale.at("theta16_H4"), 1.0); // the lattice start
+    EXPECT_EQ(scale.at("theta25_H4"), 1.0); // from 16 deg: no law there
+    EXPECT_NEAR(scale.at("theta40_H4"), law(40) / law(25), 1e-12);
+    EXPECT_NEAR(scale.at("theta25_H4_down"), law(25) / law(40), 1e-12);
+    EXPECT_EQ(scale.at("theta16_H4_down"), 1.0);
+    EXPECT_NEAR(law(40) / law(25), 2.8449, 1e-4);
+    // Without the key, the predecessor's motion as it ended.
+    const io::SweepSpec kept =
+        io::parse_sweep("base = \"base.toml\"\nangles_deg = [25, 40]\nmass_holdups = [4]\n"
+                        "chain = \"ascending\"\n",
+                        "s.toml", dir.string());
+    EXPECT_EQ(kept.chain_velocity, "kept");
+    const sweep::SweepPlan kept_plan = sweep::plan_sweep(kept, 1);
+    for (const auto& p : kept_plan.points)
+        EXPECT_EQ(kept_plan.run_config("out", p).init.velocity_scale, 1.0) << p.name;
 }
 
 TEST(Sweep, AChainStopsAtAPointThatFailsAndSaysWhy) {

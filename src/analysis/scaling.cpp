@@ -27,6 +27,12 @@ std::string velocity_exclusion(const ScalingPoint& p, const ScalingRange& range)
     return {};
 }
 
+double paper_law_speed_ratio(double from_deg, double to_deg) {
+    const double from = kPaperLawA * std::sin(radians(from_deg)) + kPaperLawB;
+    const double to = kPaperLawA * std::sin(radians(to_deg)) + kPaperLawB;
+    return from > 0.0 && to > 0.0 ? to / from : 1.0;
+}
+
 ScalingAnalysis analyze_scaling(const std::vector<ScalingPoint>& points, double width,
                                 double wall_friction, const ScalingRange& range) {
     ScalingAnalysis out;

@@ -23,6 +23,13 @@ inline constexpr double kSaturatedTaus = 3.0;
 // The default angle range of the velocity law, deg (a sweep may declare its own).
 inline constexpr double kScalingMinAngle = 20.0, kScalingMaxAngle = 90.0;
 
+// The paper's law at alpha = 1/4 and W = 68 (Fig. 7b), in sqrt(gD) at H = 1.
+inline constexpr double kPaperLawA = 122.0, kPaperLawB = -37.0;
+
+// V_L(to) / V_L(from) by the paper's law at one holdup (H^1/4 cancels): 1 where the law is
+// not positive at either angle (below ~17.7 deg), where it predicts no flow to scale.
+double paper_law_speed_ratio(double from_deg, double to_deg);
+
 struct ScalingPoint {
     double angle_deg = 0, mass_holdup = 0;
     double v_limit = 0, tau = 0, run_time = 0;

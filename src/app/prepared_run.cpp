@@ -6,6 +6,7 @@
 #include "setup/holdup.hpp"
 #include "setup/init_file.hpp"
 #include "setup/lattice_packing.hpp"
+#include "setup/packing_helpers.hpp"
 #include "setup/random_packing.hpp"
 
 #include <fmt/format.h>
@@ -56,6 +57,7 @@ PreparedRun prepare_run(const io::Config& config) {
     if (!c.init.file.empty()) {
         r.particles = setup::read_init_file(c.init.file, channel, c.grains.diameter);
         refuse_grains_in_the_base(r.particles, r.params.base, channel, c.init.file);
+        setup::scale_motion(r.particles, c.init.velocity_scale);
     } else {
         if (!c.flow.mass_holdup && !c.flow.particles) c.flow.mass_holdup = io::kDefaultMassHoldup;
         const std::size_t n =

@@ -115,6 +115,7 @@ std::vector<Binding> bindings(Config& c) {
         {"init", "file", &c.init.file, any()},
         {"init", "temperature", &c.init.temperature, non_negative()},
         {"init", "packing", &c.init.packing, any()},
+        {"init", "velocity_scale", &c.init.velocity_scale, positive()},
         {"output", "sample_interval", &c.output.sample_interval, positive()},
         {"output", "field_window", &c.output.field_window, non_negative()},
         {"output", "field_bin", &c.output.field_bin, at_least(kMinFieldBin, "D")},
@@ -269,6 +270,9 @@ void cross_checks(Config& c) {
                                       c.init.packing));
     if (!c.init.file.empty() && c.init.packing != "lattice")
         throw ConfigError("init.packing: the grains come from init.file; remove init.packing");
+    if (c.init.file.empty() && c.init.velocity_scale != 1.0)
+        throw ConfigError("init.velocity_scale: scales the grains of an init.file; set init.file "
+                          "or remove it");
     if (!c.init.file.empty() && (c.flow.mass_holdup || c.flow.particles))
         throw ConfigError(fmt::format("init.file: the grain count comes from the file; remove "
                                       "flow.{}",

@@ -74,6 +74,9 @@ struct Config {
         std::string file; // absolute once loaded
         double temperature = 0.1;
         std::string packing = "lattice"; // without a file: "lattice" or "random"
+        // ext: the init file's velocities and spins multiplied by this (a chained sweep point
+        // started near its predicted speed; sweep/sweep_plan.hpp). Only with a file.
+        double velocity_scale = 1.0;
     } init;
     struct Output {
         double sample_interval = 0.1;

@@ -68,11 +68,11 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
     toml::table root = parse_toml(text, source_name);
     for (const auto& [k, v] : root)
         if (k != "base" && k != "angles_deg" && k != "mass_holdups" && k != "threads_per_point" &&
-            k != "overrides" && k != "scaling_angles_deg" && k != "chain" && k != "refine" &&
-            k != "points")
+            k != "overrides" && k != "scaling_angles_deg" && k != "chain" &&
+            k != "chain_velocity" && k != "refine" && k != "points")
             refuse(source_name, std::string(k.str()),
                    "unknown key (base, angles_deg, mass_holdups, threads_per_point, overrides, "
-                   "scaling_angles_deg, chain, refine, points)");
+                   "scaling_angles_deg, chain, chain_velocity, refine, points)");
     SweepSpec s;
     s.source = source_name;
     const auto base = root["base"].value_exact<std::string>();
@@ -125,6 +125,12 @@ SweepSpec parse_sweep(const std::string& text, const std::string& source_name,
             refuse(source_name, "chain",
                    "must be \"none\", \"ascending\", \"descending\" or \"both\"");
         s.chain = *v;
+    }
+    if (const toml::node* c = root.get("chain_velocity")) {
+        const auto v = c->value_exact<std::string>();
+        if (!v || (*v != "kept" && *v != "paper_law"))
+            refuse(source_name, "chain_velocity", "must be \"kept\" or \"paper_law\"");
+        s.chain_velocity = *v;
     }
     if (const toml::node* r = root.get("refine")) {
         const auto* table = r->as_table();
@@ -188,6 +194,7 @@ std::string sweep_to_toml(const SweepSpec& s) {
     t.insert("overrides", overrides);
     t.insert("scaling_angles_deg", toml::array{s.scaling_min_angle, s.scaling_max_angle});
     t.insert("chain", s.chain);
+    t.insert("chain_velocity", s.chain_velocity);
     if (s.refine_angle_step > 0) {
         toml::table refine{{"angle_step", s.refine_angle_step}};
         toml::array fine;

@@ -27,6 +27,10 @@ struct SweepSpec {
     std::vector<std::string> overrides;
     double scaling_min_angle = 20.0, scaling_max_angle = 90.0; // analysis::kScaling*Angle
     std::string chain = "none";
+    // A chained point's start: its predecessor's velocities as they are ("kept"), or scaled
+    // by the paper's law from the predecessor's angle to its own ("paper_law";
+    // analysis::paper_law_speed_ratio), so that it starts near its own V_L.
+    std::string chain_velocity = "kept";
     // Adaptive refinement (sweep/refinement.hpp): bisect in angle down to refine_angle_step
     // (0: none) where neighbours' regimes differ, and between the holdups of
     // refine_mass_holdups (empty: the grid's only).

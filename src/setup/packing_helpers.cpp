@@ -54,4 +54,9 @@ void remove_mean_velocity(core::Particles& p) {
     }
 }
 
+void scale_motion(core::Particles& p, double factor) {
+    for (auto* v : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz})
+        for (double& x : *v) x *= factor;
+}
+
 } // namespace chuteflow::setup

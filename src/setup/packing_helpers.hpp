@@ -22,4 +22,8 @@ core::Vec3 draw_velocity(const PackingSpec& spec, Random& rng);
 // Removes the mass-weighted mean velocity: the packing starts from rest as a whole.
 void remove_mean_velocity(core::Particles& p);
 
+// Multiplies every velocity and spin by `factor`: the same motion at another speed (a
+// sheared flow's spins scale with its shear rate, as its velocities do).
+void scale_motion(core::Particles& p, double factor);
+
 } // namespace chuteflow::setup

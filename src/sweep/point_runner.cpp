@@ -50,6 +50,10 @@ PointResult run_point(const SweepPlan& plan, const SweepPoint& point, const std:
             }
         }
         const app::PreparedRun prepared = app::prepare_run(plan.run_config(out_dir, point));
+        if (prepared.config.init.velocity_scale != 1.0)
+            log << fmt::format("chuteflow sweep: point {} starts with its predecessor's "
+                               "velocities and spins x {:.6g} (chain_velocity)\n",
+                               point.name, prepared.config.init.velocity_scale);
         if (app::run_finished(dir, prepared.config)) {
             result.outcome = PointOutcome::already_finished;
             return result;

@@ -1,5 +1,6 @@
 #include "sweep/sweep_plan.hpp"
 
+#include "analysis/scaling.hpp"
 #include "app/prepared_run.hpp"
 #include "app/run_directory.hpp"
 
@@ -26,6 +27,9 @@ io::Config SweepPlan::run_config(const std::string& out_dir, const SweepPoint& p
     c.init.file = (std::filesystem::absolute(point_dir(out_dir, p)) / kInitialState)
                       .lexically_normal()
                       .string();
+    if (spec.chain_velocity == "paper_law")
+        c.init.velocity_scale =
+            analysis::paper_law_speed_ratio(points[*p.predecessor].angle_deg, p.angle_deg);
     return c;
 }
 
