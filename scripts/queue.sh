@@ -16,15 +16,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# name | sweep file or .points list | workers (sweeps) | nice
+# name | sweep file or .points list | workers (sweeps) | nice (the bands' chain and the
+# experiment that may change how its points start first: nice 5 weighs 3x nice 10)
 QUEUE=(
-  "bands|examples/bands_sweep.toml|2|10"                  # the phase diagram's first bands
+  "bands|examples/bands_sweep.toml|2|5"                   # the phase diagram's first bands
   "reduced_refine|examples/reduced_refine_sweep.toml|1|15" # refinement on the reduced sweep
   "stress_points|examples/stress_sweep.toml|1|19"          # docs/rheology.md's (26, 4)
   "vl_sensitivity|examples/vl_sensitivity.points|1|10"     # docs/validation.md's V_L offset
   "regime_search|examples/regime_search.points|1|10"       # A, S, B and (18, 5) at random
   "continuation_check|examples/continuation_check.points|1|12" # chained vs lattice starts
-  "chain_velocity|examples/chain_velocity.points|1|10"   # chained starts at the law's speed
+  "chain_velocity|examples/chain_velocity.points|1|5"    # chained starts at the law's speed
 )
 
 running() { [ -f "runs/$1.pid" ] && kill -0 "$(cat "runs/$1.pid")" 2>/dev/null; }
