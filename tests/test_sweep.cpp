@@ -2,6 +2,7 @@
 #include "io/config.hpp"
 #include "io/sweep_file.hpp"
 #include "process.hpp"
+#include "sweep/local_pool.hpp"
 #include "sweep/phase_diagram.hpp"
 #include "sweep/sweep_plan.hpp"
 
@@ -497,6 +498,59 @@ TEST(Sweep, PaperLawChainVelocityStartsEachChainedPointAtTheLawsSpeed) {
     const sweep::SweepPlan kept_plan = sweep::plan_sweep(kept, 1);
     for (const auto& p : kept_plan.points)
         EXPECT_EQ(kept_plan.run_config("out", p).init.velocity_scale, 1.0) << p.name;
+}
+
+// The local pool takes points while it runs (the refinement's, asked after each point that
+// finishes): one added on the thin holdup's chain once its first point has finished runs,
+// chained from it, before the thick holdup's chain ends and within the same pool.
+TEST(Sweep, ThePoolRunsPointsAddedWhileAnotherChainRuns) {
+    const fs::path dir = make_sweep("grow", 1.0);
+    io::SweepSpec spec =
+        io::parse_sweep("base = \"base.toml\"\nangles_deg = [25, 45]\nmass_holdups = [1, 4]\n"
+                        "chain = \"ascending\"\n",
+                        "s.toml", dir.string());
+    const fs::path out = dir / "out";
+    fs::create_directories(out);
+    const auto resolve = [&] {
+        sweep::SweepPlan plan = sweep::plan_sweep(spec, 1);
+        std::ofstream(out / "sweep.toml") << io::sweep_to_toml(plan.spec);
+        return plan;
+    };
+    const sweep::SweepPlan plan = resolve();
+    std::vector<std::size_t> all(plan.points.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    int asked = 0;
+    bool thick_chain_running = false;
+    const sweep::GrowPool grow =
+        [&](const sweep::SweepPlan& current) -> std::optional<sweep::PoolGrowth> {
+        ++asked;
+        EXPECT_EQ(current.points.size(), spec.extra_points.empty() ? 4u : 5u);
+        if (!spec.extra_points.empty() || !fs::exists(out / "theta25_H1" / "performance.json"))
+            return std::nullopt;
+        thick_chain_running = !fs::exists(out / "theta45_H4" / "performance.json");
+        spec.extra_points.emplace_back(35.0, 1.0);
+        sweep::PoolGrowth g{resolve(), {}};
+        for (std::size_t i = 0; i < g.plan.points.size(); ++i)
+            if (!sweep::point_finished(g.plan, g.plan.points[i], out.string()))
+                g.indices.push_back(i);
+        return g;
+    };
+    const sweep::PoolOptions options{CHUTEFLOW_BINARY, (out / "sweep.toml").string(), out.string(),
+                                     2};
+    const sweep::PoolResult r = sweep::run_local_pool(plan, all, options, grow);
+    EXPECT_EQ(r.finished, 5u);
+    EXPECT_EQ(r.failed, 0u);
+    EXPECT_EQ(asked, 5); // once after each point
+    EXPECT_TRUE(thick_chain_running);
+    const sweep::SweepPlan grown = sweep::plan_sweep(spec, 1);
+    for (const auto& p : grown.points)
+        EXPECT_TRUE(sweep::point_finished(grown, p, out.string())) << p.name;
+    // Chained from its lower neighbour's final state.
+    ASSERT_EQ(sh(std::string(CHUTEFLOW_BINARY) + " export-state " + (out / "theta25_H1").string() +
+                 " " + (dir / "final25.csv").string())
+                  .status,
+              0);
+    EXPECT_EQ(slurp(out / "theta35_H1" / "initial_state.csv"), slurp(dir / "final25.csv"));
 }
 
 TEST(Sweep, AChainStopsAtAPointThatFailsAndSaysWhy) {

@@ -68,61 +68,100 @@ std::string last_error(const std::string& dir) {
 
 } // namespace
 
-PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>& indices,
-                          const PoolOptions& o) {
+PoolResult run_local_pool(const SweepPlan& first_plan, const std::vector<std::size_t>& indices,
+                          const PoolOptions& o, const GrowPool& grow) {
     PoolResult result;
-    std::vector<double> work;
-    for (std::size_t i : indices) work.push_back(point_work(plan.points[i]));
-    SweepProgress progress(o.log, o.log_is_terminal, indices.size(), work);
-    std::map<pid_t, std::size_t> running; // pid -> position in `indices`
+    SweepPlan plan = first_plan;
     // A chained point waits for its predecessor: for one of this pool's points to finish,
     // or (already finished before) not at all.
-    enum class Wait { ready, predecessor, started, dropped };
-    std::vector<Wait> wait(indices.size(), Wait::ready);
-    std::map<std::size_t, std::size_t> position; // plan index -> position in `indices`
-    for (std::size_t k = 0; k < indices.size(); ++k) position[indices[k]] = k;
-    const auto drop = [&](std::size_t k, const std::string& why) {
-        wait[k] = Wait::dropped;
-        ++result.failed;
-        result.failures.push_back(plan.points[indices[k]].name + ": " + why);
-        progress.done(k, plan.points[indices[k]].name, "FAILED: " + why, running.size(), false);
+    enum class Wait { ready, predecessor, started, finished, dropped };
+    struct Entry {
+        std::size_t index; // in `plan`
+        Wait wait = Wait::ready;
     };
-    for (std::size_t k = 0; k < indices.size(); ++k) {
-        const auto& before = plan.points[indices[k]].predecessor;
-        if (!before) continue;
-        if (position.count(*before))
-            wait[k] = Wait::predecessor;
-        else if (!point_finished(plan, plan.points[*before], o.out_dir))
-            drop(k, "its predecessor " + plan.points[*before].name + " has not finished");
+    std::vector<Entry> entries; // k: the point's position in the pool and in `progress`
+    std::vector<double> work;
+    for (std::size_t i : indices) {
+        entries.push_back({i});
+        work.push_back(point_work(plan.points[i]));
     }
-    // The points whose predecessor was position k: ready, or dropped when it failed.
-    const auto release = [&](std::size_t k, bool finished) {
-        for (std::size_t j = 0; j < indices.size(); ++j) {
-            const auto& before = plan.points[indices[j]].predecessor;
-            if (wait[j] != Wait::predecessor || !before || *before != indices[k]) continue;
-            if (finished)
-                wait[j] = Wait::ready;
-            else
-                drop(j, "its predecessor " + plan.points[indices[k]].name + " did not finish");
+    SweepProgress progress(o.log, o.log_is_terminal, indices.size(), work);
+    std::map<pid_t, std::size_t> running; // pid -> k
+    const auto name = [&](std::size_t k) -> const std::string& {
+        return plan.points[entries[k].index].name;
+    };
+    const auto entry_of = [&](std::size_t index) -> std::optional<std::size_t> {
+        for (std::size_t k = 0; k < entries.size(); ++k)
+            if (entries[k].index == index) return k;
+        return std::nullopt;
+    };
+    const auto drop = [&](std::size_t k, const std::string& why) {
+        entries[k].wait = Wait::dropped;
+        ++result.failed;
+        result.failures.push_back(name(k) + ": " + why);
+        progress.done(k, name(k), "FAILED: " + why, running.size(), false);
+    };
+    // Entries from `first` on: each waits for its predecessor while that is one of the pool's
+    // points still to finish, and is dropped when that failed or is nowhere to be found.
+    const auto settle = [&](std::size_t first) {
+        for (std::size_t k = first; k < entries.size(); ++k) {
+            const auto& before = plan.points[entries[k].index].predecessor;
+            if (!before) continue;
+            const std::optional<std::size_t> e = entry_of(*before);
+            const std::string& what = plan.points[*before].name;
+            if (e && entries[*e].wait == Wait::dropped)
+                drop(k, "its predecessor " + what + " did not finish");
+            else if (e && entries[*e].wait != Wait::finished)
+                entries[k].wait = Wait::predecessor;
+            else if (!e && !point_finished(plan, plan.points[*before], o.out_dir))
+                drop(k, "its predecessor " + what + " has not finished");
         }
     };
+    settle(0);
+    // The points whose predecessor was entry k: ready, or dropped when it failed.
+    const auto release = [&](std::size_t k, bool finished) {
+        for (std::size_t j = 0; j < entries.size(); ++j) {
+            const auto& before = plan.points[entries[j].index].predecessor;
+            if (entries[j].wait != Wait::predecessor || !before || *before != entries[k].index)
+                continue;
+            if (finished)
+                entries[j].wait = Wait::ready;
+            else
+                drop(j, "its predecessor " + name(k) + " did not finish");
+        }
+    };
+    // The plan grown: the entries' indices moved to the new plan's, its new points appended.
+    const auto take = [&](PoolGrowth g) {
+        std::map<std::string, std::size_t> index;
+        for (std::size_t i = 0; i < g.plan.points.size(); ++i) index[g.plan.points[i].name] = i;
+        for (Entry& e : entries) e.index = index.at(plan.points[e.index].name);
+        plan = std::move(g.plan);
+        const std::size_t first = entries.size();
+        for (std::size_t i : g.indices)
+            if (!entry_of(i)) {
+                entries.push_back({i});
+                progress.add(point_work(plan.points[i]));
+            }
+        settle(first);
+    };
     const auto next_ready = [&] {
-        return static_cast<std::size_t>(std::find(wait.begin(), wait.end(), Wait::ready) -
-                                        wait.begin());
+        for (std::size_t k = 0; k < entries.size(); ++k)
+            if (entries[k].wait == Wait::ready) return k;
+        return entries.size();
     };
     bool stopping = false;
     // Once stopping, the points not started stay for the resumed sweep: only the running
     // ones are waited for.
-    while ((!stopping && next_ready() < indices.size()) || !running.empty()) {
+    while ((!stopping && next_ready() < entries.size()) || !running.empty()) {
         if (!stopping && o.stop_requested && o.stop_requested->load()) {
             stopping = result.stopped = true;
             for (const auto& [pid, k] : running) kill(pid, SIGTERM);
         }
         for (std::size_t next = next_ready();
-             !stopping && next < indices.size() && static_cast<int>(running.size()) < o.jobs;
+             !stopping && next < entries.size() && static_cast<int>(running.size()) < o.jobs;
              next = next_ready()) {
-            running[spawn_point(o, plan, indices[next])] = next;
-            wait[next] = Wait::started;
+            running[spawn_point(o, plan, entries[next].index)] = next;
+            entries[next].wait = Wait::started;
         }
         int status = 0;
         const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -135,20 +174,24 @@ PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>&
         if (it == running.end()) continue;
         const std::size_t k = it->second;
         running.erase(it);
-        const SweepPoint& point = plan.points[indices[k]];
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
         if (code == 0) {
             ++result.finished;
-            progress.done(k, point.name, "done", running.size(), true);
+            entries[k].wait = Wait::finished;
+            progress.done(k, name(k), "done", running.size(), true);
             release(k, true);
+            if (grow && !stopping)
+                if (std::optional<PoolGrowth> g = grow(plan)) take(std::move(*g));
         } else if (code > 128 && stopping) {
             ++result.interrupted;
-            progress.done(k, point.name, "interrupted (checkpoint written)", running.size(), false);
+            progress.done(k, name(k), "interrupted (checkpoint written)", running.size(), false);
         } else {
             ++result.failed;
-            const std::string why = last_error(plan.point_dir(o.out_dir, point));
-            result.failures.push_back(point.name + ": " + why);
-            progress.done(k, point.name, "FAILED: " + why, running.size(), false);
+            entries[k].wait = Wait::dropped;
+            const std::string why =
+                last_error(plan.point_dir(o.out_dir, plan.points[entries[k].index]));
+            result.failures.push_back(name(k) + ": " + why);
+            progress.done(k, name(k), "FAILED: " + why, running.size(), false);
             release(k, false);
         }
     }

@@ -5,6 +5,8 @@
 #include "sweep/sweep_plan.hpp"
 
 #include <atomic>
+#include <functional>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -27,8 +29,20 @@ struct PoolResult {
     bool stopped = false;
 };
 
-// Runs the points whose indices are given.
+// What a pool may be given while it runs: a plan holding every point of the one before
+// (found by name: their indices may move) and more, and the indices in it of the points to
+// run (those the pool already has are skipped).
+struct PoolGrowth {
+    SweepPlan plan;
+    std::vector<std::size_t> indices;
+};
+// Asked after each point that finishes (a refinement round on what has finished so far, so
+// that a holdup's refinement starts while another holdup's chain still runs); nothing: no
+// more points.
+using GrowPool = std::function<std::optional<PoolGrowth>(const SweepPlan& current)>;
+
+// Runs the points whose indices are given, and those `grow` adds.
 PoolResult run_local_pool(const SweepPlan& plan, const std::vector<std::size_t>& indices,
-                          const PoolOptions& options);
+                          const PoolOptions& options, const GrowPool& grow = {});
 
 } // namespace chuteflow::sweep

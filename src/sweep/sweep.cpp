@@ -166,7 +166,9 @@ SweepResult run_local(io::SweepSpec spec, const SweepOptions& o) {
     SweepResult out;
     // The grid, then each refinement round, until the refinement adds nothing.
     while (true) {
-        const SweepPlan plan = plan_sweep(spec, threads);
+        SweepPlan plan = plan_sweep(spec, threads);
+        // Resumed: what finished before may already ask for points.
+        while (refine(spec, plan, o.out_dir, o.log)) plan = plan_sweep(spec, threads);
         write_resolved_sweep(plan, o.out_dir);
         std::vector<std::size_t> todo;
         for (std::size_t i = 0; i < plan.points.size(); ++i)
@@ -180,13 +182,25 @@ SweepResult run_local(io::SweepSpec spec, const SweepOptions& o) {
                          o.out_dir,       jobs,
                          o.log,           o.log_is_terminal,
                          o.stop_requested};
-        const PoolResult r = run_local_pool(plan, todo, pool);
-        report_tables(write_sweep_tables(plan, o.out_dir), o.out_dir, o.log);
+        // A refinement round after each point, on what has finished: the pairs that differ
+        // get their points at once (a holdup's, while another holdup's chain still runs), the
+        // pairs waiting for a label later.
+        const GrowPool grow = [&](const SweepPlan& current) -> std::optional<PoolGrowth> {
+            if (!refine(spec, current, o.out_dir, o.log)) return std::nullopt;
+            PoolGrowth g{plan_sweep(spec, threads), {}};
+            write_resolved_sweep(g.plan, o.out_dir);
+            for (std::size_t i = 0; i < g.plan.points.size(); ++i)
+                if (!point_finished(g.plan, g.plan.points[i], o.out_dir)) g.indices.push_back(i);
+            return g;
+        };
+        const PoolResult r = run_local_pool(plan, todo, pool, grow);
+        const SweepPlan grown = plan_sweep(spec, threads);
+        report_tables(write_sweep_tables(grown, o.out_dir), o.out_dir, o.log);
         if (o.log)
             for (const auto& f : r.failures) *o.log << "chuteflow sweep: failed: " << f << '\n';
         out.interrupted = r.stopped;
         out.failed += r.failed;
-        if (r.stopped || !refine(spec, plan, o.out_dir, o.log)) return out;
+        if (r.stopped || !refine(spec, grown, o.out_dir, o.log)) return out;
     }
 }
 

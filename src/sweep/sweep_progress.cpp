@@ -48,6 +48,13 @@ void SweepProgress::tick(std::size_t running) {
     }
 }
 
+std::size_t SweepProgress::add(double work) {
+    ++total_;
+    total_work_ += work;
+    work_.push_back(work);
+    return work_.size() - 1;
+}
+
 void SweepProgress::done(std::size_t k, const std::string& name, const std::string& what,
                          std::size_t running, bool finished) {
     ++ended_;

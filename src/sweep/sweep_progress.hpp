@@ -14,6 +14,8 @@ class SweepProgress {
 public:
     SweepProgress(std::ostream* out, bool terminal, std::size_t total, std::vector<double> work);
     void tick(std::size_t running);
+    // One more point to run, of this work (a refinement's, added while others run); its k.
+    std::size_t add(double work);
     // Point k (of the work vector) ended; `what` says how. Only a point that `finished` counts
     // towards the rate behind the ETA; one that did not (interrupted, failed, or finished by an
     // earlier invocation) is taken out of the work left without counting.
