@@ -234,6 +234,51 @@ TEST(StopRule, AnOscillatingFlowAveragesThreeWholePeriods) {
     }
 }
 
+// Halves apart beyond the target and beyond their noise: the first half still held the
+// transient (a start near V_L whose structure changed fast, the speed slowly), so the window
+// moves on by a half, its second half the next one's first, instead of doubling with the
+// transient kept in its mean. Halves as far apart within their noise, or a window shorter
+// than its oscillations ask, double as before.
+TEST(StopRule, AWindowStillRelaxingMovesOnInsteadOfDoubling) {
+    WindowEvidence e = evidence_within_targets(); // vx 30: target 0.3
+    e.vx_first_half = 30.5;
+    e.vx_second_half = 30.0;
+    e.vx_first_half_err = e.vx_second_half_err = 0.05; // 0.5 apart: 7 combined errors
+    WindowVerdict v = judge_window(e);
+    EXPECT_EQ(v.unmet, "vx_halves");
+    EXPECT_TRUE(v.relaxing);
+    StopState state;
+    state.averaging = true;
+    state.saturated_at = 50;
+    state.half = kFirstHalfWindow;
+    StopState before = state;
+    judge(state, v);
+    EXPECT_FALSE(state.done());
+    EXPECT_DOUBLE_EQ(state.saturated_at, 100); // the old midpoint
+    EXPECT_DOUBLE_EQ(state.midpoint(), 150);   // the old end
+    EXPECT_DOUBLE_EQ(state.window_end(), 200); // half as long a wait as doubling's
+    EXPECT_EQ(describe_change(before, state),
+              "window [50, 150] still relaxing (vx_halves; halves C, C): moved on to [100, 200]");
+    e.vx_first_half_err = e.vx_second_half_err = 0.2; // 1.8 combined errors: noise
+    EXPECT_FALSE(judge_window(e).relaxing);
+    e.vx_first_half_err = NAN; // unknown: no trend
+    EXPECT_FALSE(judge_window(e).relaxing);
+    e.vx_first_half_err = 0.05;
+    Regime whole;
+    whole.features.energy_oscillates = true;
+    whole.features.energy.period = 80; // asks 240 of this 100-window
+    e.whole = &whole;
+    v = judge_window(e);
+    EXPECT_EQ(v.unmet, "vx_halves, oscillation_periods");
+    EXPECT_FALSE(v.relaxing);
+    before = state;
+    judge(state, v);
+    EXPECT_DOUBLE_EQ(state.saturated_at, 100);
+    EXPECT_DOUBLE_EQ(state.window_end(), 300);
+    EXPECT_TRUE(judge_window(evidence_within_targets()).known);
+    EXPECT_FALSE(judge_window(evidence_within_targets()).relaxing);
+}
+
 TEST(StopRule, TheWindowDoublesUntilKnownAndTheCapEndsIt) {
     const Series s = saturation(30.0, 30.0, 400.0, 0.002);
     StopState state;
@@ -483,8 +528,11 @@ TEST(StopRule, OnTheValidationRunsTheWindowsAgreeWithTheCommittedOnes) {
             SummaryInputs first_half = in, second_half = in;
             first_half.window_stop = state.midpoint();
             second_half.window_start = state.midpoint();
-            e.vx_first_half = summarize(first_half).vx_mean.value;
-            e.vx_second_half = summarize(second_half).vx_mean.value;
+            const Summary first = summarize(first_half), second = summarize(second_half);
+            e.vx_first_half = first.vx_mean.value;
+            e.vx_second_half = second.vx_mean.value;
+            e.vx_first_half_err = first.vx_mean.error;
+            e.vx_second_half_err = second.vx_mean.error;
             e.vx_slope = window_drift(ts.at("t"), ts.at("vx_mean"), state.saturated_at);
             // tau from the whole committed series' fit (a run fits its series so far).
             e.tau = s.if_saturation_seen(s.fit.tau);

@@ -93,6 +93,10 @@ WindowVerdict judge_window(const WindowEvidence& e) {
         if (e.window < v.least_window) add(v.unmet, "oscillation_periods");
     }
     v.known = v.unmet.empty();
+    const double apart = std::abs(e.vx_second_half - e.vx_first_half);
+    v.relaxing = !v.known && apart > vx_target(e.vx_mean.value) &&
+                 apart > kRelaxingSigmas * std::hypot(e.vx_first_half_err, e.vx_second_half_err) &&
+                 e.window >= v.least_window;
     return v;
 }
 
@@ -132,6 +136,8 @@ void judge(StopState& state, const WindowVerdict& v) {
         state.reason = StopReason::rest;
     } else if (v.known) {
         state.reason = StopReason::saturated;
+    } else if (v.relaxing) {
+        state.saturated_at += state.half;
     } else {
         state.half *= 2.0;
     }
@@ -157,6 +163,12 @@ std::string describe_change(const StopState& before, const StopState& after) {
                                after.unmet.empty() ? "not saturated" : after.unmet);
         return fmt::format("window [{:g}, {:g}] known: stop ({})", after.saturated_at,
                            after.window_end(), stop_reason_name(after.reason));
+    }
+    if (after.averaging && after.saturated_at > before.saturated_at) {
+        return fmt::format("window [{:g}, {:g}] still relaxing ({}; halves {}, {}): moved on to "
+                           "[{:g}, {:g}]",
+                           before.saturated_at, before.window_end(), after.unmet, after.first_half,
+                           after.second_half, after.saturated_at, after.window_end());
     }
     if (after.averaging && after.half > before.half) {
         std::string why = after.unmet;

@@ -21,7 +21,12 @@
 //    oscillating flow (an oscillation of the kinetic energy, of com_y or of the core's own
 //    lateral position that the classifier counts: Oscillation::returns), at least
 //    kOscillationPeriods whole periods. Doubling keeps the halves cheap: the first half of
-//    the next window is the whole of this one.
+//    the next window is the whole of this one. A window whose halves' mean velocities differ
+//    beyond the target and beyond kRelaxingSigmas of their combined errors (with no
+//    oscillation asking more) was still relaxing, not short: it moves on by a half instead,
+//    its second half the next window's first, so that the mean does not carry the transient
+//    (a start near V_L: a fast change of the structure, which the saturation fit reads as
+//    the whole transient, then the slower approach of the velocity).
 // run.duration stays the cap: a run that reaches it stops there (`cap`).
 //
 // The targets are what the paper's figures resolve, fixed before any band was run (never
@@ -56,6 +61,9 @@ inline constexpr double kFirstHalfWindow = 50.0;
 inline constexpr double kRestAveraging = 50.0;
 // An oscillating flow averages over at least this many whole periods.
 inline constexpr double kOscillationPeriods = 3.0;
+// Halves further apart than this many combined standard errors (and than the target) tell
+// a trend from the noise of a short window.
+inline constexpr double kRelaxingSigmas = 3.0;
 
 // The error bar asked of the mean velocity of a flow of mean velocity v.
 double vx_target(double v);
@@ -82,6 +90,9 @@ struct WindowEvidence {
     // The halves' mean velocities: the window's answer must not depend on the half (a slow
     // creep the single-exponential fit missed shows here).
     double vx_first_half = 0, vx_second_half = 0;
+    // Their standard errors (NaN: unknown, which never reads as a trend).
+    double vx_first_half_err = std::numeric_limits<double>::quiet_NaN();
+    double vx_second_half_err = std::numeric_limits<double>::quiet_NaN();
     // The window's drift of vx_mean (least-squares slope, per sqrt(D/g)) and the saturation
     // fit's tau (NaN where the fit saw none): a flow relaxing with time constant tau and
     // moving at that slope has slope x tau still to go, which must be within the vx_mean
@@ -101,6 +112,7 @@ struct WindowVerdict {
     double least_window = 0; // the window the oscillations ask for (0: none)
     std::string first_half = "?", second_half = "?"; // the halves' labels judged
     bool at_rest = false;                            // the window was at rest: stop as rest
+    bool relaxing = false; // the halves differ beyond their noise: move on, do not double
 };
 
 WindowVerdict judge_window(const WindowEvidence& e);
@@ -116,8 +128,10 @@ const char* stop_reason_name(StopReason r); // "", "saturated", "rest", "cap"
 struct StopState {
     bool averaging = false; // saturation (or rest) seen: the window runs
     bool at_rest = false;
-    StopReason reason = StopReason::none;                           // set once the run is to stop
-    double saturated_at = std::numeric_limits<double>::quiet_NaN(); // the window's start
+    StopReason reason = StopReason::none; // set once the run is to stop
+    // The window's start: where saturation was seen, later where a window still relaxing
+    // moved it.
+    double saturated_at = std::numeric_limits<double>::quiet_NaN();
     double half = 0; // the window's half: it ends at saturated_at + 2 half
     double remaining = std::numeric_limits<double>::quiet_NaN(); // at saturation
     double tolerance = std::numeric_limits<double>::quiet_NaN();
@@ -136,7 +150,8 @@ struct StopState {
 // last time (the window then starts there).
 bool look_for_saturation(StopState& state, const EnergySeries& s);
 // At state.window_end(): stop (reason saturated, or rest for a bed at rest, seen at rest
-// before the window or through it) or double the window.
+// before the window or through it), move the window on by its half (still relaxing), or
+// double it.
 void judge(StopState& state, const WindowVerdict& v);
 // At the cap, not yet known: stop there.
 void reach_cap(StopState& state);

@@ -73,6 +73,8 @@ analysis::WindowVerdict KnownStop::verdict(const analysis::Columns& ts) const {
     e.second_half = label(second_summary);
     e.vx_first_half = first_summary.vx_mean.value;
     e.vx_second_half = second_summary.vx_mean.value;
+    e.vx_first_half_err = first_summary.vx_mean.error;
+    e.vx_second_half_err = second_summary.vx_mean.error;
     e.vx_slope = analysis::window_drift(t, ts.at("vx_mean"), state_.saturated_at);
     e.tau = s.if_saturation_seen(s.fit.tau);
     return analysis::judge_window(e);
@@ -96,9 +98,15 @@ std::uint64_t KnownStop::after_sample(std::uint64_t step, const analysis::Column
         first_half_ = fields_.state();
     }
     if (state_.averaging && step >= steps_of(state_.window_end())) {
+        const double start = state_.saturated_at;
         analysis::judge(state_, verdict(ts));
         if (state_.done()) return step;
-        // The window doubles: all of it so far is the next one's first half.
+        if (state_.saturated_at != start) {
+            // Moved on: the second half is the window so far and the next one's first half.
+            fields_.restore(second_half_.state());
+            window_.set_window(state_.saturated_at, window_.stop());
+        }
+        // (Doubled: all of the window so far is the next one's first half.)
         first_half_ = fields_.state();
         start_second_half();
         end_step = std::min(cap, steps_of(state_.window_end()));
