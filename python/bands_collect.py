@@ -101,7 +101,9 @@ def main():
         points.append({"dir": str(target.relative_to(args.validation)), "angle_deg": m.angle,
                        "mass_holdup": m.holdup, "N": m.n, "start": r["start"],
                        "regime": r["regime"], "stop": m.stop, "t_end": m.t_stop,
-                       "saturated_at": summary.get("stop_saturated_at"),
+                       # where saturation was seen (the window may have moved on from it)
+                       "saturated_at": summary.get("stop_saturation_seen_at",
+                                                   summary.get("stop_saturated_at")),
                        "grain_steps": m.grain_steps, "core_s": perf.get("core_s"),
                        "grain_steps_per_core_s": m.rate_per_thread})
         print(f"{target}: {m.stop} at {m.t_stop:g}, {m.core_hours:.2f} core-hours")

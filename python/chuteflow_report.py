@@ -98,9 +98,9 @@ def run_figures(d, out):
     ax.axvspan(summary["window_start"], summary["window_end"], color="tab:green", alpha=0.1,
                label=f"window {summary['window_start']:g}–{summary['window_end']:g}"
                + (f" (stop: {summary['stop']})" if summary.get("stop") else ""))
-    if summary.get("stop_saturated_at") is not None:
-        ax.axvline(summary["stop_saturated_at"], color="tab:green", lw=1, ls=":",
-                   label=f"saturated at {summary['stop_saturated_at']:g}")
+    seen = summary.get("stop_saturation_seen_at", summary.get("stop_saturated_at"))
+    if seen is not None:
+        ax.axvline(seen, color="tab:green", lw=1, ls=":", label=f"saturated at {seen:g}")
     ax.set_xlabel("t  [√(D/g)]")
     ax.set_ylabel("V  [√(gD)]")
     ax.set_title(f"θ = {summary['angle_deg']}°, H̃ = {summary['mass_holdup']:.3g}, "

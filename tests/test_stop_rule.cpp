@@ -249,12 +249,13 @@ TEST(StopRule, AWindowStillRelaxingMovesOnInsteadOfDoubling) {
     EXPECT_TRUE(v.relaxing);
     StopState state;
     state.averaging = true;
-    state.saturated_at = 50;
+    state.saturated_at = state.seen_at = 50;
     state.half = kFirstHalfWindow;
     StopState before = state;
     judge(state, v);
     EXPECT_FALSE(state.done());
     EXPECT_DOUBLE_EQ(state.saturated_at, 100); // the old midpoint
+    EXPECT_DOUBLE_EQ(state.seen_at, 50);       // where saturation was seen
     EXPECT_DOUBLE_EQ(state.midpoint(), 150);   // the old end
     EXPECT_DOUBLE_EQ(state.window_end(), 200); // half as long a wait as doubling's
     EXPECT_EQ(describe_change(before, state),
@@ -350,6 +351,7 @@ TEST(StopRecord, RoundTripsEveryFieldAndRefusesABadOne) {
     s.averaging = true;
     s.reason = StopReason::saturated;
     s.saturated_at = 412.3000000000001;
+    s.seen_at = 312.3; // the window moved on once from where saturation was seen
     s.half = 100;
     s.remaining = 0.0123456789012345;
     s.tolerance = 0.15;
@@ -358,6 +360,11 @@ TEST(StopRecord, RoundTripsEveryFieldAndRefusesABadOne) {
     s.second_half = "C";
     s.least_window = 606;
     EXPECT_EQ(io::parse_stop_record(io::stop_record_toml(s), "stop.toml"), s);
+    // A record of a build before windows moved on has no saturation_seen_at: the start.
+    std::string old = io::stop_record_toml(s);
+    old.erase(old.find("saturation_seen_at"),
+              old.find("half_window") - old.find("saturation_seen_at"));
+    EXPECT_EQ(io::parse_stop_record(old, "stop.toml").seen_at, s.saturated_at);
     StopState fresh; // NaNs and "?" labels
     const StopState back = io::parse_stop_record(io::stop_record_toml(fresh), "stop.toml");
     EXPECT_TRUE(std::isnan(back.saturated_at));
@@ -450,6 +457,7 @@ TEST(KnownStop, TheRulesStateAndHalvesRoundTripInACheckpoint) {
     io::KnownStopState k;
     k.state.averaging = true;
     k.state.saturated_at = 250.5;
+    k.state.seen_at = 200.5;
     k.state.half = 100;
     k.state.remaining = 0.02; // set: NaN fields would never compare equal
     k.state.tolerance = 0.15;
@@ -467,6 +475,9 @@ TEST(KnownStop, TheRulesStateAndHalvesRoundTripInACheckpoint) {
     EXPECT_EQ(back.known_stop->first_half.samples, 7u);
     EXPECT_EQ(back.known_stop->first_half.grid.mass, k.first_half.grid.mass);
     EXPECT_EQ(back.known_stop->second_half.samples, 2u);
+    // From version 12 (before seen_at), saturation was seen where the window starts.
+    const io::RunCheckpoint v12 = io::decode_checkpoint(io::encode_checkpoint(c, 12));
+    EXPECT_EQ(v12.known_stop->state.seen_at, 250.5);
     // Without the rule, and from version 6 (before it), none.
     c.known_stop.reset();
     EXPECT_FALSE(io::decode_checkpoint(io::encode_checkpoint(c)).known_stop.has_value());

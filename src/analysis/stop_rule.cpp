@@ -119,7 +119,7 @@ bool look_for_saturation(StopState& state, const EnergySeries& s) {
     if (!r.saturated) return false;
     state.averaging = true;
     state.at_rest = r.at_rest;
-    state.saturated_at = s.t.back();
+    state.saturated_at = state.seen_at = s.t.back();
     state.half = r.at_rest ? 0.5 * kRestAveraging : kFirstHalfWindow;
     state.remaining = r.remaining;
     state.tolerance = r.tolerance;

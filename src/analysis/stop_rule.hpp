@@ -132,6 +132,7 @@ struct StopState {
     // The window's start: where saturation was seen, later where a window still relaxing
     // moved it.
     double saturated_at = std::numeric_limits<double>::quiet_NaN();
+    double seen_at = std::numeric_limits<double>::quiet_NaN(); // where saturation was seen
     double half = 0; // the window's half: it ends at saturated_at + 2 half
     double remaining = std::numeric_limits<double>::quiet_NaN(); // at saturation
     double tolerance = std::numeric_limits<double>::quiet_NaN();

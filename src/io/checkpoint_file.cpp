@@ -38,6 +38,9 @@ constexpr std::uint32_t kLabelVersion = 11;
 // Version 12 wrote the contact histories' layout (core::HistoryLayout: components and swap
 // signs) before the arrays, and as many arrays per store as it has components (older: 3).
 constexpr std::uint32_t kHistoryLayoutVersion = 12;
+// Version 13 wrote the stop rule's seen_at (where saturation was seen; the window's start may
+// have moved on from it). Older: the window's start.
+constexpr std::uint32_t kSeenAtVersion = 13;
 
 void put(io::BinaryWriter& w, const core::HistoryLayout& l) {
     w.value<std::uint32_t>(static_cast<std::uint32_t>(l.components));
@@ -145,6 +148,7 @@ void put(io::BinaryWriter& w, const analysis::StopState& s, std::uint32_t versio
         else
             w.vector(std::vector<char>(l->begin(), l->end()));
     }
+    if (version >= kSeenAtVersion) w.value(s.seen_at);
 }
 analysis::StopState get_stop_state(io::BinaryReader& r, std::uint32_t version) {
     analysis::StopState s;
@@ -166,6 +170,7 @@ analysis::StopState get_stop_state(io::BinaryReader& r, std::uint32_t version) {
             l->assign(text.begin(), text.end());
         }
     }
+    s.seen_at = version >= kSeenAtVersion ? r.value<double>() : s.saturated_at;
     return s;
 }
 

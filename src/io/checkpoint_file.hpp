@@ -40,7 +40,7 @@ namespace chuteflow::io {
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
-inline constexpr std::uint32_t kCheckpointVersion = 12;
+inline constexpr std::uint32_t kCheckpointVersion = 13;
 
 // A stretch of a run made by one process: steps [from_step, to_step) on `threads` threads in
 // `elapsed_s` of wall time. A run resumed n times has n + 1 of them, so that its cost is what

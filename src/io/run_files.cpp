@@ -196,7 +196,8 @@ std::string summary_json(const analysis::Summary& s, const std::optional<Provena
         // run.stop_when_known's verdict (stop.toml): why the run ended, where its window began.
         const analysis::StopState& r = *s.stop;
         j.string("stop", analysis::stop_reason_name(r.reason));
-        j.number("stop_saturated_at", r.saturated_at); // NaN (never saturated) is null
+        j.number("stop_saturated_at", r.saturated_at);  // NaN (never saturated) is null
+        j.number("stop_saturation_seen_at", r.seen_at); // before the window moved on
         j.boolean("stop_at_rest", r.at_rest);
         j.number("stop_remaining_transient", r.remaining);
         j.number("stop_transient_tolerance", r.tolerance);

@@ -27,6 +27,7 @@ std::string stop_record_toml(const analysis::StopState& s) {
     out += fmt::format("averaging = {}\n", s.averaging);
     out += fmt::format("at_rest = {}\n", s.at_rest);
     out += fmt::format("saturated_at = {}\n", number(s.saturated_at));
+    out += fmt::format("saturation_seen_at = {}\n", number(s.seen_at));
     out += fmt::format("half_window = {}\n", number(s.half));
     out += fmt::format("remaining_transient = {}\n", number(s.remaining));
     out += fmt::format("transient_tolerance = {}\n", number(s.tolerance));
@@ -73,6 +74,8 @@ analysis::StopState parse_stop_record(const std::string& text, const std::string
     s.averaging = flag("averaging");
     s.at_rest = flag("at_rest");
     s.saturated_at = num("saturated_at");
+    // Absent from the records of builds before a window could move on: there, the same.
+    s.seen_at = t.get("saturation_seen_at") ? num("saturation_seen_at") : s.saturated_at;
     s.half = num("half_window");
     s.remaining = num("remaining_transient");
     s.tolerance = num("transient_tolerance");
