@@ -165,14 +165,21 @@ SweepResult run_local(io::SweepSpec spec, const SweepOptions& o) {
     if (threads <= 0) threads = std::max(1, cores() / jobs);
     SweepResult out;
     // The grid, then each refinement round, until the refinement adds nothing.
+    // The sweep planned as it now stands, written down, and its points still to run.
+    const auto resolve = [&] {
+        PoolGrowth g{plan_sweep(spec, threads), {}};
+        write_resolved_sweep(g.plan, o.out_dir);
+        for (std::size_t i = 0; i < g.plan.points.size(); ++i)
+            if (!point_finished(g.plan, g.plan.points[i], o.out_dir)) g.indices.push_back(i);
+        return g;
+    };
     while (true) {
         SweepPlan plan = plan_sweep(spec, threads);
         // Resumed: what finished before may already ask for points.
         while (refine(spec, plan, o.out_dir, o.log)) plan = plan_sweep(spec, threads);
-        write_resolved_sweep(plan, o.out_dir);
-        std::vector<std::size_t> todo;
-        for (std::size_t i = 0; i < plan.points.size(); ++i)
-            if (!point_finished(plan, plan.points[i], o.out_dir)) todo.push_back(i);
+        PoolGrowth round = resolve();
+        plan = std::move(round.plan);
+        const std::vector<std::size_t>& todo = round.indices;
         if (o.log)
             *o.log << fmt::format(
                 "chuteflow sweep: {} points ({} already finished), {} workers x {} "
@@ -187,11 +194,7 @@ SweepResult run_local(io::SweepSpec spec, const SweepOptions& o) {
         // pairs waiting for a label later.
         const GrowPool grow = [&](const SweepPlan& current) -> std::optional<PoolGrowth> {
             if (!refine(spec, current, o.out_dir, o.log)) return std::nullopt;
-            PoolGrowth g{plan_sweep(spec, threads), {}};
-            write_resolved_sweep(g.plan, o.out_dir);
-            for (std::size_t i = 0; i < g.plan.points.size(); ++i)
-                if (!point_finished(g.plan, g.plan.points[i], o.out_dir)) g.indices.push_back(i);
-            return g;
+            return resolve();
         };
         const PoolResult r = run_local_pool(plan, todo, pool, grow);
         const SweepPlan grown = plan_sweep(spec, threads);
