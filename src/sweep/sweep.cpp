@@ -164,7 +164,6 @@ SweepResult run_local(io::SweepSpec spec, const SweepOptions& o) {
         jobs = std::max(1, cores() / static_cast<int>(std::max<std::int64_t>(1, threads)));
     if (threads <= 0) threads = std::max(1, cores() / jobs);
     SweepResult out;
-    // The grid, then each refinement round, until the refinement adds nothing.
     // The sweep planned as it now stands, written down, and its points still to run.
     const auto resolve = [&] {
         PoolGrowth g{plan_sweep(spec, threads), {}};
@@ -173,6 +172,7 @@ SweepResult run_local(io::SweepSpec spec, const SweepOptions& o) {
             if (!point_finished(g.plan, g.plan.points[i], o.out_dir)) g.indices.push_back(i);
         return g;
     };
+    // The grid, then each refinement round, until the refinement adds nothing.
     while (true) {
         SweepPlan plan = plan_sweep(spec, threads);
         // Resumed: what finished before may already ask for points.
