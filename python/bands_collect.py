@@ -7,7 +7,8 @@
 RUNS_DIR is a sweep's output folder (runs/bands); VALIDATION_DIR is validation/bands. First
 `chuteflow analyze RUNS_DIR` refreshes its tables. Then each finished point's small files
 (config.toml, summary.json, stop.toml, performance.json, timeseries.csv, profile.csv,
-fields.csv, fields_final.csv) go to VALIDATION_DIR/H<H>/theta<angle>[_down]/, and
+fields.csv, fields_final.csv) and its final grains (final_state.csv, an init file: what its
+chain continues from, python/bands_restore.py) go to VALIDATION_DIR/H<H>/theta<angle>[_down]/, and
 `chuteflow analyze` of that copy must write its summary.json byte for byte (else the point is
 refused, exit 1). phase_diagram.csv and scaling.json are copied beside them, and
 time_to_solution.json is written: each point's cost and stop (python/time_to_solution.py's
@@ -32,6 +33,7 @@ import time_to_solution as tts  # noqa: E402
 SMALL_FILES = ["config.toml", "summary.json", "stop.toml", "performance.json", "timeseries.csv",
                "profile.csv", "base_profile.csv", "wall_profile.csv", "fields.csv",
                "fields_final.csv"]
+FINAL_STATE = "final_state.csv"
 # The resolution the bands are refined to, and the paper's.
 ANGLE_STEP = 2.0
 
@@ -57,6 +59,13 @@ def copy_point(chuteflow, source, target):
     for name in SMALL_FILES:
         if (source / name).exists():
             shutil.copyfile(source / name, target / name)
+    # The grains the point ended with, so that its chain continues from the committed files
+    # when runs/ is lost (python/bands_restore.py): the sweep writes them as a point finishes;
+    # for a point finished without them they come from its final checkpoint.
+    if (source / FINAL_STATE).exists():
+        shutil.copyfile(source / FINAL_STATE, target / FINAL_STATE)
+    else:
+        run([chuteflow, "export-state", source, target / FINAL_STATE])
     # analyze of a copy (no checkpoint, no initial state) reproduces the summary.
     with tempfile.TemporaryDirectory() as tmp:
         copy = Path(tmp) / "point"

@@ -13,13 +13,18 @@
 #   bash scripts/queue.sh           start or resume every entry
 #   bash scripts/queue.sh stop      SIGTERM them: each running point writes its checkpoint
 #   bash scripts/queue.sh status    what runs, and each sweep's last progress line
+#   bash scripts/queue.sh start NAME...   only the entries named (likewise stop, status)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# A sweep entry may name the committed folder its finished points are collected into
+# (python/bands_collect.py): when runs/<name>/ is missing (runs/ lost), `start` first rebuilds
+# it from there (python/bands_restore.py), so that the sweep continues its chains from the
+# committed final states instead of starting over.
 # name | sweep file or .points list | workers (sweeps) | nice (the bands' chain and the
-# experiment that may change how its points start first: nice 5 weighs 3x nice 10)
+# experiment that may change how its points start first: nice 5 weighs 3x nice 10) | restore from
 QUEUE=(
-  "bands|examples/bands_sweep.toml|2|5"                   # the phase diagram's first bands
+  "bands|examples/bands_sweep.toml|2|5|validation/bands"  # the phase diagram's first bands
   "reduced_refine|examples/reduced_refine_sweep.toml|1|15" # refinement on the reduced sweep
   "stress_points|examples/stress_sweep.toml|1|19"          # docs/rheology.md's (26, 4)
   "vl_sensitivity|examples/vl_sensitivity.points|1|10"     # docs/validation.md's V_L offset
@@ -30,9 +35,16 @@ QUEUE=(
 
 running() { [ -f "runs/$1.pid" ] && kill -0 "$(cat "runs/$1.pid")" 2>/dev/null; }
 
+command="${1:-start}"
+[ $# -gt 0 ] && shift
+only=("$@")
+for n in "${only[@]}"; do
+    printf '%s\n' "${QUEUE[@]}" | grep -q "^$n|" || { echo "queue.sh: no entry named $n" >&2; exit 2; }
+done
 for entry in "${QUEUE[@]}"; do
-    IFS='|' read -r name sweep jobs niceness <<< "$entry"
-    case "${1:-start}" in
+    IFS='|' read -r name sweep jobs niceness restore <<< "$entry"
+    if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " == *" $name "* ]]; then continue; fi
+    case "$command" in
     stop)
         running "$name" && kill -TERM "$(cat "runs/$name.pid")" && echo "$name: stopping" || true
         ;;
@@ -44,6 +56,10 @@ for entry in "${QUEUE[@]}"; do
         if running "$name"; then
             echo "$name: already running (pid $(cat "runs/$name.pid"))"
             continue
+        fi
+        if [ -n "$restore" ] && [ ! -d "runs/$name" ] && [ -f "$restore/phase_diagram.csv" ]; then
+            mkdir -p runs
+            /usr/bin/python3 python/bands_restore.py "$restore" "runs/$name" | tee -a "runs/$name.log"
         fi
         mkdir -p "runs/$name-bin"
         if [ ! -x "runs/$name-bin/chuteflow" ]; then

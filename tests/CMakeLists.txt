@@ -56,6 +56,9 @@ add_test(NAME TimeToSolution.Script
 # How grains on a flat base move (python/base_layer.py), on a rolling and a falling grain.
 add_test(NAME BaseLayer.Script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_base_layer.py $<TARGET_FILE:chuteflow>)
+# A band sweep's runs/ rebuilt from its collected points (python/bands_restore.py).
+add_test(NAME BandsRestore.Script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bands_restore.py $<TARGET_FILE:chuteflow>)
 # The momentum balance, mu(I) fit and kinetic-theory pressure of python/rheology.py.
 add_test(NAME Rheology.Script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_rheology.py)

@@ -435,6 +435,61 @@ TEST(Sweep, AChainStartsEachPointFromItsPredecessorsFinalState) {
             << p;
 }
 
+// runs/ lost: a chain's finished points kept as their small files and final states (no
+// checkpoint; python/bands_restore.py) are found finished, and the chain continues from the
+// kept state exactly as the sweep that never lost them. A point kept without its start
+// (initial_state.csv) is still found finished; one kept without its final state cannot be
+// continued, and the point after it says so.
+TEST(Sweep, AChainContinuesFromItsKeptFinalStatesWithoutCheckpoints) {
+    const fs::path dir = make_sweep("restored");
+    const auto write_sweep = [&](const std::string& angles) {
+        std::ofstream(dir / "sweep.toml") << "base = \"base.toml\"\nangles_deg = " << angles
+                                          << "\nmass_holdups = [2]\nchain = \"ascending\"\n";
+    };
+    write_sweep("[25, 30, 35]");
+    ASSERT_EQ(sh(sweep_cmd(dir, "whole")).status, 0);
+    write_sweep("[25, 30]");
+    ASSERT_EQ(sh(sweep_cmd(dir, "first")).status, 0);
+    // Each finished point has written its final grains, those of its last checkpoint.
+    ASSERT_EQ(sh(std::string(CHUTEFLOW_BINARY) + " export-state " +
+                 (dir / "first" / "theta30_H2").string() + " " + (dir / "final30.csv").string())
+                  .status,
+              0);
+    EXPECT_EQ(slurp(dir / "first" / "theta30_H2" / "final_state.csv"), slurp(dir / "final30.csv"));
+    for (const char* p : {"theta25_H2", "theta30_H2"}) {
+        const fs::path kept = dir / "kept" / p;
+        fs::create_directories(kept);
+        for (const char* f : {"config.toml", "performance.json", "summary.json", "timeseries.csv",
+                              "final_state.csv"})
+            fs::copy_file(dir / "first" / p / f, kept / f);
+    }
+    // theta30_H2's config.toml names the first folder's start; the kept one names its own.
+    {
+        const fs::path config = dir / "kept" / "theta30_H2" / "config.toml";
+        std::string text = slurp(config);
+        const std::string from = (dir / "first" / "theta30_H2").string();
+        text.replace(text.find(from), from.size(), (dir / "kept" / "theta30_H2").string());
+        std::ofstream(config) << text;
+    }
+    write_sweep("[25, 30, 35]");
+    const Result resumed = sh(sweep_cmd(dir, "kept"));
+    ASSERT_EQ(resumed.status, 0) << resumed.output;
+    EXPECT_NE(resumed.output.find("3 points (2 already finished)"), std::string::npos)
+        << resumed.output;
+    EXPECT_EQ(slurp(dir / "kept" / "theta35_H2" / "initial_state.csv"), slurp(dir / "final30.csv"));
+    EXPECT_EQ(slurp(dir / "kept" / "theta35_H2" / "timeseries.csv"),
+              slurp(dir / "whole" / "theta35_H2" / "timeseries.csv"));
+    // Without theta30_H2's final state the next point cannot start, and says what to do.
+    fs::remove_all(dir / "kept" / "theta35_H2");
+    fs::remove(dir / "kept" / "theta30_H2" / "final_state.csv");
+    const Result lacking = sh(sweep_cmd(dir, "kept"));
+    EXPECT_NE(lacking.status, 0);
+    EXPECT_NE(lacking.output.find("theta30_H2: no checkpoint to export (nor a final_state.csv: "
+                                  "delete the folder to run the point again)"),
+              std::string::npos)
+        << lacking.output;
+}
+
 TEST(Sweep, AddedPointsContinueFromTheirLowerNeighbourAndLeaveTheGridsChainAlone) {
     const fs::path dir = make_sweep("added");
     const io::SweepSpec spec = io::parse_sweep(

@@ -4,14 +4,34 @@
 #include "app/prepared_run.hpp"
 #include "app/run_directory.hpp"
 #include "app/run_simulation.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint_file.hpp"
 
 #include <fmt/format.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 namespace chuteflow::sweep {
+
+namespace {
+// The point's kFinalState, exported from its final checkpoint unless it is there already
+// (a point finished by an older build, or restored without its checkpoints).
+std::filesystem::path final_state(const std::string& dir) {
+    const std::filesystem::path file = std::filesystem::path(dir) / kFinalState;
+    if (std::filesystem::exists(file)) return file;
+    try {
+        app::export_state(dir, file.string());
+    } catch (const io::CheckpointError& e) {
+        throw io::CheckpointError(fmt::format(
+            "{} (nor a {}: delete the folder to run the point again)", e.what(), kFinalState));
+    }
+    return file;
+}
+} // namespace
 
 PointResult run_point(const SweepPlan& plan, const SweepPoint& point, const std::string& out_dir,
                       const std::atomic<bool>* stop_requested) {
@@ -42,11 +62,15 @@ PointResult run_point(const SweepPlan& plan, const SweepPoint& point, const std:
             const std::string initial = (std::filesystem::path(dir) / kInitialState).string();
             const SweepPoint& before = plan.points[*point.predecessor];
             if (!std::filesystem::exists(initial)) {
-                const app::ExportedState e =
-                    app::export_state(plan.point_dir(out_dir, before), initial);
+                const std::filesystem::path from = final_state(plan.point_dir(out_dir, before));
+                std::ifstream in(from);
+                std::ostringstream text;
+                text << in.rdbuf();
+                if (!in) throw std::runtime_error(from.string() + ": cannot be read");
+                io::write_file_atomically(initial, text.str());
                 log << fmt::format("chuteflow sweep: point {} starts from the final state of {} "
-                                   "({} grains at t = {})\n",
-                                   point.name, before.name, e.grains, e.time);
+                                   "({})\n",
+                                   point.name, before.name, from.string());
             }
         }
         const app::PreparedRun prepared = app::prepare_run(plan.run_config(out_dir, point));
@@ -64,6 +88,7 @@ PointResult run_point(const SweepPlan& plan, const SweepPoint& point, const std:
         app::RunOptions options{dir, false, &log, false, stop_requested};
         const app::RunResult r = app::run_simulation(prepared, options);
         result.outcome = r.interrupted ? PointOutcome::interrupted : PointOutcome::finished;
+        if (!r.interrupted) final_state(dir);
     } catch (const std::exception& e) {
         result.outcome = PointOutcome::failed;
         result.message = e.what();

@@ -175,10 +175,18 @@ SweepPlan plan_sweep(io::SweepSpec spec, std::int64_t threads_per_point) {
 bool point_finished(const SweepPlan& plan, const SweepPoint& point, const std::string& out_dir) {
     const std::string dir = plan.point_dir(out_dir, point);
     if (!std::filesystem::exists(std::filesystem::path(dir) / app::kPerformanceFile)) return false;
-    if (point.predecessor && !std::filesystem::exists(std::filesystem::path(dir) / kInitialState))
-        return false;
-    // Compared with the resolved configuration (the automatic dt as the run chose it).
-    return app::run_finished(dir, app::prepare_run(plan.run_config(out_dir, point)).config);
+    const io::Config planned = plan.run_config(out_dir, point);
+    if (!point.predecessor || std::filesystem::exists(std::filesystem::path(dir) / kInitialState))
+        // Compared with the resolved configuration (the automatic dt as the run chose it).
+        return app::run_finished(dir, app::prepare_run(planned).config);
+    // A chained point restored from committed files without the start it ran from
+    // (python/bands_restore.py, where its predecessor's final state was not kept): its
+    // config.toml, which names that start and the step the run resolved, must be the plan's.
+    const std::filesystem::path stored_file = std::filesystem::path(dir) / app::kConfigFile;
+    if (!std::filesystem::exists(stored_file)) return false;
+    io::Config requested = planned;
+    if (requested.run.dt == 0.0) requested.run.dt = io::load_config(stored_file.string()).run.dt;
+    return app::run_finished(dir, requested);
 }
 
 double point_work(const SweepPoint& point) {

@@ -42,8 +42,11 @@ struct SweepPlan {
     std::vector<std::vector<std::size_t>> groups() const;
 };
 
-// A chained point's initial grains, exported from its predecessor's final checkpoint.
+// A chained point's initial grains: a copy of its predecessor's kFinalState.
 inline constexpr const char* kInitialState = "initial_state.csv";
+// A finished point's final grains as an init file (exported from its final checkpoint), kept
+// so that its chain can continue from its committed files when the checkpoints are gone.
+inline constexpr const char* kFinalState = "final_state.csv";
 
 // Angles outer, holdups inner; with a chain, each holdup's angles in ascending order are linked
 // (`ascending`, `both`), and `descending` points (`both`: continuing from the highest angle's

@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""python/bands_collect.py and python/bands_restore.py on a small chained sweep (ctest passes
+the chuteflow binary): the collected points keep their final grains; a runs/ folder rebuilt
+from them alone (no checkpoint) is found finished by the sweep, whose next angle then starts
+from the committed final state and runs as it did in the sweep that never lost its folder."""
+import subprocess
+import sys
+import tempfile
+import unittest
+from pathlib import Path
+
+SOURCE = Path(__file__).resolve().parent.parent
+BINARY = None
+
+
+def sweep_file(d, angles):
+    (d / "sweep.toml").write_text(f"base = \"base.toml\"\nangles_deg = {angles}\n"
+                                  "mass_holdups = [2]\nchain = \"ascending\"\n")
+
+
+class BandsRestore(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.d = Path(self.tmp.name)
+        (self.d / "base.toml").write_text(
+            "[geometry]\nlength = 6\nwidth = 8\n[run]\nduration = 3\nthreads = 1\n"
+            "[output]\nfield_window = 2\nfield_bin = 0.5\ncheckpoint_interval = 1\n")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def run_ok(self, *cmd):
+        r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, cwd=SOURCE)
+        self.assertEqual(r.returncode, 0, r.stderr + r.stdout)
+        return r.stdout + r.stderr
+
+    def test_a_lost_runs_folder_is_rebuilt_from_the_committed_points(self):
+        d = self.d
+        sweep_file(d, "[25, 30, 35]")
+        self.run_ok(BINARY, "sweep", d / "sweep.toml", "--out", d / "whole")
+        sweep_file(d, "[25, 30]")
+        self.run_ok(BINARY, "sweep", d / "sweep.toml", "--out", d / "runs")
+        self.run_ok(sys.executable, SOURCE / "python" / "bands_collect.py", d / "runs",
+                    d / "validation", "--chuteflow", BINARY)
+        committed = d / "validation" / "H2" / "theta30" / "final_state.csv"
+        self.assertEqual(committed.read_bytes(),
+                         (d / "runs" / "theta30_H2" / "final_state.csv").read_bytes())
+        restore = [sys.executable, SOURCE / "python" / "bands_restore.py", d / "validation",
+                   d / "restored"]
+        out = self.run_ok(*restore)
+        self.assertIn("2 points restored", out)
+        self.assertFalse(list((d / "restored").rglob("checkpoint*")))
+        # A second restore leaves what is there alone.
+        self.assertIn("0 points restored from", self.run_ok(*restore))
+        sweep_file(d, "[25, 30, 35]")
+        out = self.run_ok(BINARY, "sweep", d / "sweep.toml", "--out", d / "restored")
+        self.assertIn("3 points (2 already finished)", out)
+        point = d / "restored" / "theta35_H2"
+        self.assertEqual((point / "initial_state.csv").read_bytes(), committed.read_bytes())
+        self.assertEqual((point / "timeseries.csv").read_bytes(),
+                         (d / "whole" / "theta35_H2" / "timeseries.csv").read_bytes())
+
+    def test_a_folder_without_the_collected_table_is_refused_in_one_line(self):
+        r = subprocess.run([sys.executable, str(SOURCE / "python" / "bands_restore.py"),
+                            str(self.d / "nothing"), str(self.d / "runs")],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 1)
+        self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+        self.assertIn("phase_diagram.csv", r.stderr)
+        self.assertFalse((self.d / "runs").exists())
+
+
+if __name__ == "__main__":
+    BINARY = sys.argv.pop(1)
+    unittest.main()
