@@ -17,20 +17,21 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# A sweep entry may name the committed folder its finished points are collected into
-# (python/bands_collect.py): when runs/<name>/ is missing (runs/ lost), `start` first rebuilds
+# An entry may name the committed folder its finished points are kept in: for a sweep
+# (python/bands_collect.py's), when runs/<name>/ is missing (runs/ lost) `start` first rebuilds
 # it from there (python/bands_restore.py), so that the sweep continues its chains from the
-# committed final states instead of starting over.
+# committed final states instead of starting over; for a list, a point committed there
+# (<folder>/<point>/summary.json) is not run again. A finished sweep whose points are not
+# committed one by one leaves the list (reduced_refine: its table is validation/reduced_refine/).
 # name | sweep file or .points list | workers (sweeps) | nice (the bands' chain and the
-# experiment that may change how its points start first: nice 5 weighs 3x nice 10) | restore from
+# experiment that may change how its points start first: nice 5 weighs 3x nice 10) | kept in
 QUEUE=(
   "bands|examples/bands_sweep.toml|2|5|validation/bands"  # the phase diagram's first bands
-  "reduced_refine|examples/reduced_refine_sweep.toml|1|15" # refinement on the reduced sweep
   "stress_points|examples/stress_sweep.toml|1|19"          # docs/rheology.md's (26, 4)
-  "vl_sensitivity|examples/vl_sensitivity.points|1|10"     # docs/validation.md's V_L offset
-  "regime_search|examples/regime_search.points|1|10"       # A, S, B and (18, 5) at random
-  "continuation_check|examples/continuation_check.points|1|12" # chained vs lattice starts
-  "chain_velocity|examples/chain_velocity.points|1|5"    # chained starts at the law's speed
+  "vl_sensitivity|examples/vl_sensitivity.points|1|10|validation/vl_sensitivity" # the V_L offset
+  "regime_search|examples/regime_search.points|1|10|validation/regime_search" # A, S, B, (18, 5) random
+  "continuation_check|examples/continuation_check.points|1|12|validation/continuation"
+  "chain_velocity|examples/chain_velocity.points|1|5|validation/continuation"
 )
 
 running() { [ -f "runs/$1.pid" ] && kill -0 "$(cat "runs/$1.pid")" 2>/dev/null; }
@@ -42,7 +43,7 @@ for n in "${only[@]}"; do
     printf '%s\n' "${QUEUE[@]}" | grep -q "^$n|" || { echo "queue.sh: no entry named $n" >&2; exit 2; }
 done
 for entry in "${QUEUE[@]}"; do
-    IFS='|' read -r name sweep jobs niceness restore <<< "$entry"
+    IFS='|' read -r name sweep jobs niceness kept <<< "$entry"
     if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " == *" $name "* ]]; then continue; fi
     case "$command" in
     stop)
@@ -57,9 +58,9 @@ for entry in "${QUEUE[@]}"; do
             echo "$name: already running (pid $(cat "runs/$name.pid"))"
             continue
         fi
-        if [ -n "$restore" ] && [ ! -d "runs/$name" ] && [ -f "$restore/phase_diagram.csv" ]; then
+        if [[ $sweep != *.points ]] && [ -n "$kept" ] && [ ! -d "runs/$name" ]; then
             mkdir -p runs
-            /usr/bin/python3 python/bands_restore.py "$restore" "runs/$name" | tee -a "runs/$name.log"
+            /usr/bin/python3 python/bands_restore.py "$kept" "runs/$name" | tee -a "runs/$name.log"
         fi
         mkdir -p "runs/$name-bin"
         if [ ! -x "runs/$name-bin/chuteflow" ]; then
@@ -68,7 +69,7 @@ for entry in "${QUEUE[@]}"; do
         fi
         if [[ $sweep == *.points ]]; then
             CHUTEFLOW="runs/$name-bin/chuteflow" nohup nice -n "$niceness" \
-                bash scripts/run_points.sh "$sweep" "runs/$name" >> "runs/$name.log" 2>&1 &
+                bash scripts/run_points.sh "$sweep" "runs/$name" $kept >> "runs/$name.log" 2>&1 &
         else
             nohup nice -n "$niceness" "runs/$name-bin/chuteflow" sweep "$sweep" \
                 --out "runs/$name" --jobs "$jobs" >> "runs/$name.log" 2>&1 &
