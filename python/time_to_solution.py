@@ -108,7 +108,8 @@ def measure(run_dir, cap):
         threads = int(perf["threads"])
         rate = float(perf["grain_steps_per_s"]) / threads
         rate_from = f"last segment, {threads} thread{'s' if threads != 1 else ''}"
-    return Measured(d.name, float(summary["angle_deg"]), float(summary["mass_holdup"]),
+    # Named as given: the bands' points share their last component (H4/theta28, H8/theta28).
+    return Measured(str(run_dir), float(summary["angle_deg"]), float(summary["mass_holdup"]),
                     int(summary["N"]), window, t_end, t_stop, stop, float(perf["dt"]), rate,
                     rate_from)
 

@@ -131,7 +131,7 @@ class TimeToSolution(unittest.TestCase):
         flow_s = 50000 * 2000 / 1e-4 / 8e6
         for runs in ([at_rest, flow], [flow, at_rest]):
             points = list(tts.grid_points(runs, [10.0, 44.0], [20.0]))
-            self.assertEqual([r.name for r, _, _ in points], ["deep_rest", "cap"])
+            self.assertEqual([Path(r.name).name for r, _, _ in points], ["deep_rest", "cap"])
             self.assertTrue(math.isclose(points[0][1], rest_s, rel_tol=1e-12))
             self.assertTrue(math.isclose(points[1][1], flow_s, rel_tol=1e-12))
 
@@ -140,7 +140,8 @@ class TimeToSolution(unittest.TestCase):
         ok = subprocess.run([sys.executable, script, str(self.rest), str(self.cap)],
                             capture_output=True, text=True)
         self.assertEqual(ok.returncode, 0, ok.stderr)
-        self.assertIn("| rest | 10 | 2 | 5000 | 500 | 582 | rest | 582 |", ok.stdout)
+        # Each run named as given (two bands' points share their folder's name).
+        self.assertIn(f"| {self.rest} | 10 | 2 | 5000 | 500 | 582 | rest | 582 |", ok.stdout)
         # The grid of the grid test, from a sweep file: two points take each run's stop, the
         # cap run's first: 2 x 1.25e5 s against the rest run's 2 x 1455 s, on 2 cores 1.45 and
         # 0.017 days.
@@ -150,7 +151,8 @@ class TimeToSolution(unittest.TestCase):
                                 "--grid", str(grid)], capture_output=True, text=True)
         self.assertEqual(swept.returncode, 0, swept.stderr)
         tail = swept.stdout.strip().splitlines()[-2:]
-        self.assertEqual(tail, ["  cap: 2 points, 1.4 days", "  rest: 2 points, 0.0 days"])
+        self.assertEqual(tail, [f"  {self.cap}: 2 points, 1.4 days",
+                                f"  {self.rest}: 2 points, 0.0 days"])
         bad = subprocess.run([sys.executable, script, str(Path(self.tmp.name) / "none")],
                              capture_output=True, text=True)
         self.assertNotEqual(bad.returncode, 0)
