@@ -608,6 +608,28 @@ TEST(Sweep, ThePoolRunsPointsAddedWhileAnotherChainRuns) {
     EXPECT_EQ(slurp(out / "theta35_H1" / "initial_state.csv"), slurp(dir / "final25.csv"));
 }
 
+// A point listed before its predecessor, whose own predecessor is neither in the pool nor
+// finished: both are reported (the later one dropped first, the earlier one with it), and the
+// pool returns without starting either.
+TEST(Sweep, ThePoolReportsAPointWhosePredecessorIsDroppedAfterIt) {
+    const fs::path dir = make_sweep("dropped_later");
+    const io::SweepSpec spec =
+        io::parse_sweep("base = \"base.toml\"\nangles_deg = [25, 30, 35]\nmass_holdups = [2]\n"
+                        "chain = \"ascending\"\n",
+                        "s.toml", dir.string());
+    const sweep::SweepPlan plan = sweep::plan_sweep(spec, 1);
+    ASSERT_EQ(plan.points[2].name, "theta35_H2");
+    ASSERT_EQ(plan.points[1].name, "theta30_H2");
+    const sweep::PoolOptions options{"/nonexistent/chuteflow", (dir / "sweep.toml").string(),
+                                     (dir / "out").string(), 2};
+    const sweep::PoolResult r = sweep::run_local_pool(plan, {2, 1}, options);
+    EXPECT_EQ(r.finished, 0u);
+    ASSERT_EQ(r.failed, 2u);
+    EXPECT_EQ(r.failures,
+              (std::vector<std::string>{"theta30_H2: its predecessor theta25_H2 has not finished",
+                                        "theta35_H2: its predecessor theta30_H2 did not finish"}));
+}
+
 TEST(Sweep, AChainStopsAtAPointThatFailsAndSaysWhy) {
     // The chain's first point cannot run (its directory holds a run of another configuration):
     // it fails, the points after it are not started and say why, and the sweep exits 3.

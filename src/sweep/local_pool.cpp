@@ -19,6 +19,7 @@
 #include <map>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 extern char** environ;
 
@@ -95,11 +96,23 @@ PoolResult run_local_pool(const SweepPlan& first_plan, const std::vector<std::si
             if (entries[k].index == index) return k;
         return std::nullopt;
     };
+    // Entry k failed or cannot run: reported, and so is every entry waiting on it (wherever
+    // it lies in the pool: one settled before k waits on it already).
     const auto drop = [&](std::size_t k, const std::string& why) {
-        entries[k].wait = Wait::dropped;
-        ++result.failed;
-        result.failures.push_back(name(k) + ": " + why);
-        progress.done(k, name(k), "FAILED: " + why, running.size(), false);
+        std::vector<std::pair<std::size_t, std::string>> todo{{k, why}};
+        while (!todo.empty()) {
+            const auto [d, reason] = todo.back();
+            todo.pop_back();
+            entries[d].wait = Wait::dropped;
+            ++result.failed;
+            result.failures.push_back(name(d) + ": " + reason);
+            progress.done(d, name(d), "FAILED: " + reason, running.size(), false);
+            for (std::size_t j = 0; j < entries.size(); ++j) {
+                const auto& before = plan.points[entries[j].index].predecessor;
+                if (entries[j].wait == Wait::predecessor && before && *before == entries[d].index)
+                    todo.emplace_back(j, "its predecessor " + name(d) + " did not finish");
+            }
+        }
     };
     // Entries from `first` on: each waits for its predecessor while that is one of the pool's
     // points still to finish, and is dropped when that failed or is nowhere to be found.
@@ -118,16 +131,12 @@ PoolResult run_local_pool(const SweepPlan& first_plan, const std::vector<std::si
         }
     };
     settle(0);
-    // The points whose predecessor was entry k: ready, or dropped when it failed.
-    const auto release = [&](std::size_t k, bool finished) {
+    // The points whose predecessor was entry k, which finished: ready.
+    const auto release = [&](std::size_t k) {
         for (std::size_t j = 0; j < entries.size(); ++j) {
             const auto& before = plan.points[entries[j].index].predecessor;
-            if (entries[j].wait != Wait::predecessor || !before || *before != entries[k].index)
-                continue;
-            if (finished)
+            if (entries[j].wait == Wait::predecessor && before && *before == entries[k].index)
                 entries[j].wait = Wait::ready;
-            else
-                drop(j, "its predecessor " + name(k) + " did not finish");
         }
     };
     // The plan grown: the entries' indices moved to the new plan's, its new points appended.
@@ -179,20 +188,14 @@ PoolResult run_local_pool(const SweepPlan& first_plan, const std::vector<std::si
             ++result.finished;
             entries[k].wait = Wait::finished;
             progress.done(k, name(k), "done", running.size(), true);
-            release(k, true);
+            release(k);
             if (grow && !stopping)
                 if (std::optional<PoolGrowth> g = grow(plan)) take(std::move(*g));
         } else if (code > 128 && stopping) {
             ++result.interrupted;
             progress.done(k, name(k), "interrupted (checkpoint written)", running.size(), false);
         } else {
-            ++result.failed;
-            entries[k].wait = Wait::dropped;
-            const std::string why =
-                last_error(plan.point_dir(o.out_dir, plan.points[entries[k].index]));
-            result.failures.push_back(name(k) + ": " + why);
-            progress.done(k, name(k), "FAILED: " + why, running.size(), false);
-            release(k, false);
+            drop(k, last_error(plan.point_dir(o.out_dir, plan.points[entries[k].index])));
         }
     }
     progress.finish();
