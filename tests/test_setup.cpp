@@ -66,7 +66,9 @@ TEST(Packings, SameSeedSamePackingOtherSeedOther) {
         EXPECT_EQ(a.radius, b.radius);
         EXPECT_EQ(a.vx, b.vx);
         EXPECT_NE(a.vx, c.vx);
-        if (packing == &setup::random_packing) EXPECT_NE(a.x, c.x); // the lattice's sites stay
+        if (packing == &setup::random_packing) {
+            EXPECT_NE(a.x, c.x); // the lattice's sites stay
+        }
     }
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // The inclined channel: periodic in x (length L), side walls at y = 0 and y = W (or periodic
 // in y), a flat base at z = 0 and an open top.
+#include "core/lanes.hpp"
+
 #include <cmath>
 
 namespace chuteflow::core {
@@ -17,9 +19,12 @@ struct Channel {
         dx = nearest(dx, length);
         if (periodic_y) dy = nearest(dy, width);
     }
-    static double nearest(double d, double period) {
-        d = d > 0.5 * period ? d - period : d;
-        return d < -0.5 * period ? d + period : d;
+    // Along one period, for a double or a pack of them (the neighbour list's scan): the same
+    // operations, picked per lane where the scalar form would branch.
+    template <class T>
+    [[gnu::always_inline]] static T nearest(T d, double period) {
+        d = choose(d > 0.5 * period, d - period, d);
+        return choose(d < -0.5 * period, d + period, d);
     }
     // Brings a position back into the primary cell [0, L) (x [0, W) in y if periodic).
     void wrap(double& x, double& y) const {

@@ -11,14 +11,6 @@ namespace chuteflow::core {
 
 namespace {
 
-// The nearest image of a separation d along a period, as Channel::nearest, for a double or a
-// pack of them (the same operations: picked per lane where the scalar form branches).
-template <class T>
-[[gnu::always_inline]] inline T nearest(T d, double period) {
-    d = choose(d > 0.5 * period, d - period, d);
-    return choose(d < -0.5 * period, d + period, d);
-}
-
 // The lanes of a mask as bits (lane l at bit l).
 template <class Mask>
 [[gnu::always_inline]] inline unsigned lane_bits(const Mask& m) {
@@ -37,8 +29,8 @@ void scan_range(std::uint32_t first, std::uint32_t last, const Particles& p, con
     const auto within = [&](auto x, auto y, auto z, auto r) {
         auto dx = xi - x, dy = yi - y;
         const auto dz = zi - z;
-        dx = nearest(dx, channel.length);
-        if (channel.periodic_y) dy = nearest(dy, channel.width);
+        dx = Channel::nearest(dx, channel.length);
+        if (channel.periodic_y) dy = Channel::nearest(dy, channel.width);
         const auto cut = ri + r;
         return dx * dx + dy * dy + dz * dz < cut * cut;
     };
