@@ -61,10 +61,11 @@ def copy_point(chuteflow, source, target):
             shutil.copyfile(source / name, target / name)
     # The grains the point ended with, so that its chain continues from the committed files
     # when runs/ is lost (python/bands_restore.py): the sweep writes them as a point finishes;
-    # for a point finished without them they come from its final checkpoint.
+    # for a point finished without them they come from its final checkpoint (a point restored
+    # without either has none to give).
     if (source / FINAL_STATE).exists():
         shutil.copyfile(source / FINAL_STATE, target / FINAL_STATE)
-    else:
+    elif any(source.glob("checkpoint*.bin")):
         run([chuteflow, "export-state", source, target / FINAL_STATE])
     # analyze of a copy (no checkpoint, no initial state) reproduces the summary.
     with tempfile.TemporaryDirectory() as tmp:

@@ -2,7 +2,8 @@
 """python/bands_collect.py and python/bands_restore.py on a small chained sweep (ctest passes
 the chuteflow binary): the collected points keep their final grains; a runs/ folder rebuilt
 from them alone (no checkpoint) is found finished by the sweep, whose next angle then starts
-from the committed final state and runs as it did in the sweep that never lost its folder."""
+from the committed final state and runs as it did in the sweep that never lost its folder;
+the rebuilt folder is collected again."""
 import subprocess
 import sys
 import tempfile
@@ -59,6 +60,14 @@ class BandsRestore(unittest.TestCase):
         self.assertEqual((point / "initial_state.csv").read_bytes(), committed.read_bytes())
         self.assertEqual((point / "timeseries.csv").read_bytes(),
                          (d / "whole" / "theta35_H2" / "timeseries.csv").read_bytes())
+        # The rebuilt folder collects again, a point restored without its final state (as
+        # those committed before the sweep wrote it) with none.
+        (d / "restored" / "theta25_H2" / "final_state.csv").unlink()
+        self.run_ok(sys.executable, SOURCE / "python" / "bands_collect.py", d / "restored",
+                    d / "again", "--chuteflow", BINARY)
+        self.assertFalse((d / "again" / "H2" / "theta25" / "final_state.csv").exists())
+        self.assertEqual((d / "again" / "H2" / "theta35" / "final_state.csv").read_bytes(),
+                         (point / "final_state.csv").read_bytes())
 
     def test_a_folder_without_the_collected_table_is_refused_in_one_line(self):
         r = subprocess.run([sys.executable, str(SOURCE / "python" / "bands_restore.py"),
