@@ -54,16 +54,20 @@ def destination(validation, row):
     return validation / f"H{float(row['mass_holdup']):g}" / f"theta{float(row['angle_deg']):g}{down}"
 
 
-def copy_point(chuteflow, source, target):
+def copy_point(chuteflow, source, target, final_state=True, extra=()):
+    """SOURCE's small files (and `extra` ones) into TARGET; refused unless analyze of a copy
+    reproduces its summary.json."""
     target.mkdir(parents=True, exist_ok=True)
-    for name in SMALL_FILES:
+    for name in SMALL_FILES + list(extra):
         if (source / name).exists():
             shutil.copyfile(source / name, target / name)
     # The grains the point ended with, so that its chain continues from the committed files
     # when runs/ is lost (python/bands_restore.py): the sweep writes them as a point finishes;
     # for a point finished without them they come from its final checkpoint (a point restored
     # without either has none to give).
-    if (source / FINAL_STATE).exists():
+    if not final_state:
+        pass
+    elif (source / FINAL_STATE).exists():
         shutil.copyfile(source / FINAL_STATE, target / FINAL_STATE)
     elif any(source.glob("checkpoint*.bin")):
         run([chuteflow, "export-state", source, target / FINAL_STATE])
