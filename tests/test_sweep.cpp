@@ -490,6 +490,28 @@ TEST(Sweep, AChainContinuesFromItsKeptFinalStatesWithoutCheckpoints) {
         << lacking.output;
 }
 
+// A finished point continued to a longer duration ends in another state: its final_state.csv
+// follows (a point continuing from it starts from where it now ends).
+TEST(Sweep, AFinishedPointsFinalStateFollowsItsContinuation) {
+    const fs::path dir = make_sweep("longer", 2.0);
+    std::ofstream(dir / "sweep.toml") << "base = \"base.toml\"\nangles_deg = [30]\n"
+                                         "mass_holdups = [2]\n";
+    ASSERT_EQ(sh(sweep_cmd(dir, "out")).status, 0);
+    const fs::path point = dir / "out" / "theta30_H2";
+    const std::string first = slurp(point / "final_state.csv");
+    std::ofstream(dir / "base.toml") << "[geometry]\nlength = 6\nwidth = 8\n[run]\nduration = 3\n"
+                                        "[output]\nfield_window = 2\nfield_bin = 0.5\n"
+                                        "checkpoint_interval = 1\n";
+    const Result longer = sh(sweep_cmd(dir, "out"));
+    ASSERT_EQ(longer.status, 0) << longer.output;
+    ASSERT_EQ(sh(std::string(CHUTEFLOW_BINARY) + " export-state " + point.string() + " " +
+                 (dir / "now.csv").string())
+                  .status,
+              0);
+    EXPECT_EQ(slurp(point / "final_state.csv"), slurp(dir / "now.csv"));
+    EXPECT_NE(slurp(point / "final_state.csv"), first);
+}
+
 TEST(Sweep, AddedPointsContinueFromTheirLowerNeighbourAndLeaveTheGridsChainAlone) {
     const fs::path dir = make_sweep("added");
     const io::SweepSpec spec = io::parse_sweep(

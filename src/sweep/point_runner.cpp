@@ -88,7 +88,10 @@ PointResult run_point(const SweepPlan& plan, const SweepPoint& point, const std:
         app::RunOptions options{dir, false, &log, false, stop_requested};
         const app::RunResult r = app::run_simulation(prepared, options);
         result.outcome = r.interrupted ? PointOutcome::interrupted : PointOutcome::finished;
-        if (!r.interrupted) final_state(dir);
+        // Written again whenever the point finishes: one continued to a longer duration ends
+        // in another state.
+        if (!r.interrupted)
+            app::export_state(dir, (std::filesystem::path(dir) / kFinalState).string());
     } catch (const std::exception& e) {
         result.outcome = PointOutcome::failed;
         result.message = e.what();
