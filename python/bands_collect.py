@@ -17,6 +17,9 @@ finished; 1 until then), and the extrapolated cost of the
 paper's grid (--grid, default examples/paper_sweep.toml) under the stop, continuation and
 refinement (`paper_grid_core_hours`), with the same grid priced from the --baseline runs
 (today's rule, every point from the lattice: `paper_grid_core_hours_baseline`) beside it.
+Refused, before anything is written, when RUNS_DIR has not finished a point that
+VALIDATION_DIR's table holds (runs/ lost and the point running again): its tables would
+drop it.
 """
 import argparse
 import json
@@ -104,6 +107,16 @@ def main():
     finished = [r for r in rows if r["status"] == "finished"]
     if not finished:
         fail(f"{args.runs}: no finished point yet")
+    # The tables are the sweep's: a committed point it has not finished (runs/ lost, the point
+    # running again) would drop out of them.
+    committed = args.validation / "phase_diagram.csv"
+    if committed.exists():
+        have = {r["dir"] for r in finished}
+        gone = [r["dir"] for r in cd.read_rows(committed)
+                if r["status"] == "finished" and r["dir"] not in have]
+        if gone:
+            fail(f"{args.runs} has not finished {', '.join(gone)}, which {args.validation} holds: "
+                 "its tables would drop them (finish them, or bands_restore.py what was lost)")
     args.validation.mkdir(parents=True, exist_ok=True)
     points = []
     for r in finished:

@@ -46,6 +46,14 @@ class BandsRestore(unittest.TestCase):
         committed = d / "validation" / "H2" / "theta30" / "final_state.csv"
         self.assertEqual(committed.read_bytes(),
                          (d / "runs" / "theta30_H2" / "final_state.csv").read_bytes())
+        # A folder that lacks a committed point would drop it from the tables: refused.
+        sweep_file(d, "[25]")
+        self.run_ok(BINARY, "sweep", d / "sweep.toml", "--out", d / "partial")
+        partial = subprocess.run([sys.executable, str(SOURCE / "python" / "bands_collect.py"),
+                                  str(d / "partial"), str(d / "validation"), "--chuteflow",
+                                  str(BINARY)], capture_output=True, text=True, cwd=SOURCE)
+        self.assertEqual(partial.returncode, 1)
+        self.assertIn("has not finished theta30_H2", partial.stderr)
         restore = [sys.executable, SOURCE / "python" / "bands_restore.py", d / "validation",
                    d / "restored"]
         out = self.run_ok(*restore)
