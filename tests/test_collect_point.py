@@ -40,6 +40,13 @@ class CollectPoint(unittest.TestCase):
                              name)
         self.assertFalse(list((d / "kept").glob("checkpoint*")))
         self.assertFalse((d / "kept" / "final_state.csv").exists())
+        # With --final-state, its final grains too (from its last checkpoint).
+        r = self.collect(d / "run", d / "with_state", "--final-state")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        subprocess.run([BINARY, "export-state", str(d / "run"), str(d / "state.csv")], check=True,
+                       capture_output=True)
+        self.assertEqual((d / "with_state" / "final_state.csv").read_bytes(),
+                         (d / "state.csv").read_bytes())
 
     def test_an_unfinished_run_is_refused_in_one_line(self):
         (self.d / "half").mkdir()
