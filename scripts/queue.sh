@@ -58,14 +58,14 @@ for entry in "${QUEUE[@]}"; do
             echo "$name: already running (pid $(cat "runs/$name.pid"))"
             continue
         fi
-        if [[ $sweep != *.points ]] && [ -n "$kept" ] && [ ! -d "runs/$name" ]; then
-            mkdir -p runs
-            /usr/bin/python3 python/bands_restore.py "$kept" "runs/$name" | tee -a "runs/$name.log"
-        fi
+        # A fresh machine (runs/ and the build gone) installs and builds first.
         mkdir -p "runs/$name-bin"
         if [ ! -x "runs/$name-bin/chuteflow" ]; then
-            [ -x build/src/chuteflow ] || bash scripts/build.sh
+            [ -x build/src/chuteflow ] || { bash scripts/install_deps.sh && bash scripts/build.sh; }
             cp build/src/chuteflow "runs/$name-bin/"
+        fi
+        if [[ $sweep != *.points ]] && [ -n "$kept" ] && [ ! -d "runs/$name" ]; then
+            /usr/bin/python3 python/bands_restore.py "$kept" "runs/$name" | tee -a "runs/$name.log"
         fi
         if [[ $sweep == *.points ]]; then
             CHUTEFLOW="runs/$name-bin/chuteflow" nohup nice -n "$niceness" \
@@ -78,7 +78,7 @@ for entry in "${QUEUE[@]}"; do
         echo "$name: running (pid $!): tail -f runs/$name.log"
         ;;
     *)
-        echo "usage: bash scripts/queue.sh [start|stop|status]" >&2
+        echo "usage: bash scripts/queue.sh [start|stop|status] [NAME...]" >&2
         exit 2
         ;;
     esac
