@@ -68,11 +68,9 @@ def copy_point(chuteflow, source, target, final_state=True, extra=()):
     # when runs/ is lost (python/bands_restore.py): the sweep writes them as a point finishes;
     # for a point finished without them they come from its final checkpoint (a point restored
     # without either has none to give).
-    if not final_state:
-        pass
-    elif (source / FINAL_STATE).exists():
+    if final_state and (source / FINAL_STATE).exists():
         shutil.copyfile(source / FINAL_STATE, target / FINAL_STATE)
-    elif any(source.glob("checkpoint*.bin")):
+    elif final_state and any(source.glob("checkpoint*.bin")):
         run([chuteflow, "export-state", source, target / FINAL_STATE])
     # analyze of a copy (no checkpoint, no initial state) reproduces the summary.
     with tempfile.TemporaryDirectory() as tmp:
