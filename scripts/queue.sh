@@ -10,10 +10,17 @@
 # of an older checkpoint format cannot be continued by a newer one, which says so: let such an
 # entry finish on its copy). Points checkpoint every 50 sqrt(D/g) or less and a
 # sweep skips its finished points, so a later session continues where this one stopped.
+# runs/ may not survive the machine: `park` keeps each stopped, unfinished point (its folder
+# with its last checkpoint, xz-compressed) in parked/<name>/<point>.tar.xz, to be committed,
+# and `start` puts a parked point back where runs/ lacks it or holds an older checkpoint of
+# it (or none), so that a lost runs/ costs the steps since the last park, not the points.
 #   bash scripts/queue.sh           start or resume every entry
-#   bash scripts/queue.sh stop      SIGTERM them: each running point writes its checkpoint
+#   bash scripts/queue.sh stop      SIGTERM them (each running point writes its checkpoint)
+#                                   and wait until they have exited
+#   bash scripts/queue.sh park      replace parked/<name>/ by the entry's unfinished points
+#                                   (refused while it runs): commit parked/ afterwards
 #   bash scripts/queue.sh status    what runs, and each sweep's last progress line
-#   bash scripts/queue.sh start NAME...   only the entries named (likewise stop, status)
+#   bash scripts/queue.sh start NAME...   only the entries named (likewise stop, park, status)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -47,7 +54,15 @@ for entry in "${QUEUE[@]}"; do
     if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " == *" $name "* ]]; then continue; fi
     case "$command" in
     stop)
-        running "$name" && kill -TERM "$(cat "runs/$name.pid")" && echo "$name: stopping" || true
+        if running "$name"; then
+            kill -TERM "$(cat "runs/$name.pid")" && echo "$name: stopping"
+            for _ in $(seq 120); do running "$name" || break; sleep 1; done
+            running "$name" && echo "$name: still running after 120 s" >&2
+        fi
+        ;;
+    park)
+        if running "$name"; then echo "$name: running: stop it before parking" >&2; exit 2; fi
+        [ -d "runs/$name" ] && bash scripts/park.sh park "runs/$name" "parked/$name" | sed "s/^/$name: /"
         ;;
     status)
         if running "$name"; then state="running (pid $(cat "runs/$name.pid"))"; else state="stopped"; fi
@@ -67,6 +82,7 @@ for entry in "${QUEUE[@]}"; do
         if [[ $sweep != *.points ]] && [ -n "$kept" ] && [ ! -d "runs/$name" ]; then
             /usr/bin/python3 python/bands_restore.py "$kept" "runs/$name" | tee -a "runs/$name.log"
         fi
+        bash scripts/park.sh unpark "parked/$name" "runs/$name" | tee -a "runs/$name.log"
         if [[ $sweep == *.points ]]; then
             CHUTEFLOW="runs/$name-bin/chuteflow" nohup nice -n "$niceness" \
                 bash scripts/run_points.sh "$sweep" "runs/$name" $kept >> "runs/$name.log" 2>&1 &
@@ -78,7 +94,7 @@ for entry in "${QUEUE[@]}"; do
         echo "$name: running (pid $!): tail -f runs/$name.log"
         ;;
     *)
-        echo "usage: bash scripts/queue.sh [start|stop|status] [NAME...]" >&2
+        echo "usage: bash scripts/queue.sh [start|stop|park|status] [NAME...]" >&2
         exit 2
         ;;
     esac

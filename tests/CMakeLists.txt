@@ -59,6 +59,9 @@ add_test(NAME BaseLayer.Script
 # A band sweep's runs/ rebuilt from its collected points (python/bands_restore.py).
 add_test(NAME BandsRestore.Script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bands_restore.py $<TARGET_FILE:chuteflow>)
+# A queue entry's unfinished points kept through a lost runs/ (scripts/park.sh).
+add_test(NAME Park.Script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_park.py $<TARGET_FILE:chuteflow>)
 # One finished run copied into the validation set (python/collect_point.py).
 add_test(NAME CollectPoint.Script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_collect_point.py $<TARGET_FILE:chuteflow>)
