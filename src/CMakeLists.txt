@@ -69,6 +69,7 @@ add_library(chuteflow_io
   io/lammps_output.cpp
   io/sweep_file.cpp
   io/vtp_writer.cpp
+  io/whole_file.cpp
 )
 target_link_libraries(chuteflow_io PUBLIC chuteflow_core chuteflow_analysis chuteflow_measure
   PRIVATE fmt::fmt PkgConfig::TOMLPP)

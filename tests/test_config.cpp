@@ -2,6 +2,7 @@
 #include "app/prepared_run.hpp"
 #include "core/hertz_mindlin.hpp"
 #include "io/config.hpp"
+#include "io/whole_file.hpp"
 #include "setup/random_packing.hpp"
 
 #include <gtest/gtest.h>
@@ -290,4 +291,19 @@ TEST(Config, ResolvedConfigReadsBackToTheSameRun) {
     EXPECT_EQ(back.run.dt, r.params.dt);
     EXPECT_EQ(*back.flow.mass_holdup, 2.0);
     EXPECT_NE(text.find("# particles = "), std::string::npos);
+}
+
+// Every file the project reads whole goes through io::read_whole_file: bytes as they are (a
+// NUL, a carriage return), an empty file as empty, and no content for what cannot be read.
+TEST(WholeFile, ReadsEveryByteAndNothingFromWhatCannotBeRead) {
+    const auto dir = std::filesystem::temp_directory_path() / "chuteflow_test_whole_file";
+    std::filesystem::create_directories(dir);
+    const std::string bytes("a\0b\r\nc", 6);
+    std::ofstream((dir / "bytes").string(), std::ios::binary) << bytes;
+    std::ofstream((dir / "empty").string());
+    EXPECT_EQ(io::read_whole_file((dir / "bytes").string()), bytes);
+    EXPECT_EQ(io::read_whole_file((dir / "empty").string()), "");
+    EXPECT_EQ(io::read_whole_file((dir / "missing").string()), std::nullopt);
+    EXPECT_EQ(io::read_whole_file(dir.string()), std::nullopt);
+    std::filesystem::remove_all(dir);
 }

@@ -1,11 +1,10 @@
 #include "app/frame_series.hpp"
 
 #include "io/atomic_file.hpp"
+#include "io/whole_file.hpp"
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 
 namespace chuteflow::app {
 
@@ -38,9 +37,7 @@ analysis::FieldMaps trimmed(const analysis::FieldMaps& m) {
 FrameSeries::FrameSeries(const std::string& run_dir, double current_time)
     : path_((std::filesystem::path(run_dir) / io::kFramesFile).string()) {
     if (!std::filesystem::exists(path_)) return;
-    std::ifstream in(path_, std::ios::binary);
-    const std::string bytes{std::istreambuf_iterator<char>(in), {}};
-    frames_ = io::parse_frames(bytes, path_);
+    frames_ = io::parse_frames(io::read_whole_file(path_).value_or(""), path_);
     std::erase_if(frames_, [&](const io::Frame& f) { return f.t > current_time + 1e-9; });
 }
 

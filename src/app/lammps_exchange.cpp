@@ -8,6 +8,7 @@
 #include "io/lammps_input.hpp"
 #include "io/lammps_output.hpp"
 #include "io/run_files.hpp"
+#include "io/whole_file.hpp"
 #include "measure/field_accumulator.hpp"
 #include "measure/timeseries_observer.hpp"
 
@@ -16,7 +17,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <sstream>
 
@@ -30,9 +30,9 @@ constexpr const char* kExportedState = "initial_state.csv";
 constexpr const char* kSlurmScript = "lammps.slurm";
 
 std::string read_text(const fs::path& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path.string() + ": cannot be read");
-    return {std::istreambuf_iterator<char>(in), {}};
+    auto text = io::read_whole_file(path.string());
+    if (!text) throw std::runtime_error(path.string() + ": cannot be read");
+    return *std::move(text);
 }
 
 // The dump interval in steps, as the export wrote it into in.chute ("dump grains grains

@@ -6,13 +6,12 @@
 #include "io/fields_hdf5.hpp"
 #include "io/run_files.hpp"
 #include "io/stop_record.hpp"
+#include "io/whole_file.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 
 namespace chuteflow::app {
@@ -104,8 +103,8 @@ analysis::Summary summarize_run(const PreparedRun& run, const analysis::Columns&
 void write_summary(const std::string& dir, const analysis::Summary& summary) {
     // The run's provenance, from its config.toml (written when the run, or its last
     // segment, began): the same whichever build writes the summary.
-    std::ifstream config(fs::path(dir) / kConfigFile);
-    const std::string text{std::istreambuf_iterator<char>(config), {}};
+    const std::string text =
+        io::read_whole_file((fs::path(dir) / kConfigFile).string()).value_or("");
     io::write_file_atomically((fs::path(dir) / kSummaryFile).string(),
                               io::summary_json(summary, io::provenance_from_comment(text)));
 }
@@ -118,8 +117,7 @@ PreparedRun prepare_for_analysis(const std::string& dir) {
     const fs::path config_file = fs::path(dir) / kConfigFile;
     io::Config c = io::load_config(config_file.string());
     if (c.init.file.empty() || fs::exists(c.init.file)) return prepare_run(c);
-    std::ifstream in(config_file);
-    const std::string text{std::istreambuf_iterator<char>(in), {}};
+    const std::string text = io::read_whole_file(config_file.string()).value_or("");
     const std::string marker = "(derived from ";
     const auto at = text.find(marker);
     if (at == std::string::npos)

@@ -2,10 +2,9 @@
 
 #include "io/atomic_file.hpp"
 #include "io/binary_stream.hpp"
+#include "io/whole_file.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace chuteflow::io {
 
@@ -368,11 +367,8 @@ std::optional<RunCheckpoint> load_latest_checkpoint(const std::string& dir, std:
         const fs::path path = fs::path(dir) / name;
         if (!fs::exists(path)) continue;
         any = true;
-        std::ifstream in(path, std::ios::binary);
-        std::stringstream s;
-        s << in.rdbuf();
         try {
-            RunCheckpoint c = decode_checkpoint(s.str());
+            RunCheckpoint c = decode_checkpoint(read_whole_file(path.string()).value_or(""));
             if (!best || c.engine.step > best->engine.step) best = std::move(c);
         } catch (const CheckpointError& e) {
             skipped += path.string() + ": " + e.what() + "\n";

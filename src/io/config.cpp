@@ -4,13 +4,13 @@
 #include "core/time_step.hpp"
 
 #include "io/toml_document.hpp"
+#include "io/whole_file.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <sstream>
 #include <system_error>
@@ -354,12 +354,10 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
     std::error_code ec; // a name the system refuses is refused below, by the open
     if (std::filesystem::is_directory(path, ec))
         throw ConfigError(fmt::format("{}: is a directory, not a configuration file", path));
-    std::ifstream in(path);
-    if (!in) throw ConfigError(fmt::format("{}: cannot be opened", path));
-    std::stringstream s;
-    s << in.rdbuf();
+    const auto text = read_whole_file(path);
+    if (!text) throw ConfigError(fmt::format("{}: cannot be opened", path));
     const auto dir = std::filesystem::absolute(path).parent_path().string();
-    return parse_config(s.str(), path, dir, overrides);
+    return parse_config(*text, path, dir, overrides);
 }
 
 std::string to_toml(const Config& config, const std::string& derived_comment) {

@@ -1,12 +1,11 @@
 #include "io/stop_record.hpp"
+#include "io/whole_file.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 
 namespace chuteflow::io {
@@ -90,10 +89,7 @@ analysis::StopState parse_stop_record(const std::string& text, const std::string
 std::optional<analysis::StopState> load_stop_record(const std::string& dir) {
     const auto path = std::filesystem::path(dir) / kStopRecordFile;
     if (!std::filesystem::exists(path)) return std::nullopt;
-    toml::table t;
-    std::ifstream in(path);
-    const std::string text{std::istreambuf_iterator<char>(in), {}};
-    return parse_stop_record(text, path.string());
+    return parse_stop_record(read_whole_file(path.string()).value_or(""), path.string());
 }
 
 } // namespace chuteflow::io

@@ -2,13 +2,13 @@
 
 #include "io/config.hpp"
 #include "io/toml_document.hpp"
+#include "io/whole_file.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <system_error>
 
@@ -173,12 +173,10 @@ SweepSpec load_sweep(const std::string& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
         throw ConfigError(fmt::format("{}: is a directory, not a configuration file", path));
-    std::ifstream in(path);
-    if (!in) throw ConfigError(fmt::format("{}: cannot open the sweep file", path));
-    std::ostringstream text;
-    text << in.rdbuf();
+    const auto text = read_whole_file(path);
+    if (!text) throw ConfigError(fmt::format("{}: cannot open the sweep file", path));
     const auto dir = std::filesystem::absolute(path).parent_path().string();
-    return parse_sweep(text.str(), path, dir);
+    return parse_sweep(*text, path, dir);
 }
 
 std::string sweep_to_toml(const SweepSpec& s) {

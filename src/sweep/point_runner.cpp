@@ -6,6 +6,7 @@
 #include "app/run_simulation.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
+#include "io/whole_file.hpp"
 
 #include <fmt/format.h>
 
@@ -63,11 +64,9 @@ PointResult run_point(const SweepPlan& plan, const SweepPoint& point, const std:
             const SweepPoint& before = plan.points[*point.predecessor];
             if (!std::filesystem::exists(initial)) {
                 const std::filesystem::path from = final_state(plan.point_dir(out_dir, before));
-                std::ifstream in(from);
-                std::ostringstream text;
-                text << in.rdbuf();
-                if (!in) throw std::runtime_error(from.string() + ": cannot be read");
-                io::write_file_atomically(initial, text.str());
+                const auto text = io::read_whole_file(from.string());
+                if (!text) throw std::runtime_error(from.string() + ": cannot be read");
+                io::write_file_atomically(initial, *text);
                 log << fmt::format("chuteflow sweep: point {} starts from the final state of {} "
                                    "({})\n",
                                    point.name, before.name, from.string());
