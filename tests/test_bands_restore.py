@@ -6,12 +6,8 @@ from the committed final state and runs as it did in the sweep that never lost i
 the rebuilt folder is collected again."""
 import subprocess
 import sys
-import tempfile
-import unittest
-from pathlib import Path
 
-SOURCE = Path(__file__).resolve().parent.parent
-BINARY = None
+from script_case import SOURCE, ScriptCase, main
 
 
 def sweep_file(d, angles):
@@ -19,39 +15,30 @@ def sweep_file(d, angles):
                                   "mass_holdups = [2]\nchain = \"ascending\"\n")
 
 
-class BandsRestore(unittest.TestCase):
+class BandsRestore(ScriptCase):
     def setUp(self):
-        self.tmp = tempfile.TemporaryDirectory()
-        self.d = Path(self.tmp.name)
+        super().setUp()
         (self.d / "base.toml").write_text(
             "[geometry]\nlength = 6\nwidth = 8\n[run]\nduration = 3\nthreads = 1\n"
             "[output]\nfield_window = 2\nfield_bin = 0.5\ncheckpoint_interval = 1\n")
 
-    def tearDown(self):
-        self.tmp.cleanup()
-
-    def run_ok(self, *cmd):
-        r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, cwd=SOURCE)
-        self.assertEqual(r.returncode, 0, r.stderr + r.stdout)
-        return r.stdout + r.stderr
-
     def test_a_lost_runs_folder_is_rebuilt_from_the_committed_points(self):
         d = self.d
         sweep_file(d, "[25, 30, 35]")
-        self.run_ok(BINARY, "sweep", d / "sweep.toml", "--out", d / "whole")
+        self.run_ok(self.binary, "sweep", d / "sweep.toml", "--out", d / "whole")
         sweep_file(d, "[25, 30]")
-        self.run_ok(BINARY, "sweep", d / "sweep.toml", "--out", d / "runs")
+        self.run_ok(self.binary, "sweep", d / "sweep.toml", "--out", d / "runs")
         self.run_ok(sys.executable, SOURCE / "python" / "bands_collect.py", d / "runs",
-                    d / "validation", "--chuteflow", BINARY)
+                    d / "validation", "--chuteflow", self.binary)
         committed = d / "validation" / "H2" / "theta30" / "final_state.csv"
         self.assertEqual(committed.read_bytes(),
                          (d / "runs" / "theta30_H2" / "final_state.csv").read_bytes())
         # A folder that lacks a committed point would drop it from the tables: refused.
         sweep_file(d, "[25]")
-        self.run_ok(BINARY, "sweep", d / "sweep.toml", "--out", d / "partial")
+        self.run_ok(self.binary, "sweep", d / "sweep.toml", "--out", d / "partial")
         partial = subprocess.run([sys.executable, str(SOURCE / "python" / "bands_collect.py"),
                                   str(d / "partial"), str(d / "validation"), "--chuteflow",
-                                  str(BINARY)], capture_output=True, text=True, cwd=SOURCE)
+                                  str(self.binary)], capture_output=True, text=True, cwd=SOURCE)
         self.assertEqual(partial.returncode, 1)
         self.assertIn("has not finished theta30_H2", partial.stderr)
         restore = [sys.executable, SOURCE / "python" / "bands_restore.py", d / "validation",
@@ -62,7 +49,7 @@ class BandsRestore(unittest.TestCase):
         # A second restore leaves what is there alone.
         self.assertIn("0 points restored from", self.run_ok(*restore))
         sweep_file(d, "[25, 30, 35]")
-        out = self.run_ok(BINARY, "sweep", d / "sweep.toml", "--out", d / "restored")
+        out = self.run_ok(self.binary, "sweep", d / "sweep.toml", "--out", d / "restored")
         self.assertIn("3 points (2 already finished)", out)
         point = d / "restored" / "theta35_H2"
         self.assertEqual((point / "initial_state.csv").read_bytes(), committed.read_bytes())
@@ -72,7 +59,7 @@ class BandsRestore(unittest.TestCase):
         # those committed before the sweep wrote it) with none.
         (d / "restored" / "theta25_H2" / "final_state.csv").unlink()
         self.run_ok(sys.executable, SOURCE / "python" / "bands_collect.py", d / "restored",
-                    d / "again", "--chuteflow", BINARY)
+                    d / "again", "--chuteflow", self.binary)
         self.assertFalse((d / "again" / "H2" / "theta25" / "final_state.csv").exists())
         self.assertEqual((d / "again" / "H2" / "theta35" / "final_state.csv").read_bytes(),
                          (point / "final_state.csv").read_bytes())
@@ -88,5 +75,4 @@ class BandsRestore(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    BINARY = sys.argv.pop(1)
-    unittest.main()
+    main()

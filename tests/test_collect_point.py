@@ -4,25 +4,14 @@ the small files and frames.bin are copied and reproduce the summary; an unfinish
 refused in one line."""
 import subprocess
 import sys
-import tempfile
-import unittest
-from pathlib import Path
 
-SOURCE = Path(__file__).resolve().parent.parent
-BINARY = None
+from script_case import SOURCE, ScriptCase, main
 
 
-class CollectPoint(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.TemporaryDirectory()
-        self.d = Path(self.tmp.name)
-
-    def tearDown(self):
-        self.tmp.cleanup()
-
+class CollectPoint(ScriptCase):
     def collect(self, *args):
         return subprocess.run([sys.executable, str(SOURCE / "python" / "collect_point.py"),
-                               *map(str, args), "--chuteflow", BINARY],
+                               *map(str, args), "--chuteflow", self.binary],
                               capture_output=True, text=True)
 
     def test_a_finished_run_with_frames_is_copied_and_reproduces_its_summary(self):
@@ -30,7 +19,7 @@ class CollectPoint(unittest.TestCase):
         (d / "run.toml").write_text(
             "[geometry]\nlength = 6\nwidth = 8\n[run]\nduration = 3\nthreads = 1\n"
             "[output]\nfield_window = 2\nfield_bin = 0.5\nframe_interval = 0.5\n")
-        subprocess.run([BINARY, "run", str(d / "run.toml"), "--out", str(d / "run")],
+        subprocess.run([self.binary, "run", str(d / "run.toml"), "--out", str(d / "run")],
                        check=True, capture_output=True)
         r = self.collect(d / "run", d / "kept", "--frames")
         self.assertEqual(r.returncode, 0, r.stderr)
@@ -43,8 +32,8 @@ class CollectPoint(unittest.TestCase):
         # With --final-state, its final grains too (from its last checkpoint).
         r = self.collect(d / "run", d / "with_state", "--final-state")
         self.assertEqual(r.returncode, 0, r.stderr)
-        subprocess.run([BINARY, "export-state", str(d / "run"), str(d / "state.csv")], check=True,
-                       capture_output=True)
+        subprocess.run([self.binary, "export-state", str(d / "run"), str(d / "state.csv")],
+                       check=True, capture_output=True)
         self.assertEqual((d / "with_state" / "final_state.csv").read_bytes(),
                          (d / "state.csv").read_bytes())
 
@@ -59,5 +48,4 @@ class CollectPoint(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    BINARY = sys.argv.pop(1)
-    unittest.main()
+    main()

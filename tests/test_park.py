@@ -8,37 +8,24 @@ import os
 import shutil
 import signal
 import subprocess
-import sys
-import tempfile
 import time
-import unittest
-from pathlib import Path
 
-SOURCE = Path(__file__).resolve().parent.parent
+from script_case import SOURCE, ScriptCase, main
+
 PARK = SOURCE / "scripts" / "park.sh"
-BINARY = None
 
 
-class Park(unittest.TestCase):
+class Park(ScriptCase):
     def setUp(self):
-        self.tmp = tempfile.TemporaryDirectory()
-        self.d = Path(self.tmp.name)
+        super().setUp()
         (self.d / "base.toml").write_text(
             "[geometry]\nlength = 6\nwidth = 8\n[flow]\nangle_deg = 30\nmass_holdup = 2\n"
             "[run]\nduration = 40\nthreads = 1\n"
             "[output]\nfield_window = 2\nfield_bin = 0.5\ncheckpoint_interval = 0.5\n")
 
-    def tearDown(self):
-        self.tmp.cleanup()
-
-    def run_ok(self, *cmd):
-        r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, cwd=SOURCE)
-        self.assertEqual(r.returncode, 0, r.stderr + r.stdout)
-        return r.stdout + r.stderr
-
     def stopped_run(self, out):
         """A run of base.toml into `out` stopped by SIGTERM after its first checkpoint."""
-        p = subprocess.Popen([str(BINARY), "run", str(self.d / "base.toml"), "--out", str(out)],
+        p = subprocess.Popen([self.binary, "run", str(self.d / "base.toml"), "--out", str(out)],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         while not (out / "checkpoint.bin").exists() and p.poll() is None:
             time.sleep(0.01)
@@ -48,7 +35,7 @@ class Park(unittest.TestCase):
 
     def test_a_parked_run_resumes_as_if_never_stopped(self):
         d = self.d
-        self.run_ok(BINARY, "run", d / "base.toml", "--out", d / "whole")
+        self.run_ok(self.binary, "run", d / "base.toml", "--out", d / "whole")
         runs, parked = d / "runs", d / "parked"
         self.stopped_run(runs / "point")
         shutil.copytree(d / "whole", runs / "done")
@@ -58,7 +45,7 @@ class Park(unittest.TestCase):
         shutil.rmtree(runs)
         self.assertIn("point put back", self.run_ok("bash", PARK, "unpark", parked, runs))
         self.assertFalse((runs / "point" / "run.lock").exists())
-        resumed_from = self.run_ok(BINARY, "run", d / "base.toml", "--out", runs / "point")
+        resumed_from = self.run_ok(self.binary, "run", d / "base.toml", "--out", runs / "point")
         self.assertIn("continuing from the checkpoint at t = ", resumed_from)
         segments = json.loads((runs / "point" / "performance.json").read_text())["segments"]
         self.assertEqual(len(segments), 2)
@@ -104,5 +91,4 @@ class Park(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    BINARY = Path(sys.argv.pop(1)).resolve()
-    unittest.main()
+    main()
