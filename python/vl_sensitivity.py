@@ -25,6 +25,8 @@ CHANGES = {
     "tangential_damping_1": "tangential damping = the normal one (instead of none)",
     "tangential_stiffness_082": "k_t / k_n = 0.82, Mindlin's at nu = 0.3 (the linear law)",
     "theta36_H2": "another point: (36 deg, 2) from a lattice, for alpha at 36 deg",
+    "theta48_H4_tangential_stiffness_082":
+        "another point: (48 deg, 4) from a lattice, k_t / k_n = 0.82, against the band's",
     "hertz_viscoelastic_2": "Hertz-Mindlin, viscoelastic damping: e_g, e_m at 2 sqrt(gD) only",
 }
 
