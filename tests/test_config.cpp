@@ -305,5 +305,7 @@ TEST(WholeFile, ReadsEveryByteAndNothingFromWhatCannotBeRead) {
     EXPECT_EQ(io::read_whole_file((dir / "empty").string()), "");
     EXPECT_EQ(io::read_whole_file((dir / "missing").string()), std::nullopt);
     EXPECT_EQ(io::read_whole_file(dir.string()), std::nullopt);
+    EXPECT_EQ(io::read_required_file((dir / "bytes").string()), bytes);
+    EXPECT_THROW(io::read_required_file((dir / "missing").string()), std::runtime_error);
     std::filesystem::remove_all(dir);
 }

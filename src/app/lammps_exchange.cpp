@@ -29,16 +29,10 @@ namespace {
 constexpr const char* kExportedState = "initial_state.csv";
 constexpr const char* kSlurmScript = "lammps.slurm";
 
-std::string read_text(const fs::path& path) {
-    auto text = io::read_whole_file(path.string());
-    if (!text) throw std::runtime_error(path.string() + ": cannot be read");
-    return *std::move(text);
-}
-
 // The dump interval in steps, as the export wrote it into in.chute ("dump grains grains
 // custom K dump.chute ...").
 std::uint64_t dump_every(const fs::path& input) {
-    std::istringstream s(read_text(input));
+    std::istringstream s(io::read_required_file(input.string()));
     std::string line;
     while (std::getline(s, line)) {
         std::istringstream w(line);

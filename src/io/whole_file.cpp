@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace chuteflow::io {
 
@@ -16,6 +17,12 @@ std::optional<std::string> read_whole_file(const std::string& path) {
     content << in.rdbuf();
     if (in.bad()) return std::nullopt;
     return std::move(content).str();
+}
+
+std::string read_required_file(const std::string& path) {
+    auto content = read_whole_file(path);
+    if (!content) throw std::runtime_error(path + ": cannot be read");
+    return *std::move(content);
 }
 
 } // namespace chuteflow::io

@@ -10,4 +10,7 @@ namespace chuteflow::io {
 // or a read fails part way.
 std::optional<std::string> read_whole_file(const std::string& path);
 
+// The same, for a file that must be there: std::runtime_error "<path>: cannot be read" if not.
+std::string read_required_file(const std::string& path);
+
 } // namespace chuteflow::io

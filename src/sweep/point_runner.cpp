@@ -63,9 +63,7 @@ PointResult run_point(const SweepPlan& plan, const SweepPoint& point, const std:
             const SweepPoint& before = plan.points[*point.predecessor];
             if (!std::filesystem::exists(initial)) {
                 const std::filesystem::path from = final_state(plan.point_dir(out_dir, before));
-                const auto text = io::read_whole_file(from.string());
-                if (!text) throw std::runtime_error(from.string() + ": cannot be read");
-                io::write_file_atomically(initial, *text);
+                io::write_file_atomically(initial, io::read_required_file(from.string()));
                 log << fmt::format("chuteflow sweep: point {} starts from the final state of {} "
                                    "({})\n",
                                    point.name, before.name, from.string());
